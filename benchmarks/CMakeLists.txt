@@ -1,0 +1,26 @@
+find_package(benchmark REQUIRED)
+
+# rigid_add_benchmark(NAME <name> SOURCES <files...> LIBRARIES <targets...> [SMOKE_FILTER <regex>])
+# A Google Benchmark program, plus a ctest smoke run labelled "benchmark-smoke" so the
+# benchmarks cannot rot: the benchmarks matching SMOKE_FILTER (default: all; give a regex that
+# picks the tiny sizes) for one short repetition. It checks that they run, not how fast.
+function(rigid_add_benchmark)
+  cmake_parse_arguments(ARG "" "NAME;SMOKE_FILTER" "SOURCES;LIBRARIES" ${ARGN})
+  if(NOT ARG_SMOKE_FILTER)
+    set(ARG_SMOKE_FILTER ".")
+  endif()
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE benchmark::benchmark rigid_warnings ${ARG_LIBRARIES})
+  if(RIGID_BUILD_TESTS)
+    add_test(NAME "${ARG_NAME}: smoke"
+             COMMAND ${ARG_NAME} --benchmark_min_time=0.0001 "--benchmark_filter=${ARG_SMOKE_FILTER}")
+    set_tests_properties("${ARG_NAME}: smoke" PROPERTIES LABELS benchmark-smoke)
+  endif()
+endfunction()
+
+file(GLOB bench_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT bench_lists)
+foreach(bench_list IN LISTS bench_lists)
+  get_filename_component(bench_dir ${bench_list} DIRECTORY)
+  add_subdirectory(${bench_dir})
+endforeach()

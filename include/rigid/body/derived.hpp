@@ -1,0 +1,104 @@
+#pragma once
+// Quantities derived from a state and the body's mass properties, never stored (DESIGN.md §1):
+//   v = p / m,  I^-1 = R I0^-1 R^T,  w = I^-1 L,  point velocity w x (x_i - x) + v.
+// The world inverse inertia is applied as R (I0^-1 (R^T L)): three matrix-vector products
+// instead of forming the 3x3 sandwich.
+
+#include "rigid/body/mass_properties.hpp"
+#include "rigid/body/state.hpp"
+
+namespace rigid {
+
+template <OrientationRepresentation O>
+[[nodiscard]] Vec3<typename O::Scalar> velocity(const MassProperties<typename O::Scalar>& m,
+                                                const State<O>& s) {
+  return s.p_world * m.inverse_mass();
+}
+
+template <OrientationRepresentation O>
+[[nodiscard]] Mat3<typename O::Scalar> inverse_inertia_world(
+    const MassProperties<typename O::Scalar>& m, const State<O>& s) {
+  const Mat3<typename O::Scalar> R = s.R_wb();
+  return R * m.I_body_inverse() * R.transpose();
+}
+
+template <OrientationRepresentation O>
+[[nodiscard]] Mat3<typename O::Scalar> inertia_world(const MassProperties<typename O::Scalar>& m,
+                                                     const State<O>& s) {
+  const Mat3<typename O::Scalar> R = s.R_wb();
+  return R * m.I_body() * R.transpose();
+}
+
+// w = R I0^-1 R^T L, in the world frame. For an isotropic body it is L / I, whatever R is.
+template <OrientationRepresentation O>
+[[nodiscard]] Vec3<typename O::Scalar> angular_velocity(const MassProperties<typename O::Scalar>& m,
+                                                        const State<O>& s) {
+  if (m.isotropic()) return m.I_body_inverse()(0, 0) * s.L_world;
+  return O::to_world(s.orientation, m.I_body_inverse() * O::to_body(s.orientation, s.L_world));
+}
+
+template <OrientationRepresentation O>
+[[nodiscard]] Vec3<typename O::Scalar> angular_velocity_body(
+    const MassProperties<typename O::Scalar>& m, const State<O>& s) {
+  return m.I_body_inverse() * O::to_body(s.orientation, s.L_world);
+}
+
+// The world velocity of the material point now at point_world.
+template <OrientationRepresentation O>
+[[nodiscard]] Vec3<typename O::Scalar> point_velocity(const MassProperties<typename O::Scalar>& m,
+                                                      const State<O>& s,
+                                                      const Vec3<typename O::Scalar>& point_world) {
+  return angular_velocity(m, s).cross(point_world - s.x_world) + velocity(m, s);
+}
+
+// The world position of a point given in body coordinates: R r + x.
+template <OrientationRepresentation O>
+[[nodiscard]] Vec3<typename O::Scalar> body_point_to_world(const State<O>& s,
+                                                           const Vec3<typename O::Scalar>& r_body) {
+  return O::to_world(s.orientation, r_body) + s.x_world;
+}
+
+// T = 1/2 p.v + 1/2 L.w
+template <OrientationRepresentation O>
+[[nodiscard]] typename O::Scalar kinetic_energy(const MassProperties<typename O::Scalar>& m,
+                                                const State<O>& s) {
+  using T = typename O::Scalar;
+  return T(0.5) * (s.p_world.squaredNorm() * m.inverse_mass() + s.L_world.dot(angular_velocity(m, s)));
+}
+
+template <OrientationRepresentation O>
+[[nodiscard]] typename O::Scalar rotational_kinetic_energy(
+    const MassProperties<typename O::Scalar>& m, const State<O>& s) {
+  using T = typename O::Scalar;
+  return T(0.5) * s.L_world.dot(angular_velocity(m, s));
+}
+
+// Angular momentum in the world frame, about the centre of mass (the state's L) and about
+// the world origin (x x p + L), the one conserved by a free system of several bodies.
+template <OrientationRepresentation O>
+[[nodiscard]] const Vec3<typename O::Scalar>& angular_momentum_world(const State<O>& s) {
+  return s.L_world;
+}
+template <OrientationRepresentation O>
+[[nodiscard]] Vec3<typename O::Scalar> angular_momentum_about_origin(const State<O>& s) {
+  return s.x_world.cross(s.p_world) + s.L_world;
+}
+
+// A state from velocities, the way users think of initial conditions: p = m v and
+// L = R I0 R^T w, with w given in the body frame (w_world = R w_body).
+template <OrientationRepresentation O>
+[[nodiscard]] State<O> make_state(const MassProperties<typename O::Scalar>& m,
+                                  const Vec3<typename O::Scalar>& x_world,
+                                  const typename O::Value& orientation,
+                                  const Vec3<typename O::Scalar>& v_world,
+                                  const Vec3<typename O::Scalar>& w_body) {
+  State<O> s;
+  s.x_world = x_world;
+  s.orientation = orientation;
+  s.p_world = m.mass() * v_world;
+  s.L_world = O::to_world(orientation, m.I_body() * w_body);
+  require_finite(s, "initial state");
+  return s;
+}
+
+}  // namespace rigid

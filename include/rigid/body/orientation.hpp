@@ -1,0 +1,85 @@
+#pragma once
+// The two ways a state stores its orientation (body to world), behind one interface so the
+// integrators are written once: a rotation matrix R_wb, or a unit quaternion q_wb.
+//
+// Additive updates (o += h rate) leave the group; project() brings the value back, drift()
+// measures how far it had gone, and exp_update() moves along the group exactly.
+
+#include <string_view>
+
+#include "rigid/math/quaternion.hpp"
+#include "rigid/math/so3.hpp"
+
+namespace rigid {
+
+template <Scalar T>
+struct MatrixOrientation {
+  using Scalar = T;
+  using Value = Mat3<T>;    // R_wb: its columns are the body axes in world coordinates
+  using Tangent = Mat3<T>;  // dR/dt in the embedding space
+  static constexpr std::string_view name = "matrix";
+
+  static Value identity() { return Value::Identity(); }
+  static Mat3<T> to_matrix(const Value& R) { return R; }
+  static Value from_matrix(const Mat3<T>& R) { return R; }
+  static Quat<T> to_quaternion(const Value& R) { return Quat<T>(R); }
+  static Value from_quaternion(const Quat<T>& q) { return q.toRotationMatrix(); }
+
+  // R^T a and R a without forming anything else.
+  static Vec3<T> to_body(const Value& R, const Vec3<T>& a_world) { return R.transpose() * a_world; }
+  static Vec3<T> to_world(const Value& R, const Vec3<T>& a_body) { return R * a_body; }
+
+  // dR/dt = [w]x R (DESIGN.md §1), w in the world frame: the cross product of w with each column.
+  static Tangent rate(const Value& R, const Vec3<T>& w_world) {
+    Tangent dR;
+    dR.col(0) = w_world.cross(R.col(0));
+    dR.col(1) = w_world.cross(R.col(1));
+    dR.col(2) = w_world.cross(R.col(2));
+    return dR;
+  }
+  static void add_scaled(Value& R, const Tangent& dR, T h) { R.noalias() += h * dR; }
+  static Value exp_update(const Value& R, const Vec3<T>& phi_world) { return so3_exp(phi_world) * R; }
+  static void project(Value& R) { orthonormalize(R); }
+  static T drift(const Value& R) { return orthonormality_error(R); }
+  static bool all_finite(const Value& R) { return R.allFinite(); }
+};
+
+template <Scalar T>
+struct QuaternionOrientation {
+  using Scalar = T;
+  using Value = Quat<T>;    // q_wb, Hamilton convention, Eigen storage [x y z w]
+  using Tangent = Vec4<T>;  // dq/dt as coefficients [x y z w]
+  static constexpr std::string_view name = "quaternion";
+
+  static Value identity() { return Value::Identity(); }
+  // For a q that has drifted off the unit sphere this is Eigen's formula, which is then not
+  // orthogonal: exactly what drift() reports.
+  static Mat3<T> to_matrix(const Value& q) { return q.toRotationMatrix(); }
+  static Value from_matrix(const Mat3<T>& R) { return Value(R).normalized(); }
+  static Quat<T> to_quaternion(const Value& q) { return q; }
+  static Value from_quaternion(const Quat<T>& q) { return q; }
+
+  // A unit q rotates as q v q*; on a drifted q both act through its matrix, so that the
+  // dynamics sees the same rotation drift() measures.
+  static Vec3<T> to_body(const Value& q, const Vec3<T>& a_world) {
+    return to_matrix(q).transpose() * a_world;
+  }
+  static Vec3<T> to_world(const Value& q, const Vec3<T>& a_body) { return to_matrix(q) * a_body; }
+
+  static Tangent rate(const Value& q, const Vec3<T>& w_world) { return quat_rate(q, w_world); }
+  static void add_scaled(Value& q, const Tangent& dq, T h) { q.coeffs().noalias() += h * dq; }
+  static Value exp_update(const Value& q, const Vec3<T>& phi_world) { return quat_exp(phi_world) * q; }
+  static void project(Value& q) { q.normalize(); }
+  static T drift(const Value& q) { return orthonormality_error(to_matrix(q)); }
+  static bool all_finite(const Value& q) { return q.coeffs().allFinite(); }
+};
+
+template <typename O>
+concept OrientationRepresentation = requires {
+  typename O::Scalar;
+  typename O::Value;
+  typename O::Tangent;
+  { O::name } -> std::convertible_to<std::string_view>;
+};
+
+}  // namespace rigid

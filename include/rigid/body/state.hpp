@@ -1,0 +1,74 @@
+#pragma once
+// The state vector s = (x, R, p, L) of DESIGN.md §1, every quantity in the world frame.
+
+#include <cmath>
+
+#include "rigid/body/orientation.hpp"
+#include "rigid/error.hpp"
+
+namespace rigid {
+
+template <OrientationRepresentation O>
+struct State {
+  using Orientation = O;
+  using Scalar = typename O::Scalar;
+  using T = Scalar;
+
+  Vec3<T> x_world = Vec3<T>::Zero();                        // centre of mass
+  typename O::Value orientation = O::identity();            // body to world
+  Vec3<T> p_world = Vec3<T>::Zero();                        // linear momentum m v
+  Vec3<T> L_world = Vec3<T>::Zero();                        // angular momentum about the centre of mass
+
+  [[nodiscard]] Mat3<T> R_wb() const { return O::to_matrix(orientation); }
+  [[nodiscard]] Quat<T> q_wb() const { return O::to_quaternion(orientation); }
+  [[nodiscard]] bool all_finite() const {
+    return x_world.allFinite() && O::all_finite(orientation) && p_world.allFinite() &&
+           L_world.allFinite();
+  }
+  friend bool operator==(const State&, const State&) = default;
+};
+
+template <Scalar T> using MatrixState = State<MatrixOrientation<T>>;
+template <Scalar T> using QuaternionState = State<QuaternionOrientation<T>>;
+
+// The same physical state in another orientation representation. Matrix to quaternion
+// goes through Eigen's Shepperd-style conversion and is normalised; a quaternion state
+// converted to a matrix and back returns the same rotation to round-off.
+template <OrientationRepresentation To, OrientationRepresentation From>
+  requires std::same_as<typename To::Scalar, typename From::Scalar>
+[[nodiscard]] State<To> convert(const State<From>& s) {
+  State<To> out;
+  out.x_world = s.x_world;
+  out.p_world = s.p_world;
+  out.L_world = s.L_world;
+  if constexpr (std::same_as<To, From>) {
+    out.orientation = s.orientation;
+  } else {
+    out.orientation = To::from_matrix(From::to_matrix(s.orientation));
+  }
+  return out;
+}
+
+template <Scalar T>
+[[nodiscard]] QuaternionState<T> to_quaternion_state(const MatrixState<T>& s) {
+  return convert<QuaternionOrientation<T>>(s);
+}
+template <Scalar T>
+[[nodiscard]] MatrixState<T> to_matrix_state(const QuaternionState<T>& s) {
+  return convert<MatrixOrientation<T>>(s);
+}
+
+// Throws InvalidArgument naming the first non-finite component.
+template <OrientationRepresentation O>
+void require_finite(const State<O>& s, std::string_view what = "state") {
+  if (s.all_finite()) return;
+  const char* part = !s.x_world.allFinite()         ? "x_world (position)"
+                     : !O::all_finite(s.orientation) ? "orientation"
+                     : !s.p_world.allFinite()        ? "p_world (linear momentum)"
+                                                     : "L_world (angular momentum)";
+  throw InvalidArgument(detail::concat(what, " has a non-finite ", part, ": x = ",
+                                       s.x_world.transpose(), ", p = ", s.p_world.transpose(),
+                                       ", L = ", s.L_world.transpose()));
+}
+
+}  // namespace rigid

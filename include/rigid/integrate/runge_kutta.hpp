@@ -1,0 +1,55 @@
+#pragma once
+// Explicit Runge-Kutta on the embedded state: every component, R (or q) included, is
+// advanced additively, s1 = s0 + h sum b_i k_i. R leaves SO(3) by O(h^(p+1)) a step; with
+// Projection::after_step it is projected back once per step (not per stage: the stages
+// are part of the scheme's consistency and must see the unprojected combination).
+//
+// ExplicitRungeKutta<tableau::Euler> is explicit Euler exactly as DESIGN.md writes it:
+// x += h p/m, R += h [w]x R, p += h f, L += h tau, all rates taken at the old state.
+
+#include <array>
+
+#include "rigid/integrate/butcher_tableau.hpp"
+#include "rigid/integrate/step_common.hpp"
+
+namespace rigid {
+
+template <ButcherTableau Tableau>
+class ExplicitRungeKutta {
+ public:
+  static constexpr std::string_view name = Tableau::name;
+  static constexpr int order = Tableau::order;
+
+  Projection projection = Projection::after_step;
+
+  template <OrientationRepresentation O, ForceField<O> F>
+  void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
+            typename O::Scalar h, const F& forces) const {
+    using T = typename O::Scalar;
+    detail::check_step_input(s, t, h);
+    std::array<StateRate<O>, Tableau::stages> k;
+    detail::static_for<Tableau::stages>([&]<int i>() {
+      State<O> stage = s;
+      detail::static_for<i>([&]<int j>() {
+        if constexpr (!Tableau::a[i][j].is_zero())
+          add_scaled(stage, k[j], h * Tableau::a[i][j].template as<T>());
+      });
+      k[i] = state_rate(m, stage, t + Tableau::c[i].template as<T>() * h, forces);
+    });
+    State<O> next = s;
+    detail::static_for<Tableau::stages>([&]<int i>() {
+      if constexpr (!Tableau::b[i].is_zero())
+        add_scaled(next, k[i], h * Tableau::b[i].template as<T>());
+    });
+    if (projection == Projection::after_step) O::project(next.orientation);
+    detail::commit(s, next, t);
+  }
+};
+
+using ExplicitEuler = ExplicitRungeKutta<tableau::Euler>;
+using ExplicitMidpoint = ExplicitRungeKutta<tableau::Midpoint>;
+using Heun = ExplicitRungeKutta<tableau::Heun>;
+using Kutta3 = ExplicitRungeKutta<tableau::Kutta3>;
+using RungeKutta4 = ExplicitRungeKutta<tableau::ClassicRk4>;
+
+}  // namespace rigid

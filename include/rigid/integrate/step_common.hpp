@@ -1,0 +1,71 @@
+#pragma once
+// What every integrator shares: the state rate ds/dt, the input checks that run before a step
+// touches anything, and the commit that refuses a non-finite result.
+
+#include <cmath>
+#include <utility>
+
+#include "rigid/body/forces.hpp"
+
+namespace rigid {
+
+// After each step an additive integrator leaves R (or q) slightly off SO(3) (the unit
+// sphere); after_step projects it back, none leaves the drift in place so it can be measured.
+enum class Projection { after_step, none };
+
+// ds/dt = (v, [w]x R or 1/2 (0, w) q, f, tau)
+template <OrientationRepresentation O>
+struct StateRate {
+  using T = typename O::Scalar;
+  Vec3<T> dx;
+  typename O::Tangent dorientation;
+  Vec3<T> dp;
+  Vec3<T> dL;
+};
+
+template <OrientationRepresentation O, ForceField<O> F>
+[[nodiscard]] StateRate<O> state_rate(const MassProperties<typename O::Scalar>& m, const State<O>& s,
+                                      typename O::Scalar t, const F& forces) {
+  const Wrench<typename O::Scalar> load = forces(t, s, m);
+  return {velocity(m, s), O::rate(s.orientation, angular_velocity(m, s)), load.force, load.torque};
+}
+
+template <OrientationRepresentation O>
+void add_scaled(State<O>& s, const StateRate<O>& k, typename O::Scalar h) {
+  s.x_world.noalias() += h * k.dx;
+  O::add_scaled(s.orientation, k.dorientation, h);
+  s.p_world.noalias() += h * k.dp;
+  s.L_world.noalias() += h * k.dL;
+}
+
+namespace detail {
+
+template <OrientationRepresentation O>
+void check_step_input(const State<O>& s, typename O::Scalar t, typename O::Scalar h) {
+  if (!(h > 0) || !std::isfinite(h))
+    throw InvalidArgument(concat("step size h must be finite and > 0, got ", h));
+  if (!std::isfinite(t)) throw InvalidArgument(concat("time t must be finite, got ", t));
+  require_finite(s, "state before the step");
+}
+
+// The state is replaced only by a finite result, so a step that blows up (a NaN force, an
+// overflowing spin) leaves the caller's state as it was.
+template <OrientationRepresentation O>
+void commit(State<O>& s, const State<O>& next, typename O::Scalar t) {
+  if (!next.all_finite())
+    throw NumericalError(concat("step from t = ", t,
+                                " produced a non-finite state; the state was left unchanged"));
+  s = next;
+}
+
+// Calls f.template operator()<I>() for I = 0 .. N-1, unrolled at compile time so that the
+// Butcher coefficients are constants and the zero ones vanish.
+template <int N, typename F>
+constexpr void static_for(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (f.template operator()<I>(), ...);
+  }(std::make_integer_sequence<int, N>{});
+}
+
+}  // namespace detail
+}  // namespace rigid

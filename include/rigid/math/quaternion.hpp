@@ -1,0 +1,40 @@
+#pragma once
+// Unit-quaternion helpers: the exponential map on S^3 and the quaternion rate.
+
+#include <cmath>
+
+#include "rigid/math/so3.hpp"
+
+namespace rigid {
+
+// The unit quaternion of the rotation by |phi| radians about phi / |phi|.
+template <typename T>
+[[nodiscard]] Quat<T> quat_exp(const Vec3<T>& phi) {
+  const T t2 = phi.squaredNorm();
+  T c, s;  // cos(t/2) and sin(t/2)/t
+  if (t2 < detail::small_angle_squared<T>()) {
+    c = T(1) - t2 / T(8) + t2 * t2 / T(384);
+    s = T(0.5) - t2 / T(48) + t2 * t2 / T(3840);
+  } else {
+    const T t = std::sqrt(t2);
+    c = std::cos(t / T(2));
+    s = std::sin(t / T(2)) / t;
+  }
+  return Quat<T>(c, s * phi.x(), s * phi.y(), s * phi.z());
+}
+
+// dq/dt = 1/2 (0, w) * q, w in the world frame (DESIGN.md §1), as coefficients [x y z w]
+// (Eigen's storage order).
+template <typename T>
+[[nodiscard]] Vec4<T> quat_rate(const Quat<T>& q, const Vec3<T>& w_world) {
+  const Quat<T> pure(T(0), w_world.x(), w_world.y(), w_world.z());
+  return T(0.5) * (pure * q).coeffs();
+}
+
+// |q| - 1: how far a quaternion has drifted off the unit sphere.
+template <typename T>
+[[nodiscard]] T unit_norm_error(const Quat<T>& q) {
+  return std::abs(q.norm() - T(1));
+}
+
+}  // namespace rigid

@@ -1,0 +1,5 @@
+#pragma once
+// Everything rigid offers. A scene without collision includes rigid/core.hpp instead and
+// never needs FCL or libccd.
+
+#include "rigid/core.hpp"

@@ -1,0 +1,28 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One compiled Catch2 main shared by every test program.
+add_library(rigid_catch_main STATIC catch_main.cpp)
+target_link_libraries(rigid_catch_main PUBLIC Catch2::Catch2)
+target_compile_features(rigid_catch_main PUBLIC cxx_std_20)
+
+# rigid_add_test(NAME <name> SOURCES <files...> LIBRARIES <targets...> [LABELS <labels...>])
+# One test program; every TEST_CASE in it becomes its own ctest test.
+function(rigid_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE rigid_catch_main rigid_warnings ${ARG_LIBRARIES})
+  set(labels ${ARG_LABELS})
+  if(NOT labels)
+    set(labels unit)
+  endif()
+  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}: " PROPERTIES LABELS "${labels}")
+endfunction()
+
+# Each area keeps its tests, and their build rules, in its own folder.
+file(GLOB area_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT area_lists)
+foreach(area_list IN LISTS area_lists)
+  get_filename_component(area_dir ${area_list} DIRECTORY)
+  add_subdirectory(${area_dir})
+endforeach()

@@ -1,0 +1,76 @@
+// SO(3) and quaternion helpers against independent closed forms.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "rigid/math/quaternion.hpp"
+#include "rigid/math/so3.hpp"
+
+using namespace rigid;
+
+TEMPLATE_TEST_CASE("skew(a) b equals a x b and unskew inverts it", "[math]", float, double, long double) {
+  using T = TestType;
+  const Vec3<T> a(T(0.3), T(-1.2), T(2.5)), b(T(-0.7), T(0.4), T(1.1));
+  const T eps = std::numeric_limits<T>::epsilon();
+  CHECK((skew(a) * b - a.cross(b)).norm() <= 8 * eps * a.norm() * b.norm());
+  CHECK((skew(a) + skew(a).transpose()).norm() == T(0));  // skew-symmetric exactly
+  CHECK((unskew(skew(a)) - a).norm() == T(0));
+}
+
+TEMPLATE_TEST_CASE("so3_exp is the rotation about the axis by the angle, and so3_log inverts it",
+                   "[math]", float, double, long double) {
+  using T = TestType;
+  const T eps = std::numeric_limits<T>::epsilon();
+  // Independent answer: Eigen's AngleAxis for the same axis and angle.
+  for (T angle : {T(1e-9), T(1e-4), T(0.5), T(2), T(3.1)}) {
+    const Vec3<T> axis = Vec3<T>(T(1), T(-2), T(0.5)).normalized();
+    const Mat3<T> expected = Eigen::AngleAxis<T>(angle, axis).toRotationMatrix();
+    const Mat3<T> R = so3_exp<T>(angle * axis);
+    CHECK((R - expected).norm() <= 16 * eps);
+    CHECK(orthonormality_error(R) <= 16 * eps);
+    CHECK((so3_log(R) - angle * axis).norm() <= 64 * eps * std::max(T(1), angle));
+    CHECK((quat_exp<T>(angle * axis).toRotationMatrix() - expected).norm() <= 16 * eps);
+  }
+}
+
+TEMPLATE_TEST_CASE("so3_log is accurate near a half turn", "[math]", double, long double) {
+  using T = TestType;
+  const T eps = std::numeric_limits<T>::epsilon();
+  const Vec3<T> axis = Vec3<T>(T(0.2), T(0.9), T(-0.4)).normalized();
+  const T angle = std::numbers::pi_v<T> - T(1e-7);
+  const Mat3<T> R = Eigen::AngleAxis<T>(angle, axis).toRotationMatrix();
+  CHECK((so3_log(R) - angle * axis).norm() <= 64 * eps);
+}
+
+TEMPLATE_TEST_CASE("so3_dexp_inv inverts the differential of exp", "[math]", double, long double) {
+  using T = TestType;
+  // Independent answer: d/ds exp(phi + s u) exp(phi)^T at s = 0 is [dexp_phi u]x; apply
+  // dexp_inv to it by central differences in long double and compare.
+  const Vec3<T> phi(T(0.4), T(-0.9), T(0.7)), u(T(-0.3), T(0.5), T(0.8));
+  const long double s = 1e-6L;
+  using L = long double;
+  const Vec3<L> phil = phi.template cast<L>(), ul = u.template cast<L>();
+  const Mat3<L> D = (so3_exp<L>(phil + s * ul) - so3_exp<L>(phil - s * ul)) / (2 * s) *
+                    so3_exp<L>(phil).transpose();
+  const Vec3<L> dexp_u = unskew(D);
+  const Vec3<T> recovered = so3_dexp_inv<T>(phi, dexp_u.template cast<T>());
+  CHECK((recovered - u).norm() <= T(1e-9));
+}
+
+TEMPLATE_TEST_CASE("orthonormalize returns the nearest rotation to a perturbed one", "[math]", float,
+                   double, long double) {
+  using T = TestType;
+  const T eps = std::numeric_limits<T>::epsilon();
+  const Mat3<T> R = so3_exp<T>(Vec3<T>(T(0.3), T(1.1), T(-0.6)));
+  Mat3<T> P;
+  P << T(1), T(-2), T(3), T(0.5), T(1), T(-1), T(2), T(0), T(1);
+  Mat3<T> A = R + T(1e-3) * P;
+  orthonormalize(A);
+  CHECK(orthonormality_error(A) <= 16 * eps);
+  CHECK(A.determinant() > T(0));
+  // Independent answer: the orthogonal polar factor U V^T from Eigen's SVD of R + dP.
+  const Eigen::JacobiSVD<Mat3<T>> svd(R + T(1e-3) * P, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Mat3<T> polar = svd.matrixU() * svd.matrixV().transpose();
+  CHECK((A - polar).norm() <= 64 * eps);
+}

@@ -1,1 +1,5 @@
 rigid_add_test(NAME core_math SOURCES test_math.cpp LIBRARIES rigid::core)
+rigid_add_test(NAME core_body SOURCES test_body.cpp LIBRARIES rigid::core)
+rigid_add_test(NAME core_integrators SOURCES test_integrators.cpp LIBRARIES rigid::core)
+rigid_add_test(NAME core_free_body SOURCES test_free_body.cpp LIBRARIES rigid::core)
+rigid_add_test(NAME core_bad_input SOURCES test_bad_input.cpp LIBRARIES rigid::core)

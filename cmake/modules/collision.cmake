@@ -1,0 +1,17 @@
+# rigid::collision: shapes, the FCL/libccd bridge, narrow and broad phase, time of impact.
+# Optional: without FCL and libccd the target is simply absent and rigid::rigid is core only.
+find_package(fcl QUIET)
+find_package(ccd QUIET)
+if(fcl_FOUND AND ccd_FOUND)
+  add_library(rigid_collision INTERFACE)
+  add_library(rigid::collision ALIAS rigid_collision)
+  set_target_properties(rigid_collision PROPERTIES EXPORT_NAME collision)
+  target_link_libraries(rigid_collision INTERFACE rigid_core fcl ccd)
+  target_link_libraries(rigid_rigid INTERFACE rigid_collision)
+  list(APPEND RIGID_EXPORTED_TARGETS rigid_collision)
+  string(APPEND RIGID_CONFIG_DEPENDENCIES "find_dependency(fcl)\nfind_dependency(ccd)\n")
+  set(RIGID_HAVE_COLLISION ON)
+else()
+  message(STATUS "rigid: FCL or libccd not found, rigid::collision is not built")
+  set(RIGID_HAVE_COLLISION OFF)
+endif()

@@ -1,0 +1,45 @@
+#pragma once
+// The integrators and orientation representations the property battery runs over: every
+// test written against `Setup` runs for each (integrator, representation, scalar).
+
+#include <tuple>
+
+#include "rigid/core.hpp"
+
+namespace rigid::testing {
+
+template <typename IntegratorT, typename OrientationT>
+struct Setup {
+  using Integrator = IntegratorT;
+  using Orientation = OrientationT;
+  using T = typename OrientationT::Scalar;
+  using StateT = State<OrientationT>;
+};
+
+template <typename O>
+using IntegratorsFor = std::tuple<Setup<ExplicitEuler, O>, Setup<SemiImplicitEuler, O>,
+                                  Setup<ExplicitMidpoint, O>, Setup<Heun, O>, Setup<Kutta3, O>,
+                                  Setup<RungeKutta4, O>, Setup<LieEuler, O>, Setup<LieRungeKutta4, O>,
+                                  Setup<GyroscopicImplicitEuler, O>>;
+
+template <typename... Tuples>
+using Concat = decltype(std::tuple_cat(std::declval<Tuples>()...));
+
+template <typename T>
+using AllIntegrators = Concat<IntegratorsFor<MatrixOrientation<T>>, IntegratorsFor<QuaternionOrientation<T>>>;
+
+using AllSetups = Concat<AllIntegrators<float>, AllIntegrators<double>, AllIntegrators<long double>>;
+using DoubleSetups = AllIntegrators<double>;
+using PreciseSetups = Concat<AllIntegrators<double>, AllIntegrators<long double>>;
+
+// Whether a scheme advances the orientation through the exponential map.
+template <typename I> constexpr bool moves_on_group = false;
+template <typename B> constexpr bool moves_on_group<LieRungeKutta<B>> = true;
+template <> constexpr bool moves_on_group<GyroscopicImplicitEuler> = true;
+
+template <typename T>
+T eps() {
+  return std::numeric_limits<T>::epsilon();
+}
+
+}  // namespace rigid::testing

@@ -1,0 +1,147 @@
+// The torque-free asymmetric body: conservation, observed order and SO(3) drift for every
+// integrator. The reference is a long double Lie-RK4 run at a step 32 times below the finest
+// step under test, itself checked against the two conserved quantities (energy and world L).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "integrator_list.hpp"
+
+using namespace rigid;
+using namespace rigid::testing;
+
+namespace {
+
+// A 1 x 2 x 3 box spun mostly about its largest axis with some of the other two: far from the
+// intermediate-axis separatrix, so errors grow smoothly and the asymptotic order shows.
+template <typename T>
+MassProperties<T> free_body() {
+  return MassProperties<T>::solid_box(T(1), Vec3<T>(T(1), T(2), T(3)));
+}
+template <typename O>
+State<O> free_state(const MassProperties<typename O::Scalar>& m) {
+  using T = typename O::Scalar;
+  return make_state<O>(m, Vec3<T>::Zero(), O::identity(), Vec3<T>::Zero(), Vec3<T>(T(1), T(0.5), T(3)));
+}
+
+constexpr double t_end = 2.0;
+
+struct Reference {
+  Mat3<long double> R;
+  Vec3<long double> w_body;
+};
+
+const Reference& reference() {
+  static const Reference ref = [] {
+    using O = MatrixOrientation<long double>;
+    const auto m = free_body<long double>();
+    State<O> s = free_state<O>(m);
+    const long double E0 = kinetic_energy(m, s);
+    const Vec3<long double> L0 = s.L_world;
+    const int n = 32 * 8000;
+    integrate_steps(LieRungeKutta4{}, s, m, 0.0L, (long double)t_end / n, n, NoForces{});
+    // The reference must itself be trustworthy: its conserved quantities to ~1e-16 relative.
+    REQUIRE(std::abs(kinetic_energy(m, s) - E0) / E0 <= 1e-16L);
+    REQUIRE((s.L_world - L0).norm() / L0.norm() <= 1e-16L);
+    return Reference{s.R_wb(), angular_velocity_body(m, s)};
+  }();
+  return ref;
+}
+
+template <typename Setup>
+struct RunResult {
+  long double error;         // orientation angle error + relative body-w error
+  long double energy_drift;  // |E(T) - E0| / E0
+  long double L_drift;       // |L(T) - L0| / |L0|
+};
+
+template <typename Setup>
+RunResult<Setup> run(int n) {
+  using T = typename Setup::T;
+  using O = typename Setup::Orientation;
+  const auto m = free_body<T>();
+  State<O> s = free_state<O>(m);
+  const T E0 = kinetic_energy(m, s);
+  const Vec3<T> L0 = s.L_world;
+  integrate_steps(typename Setup::Integrator{}, s, m, T(0), T(t_end) / T(n), n, NoForces{});
+  const Reference& ref = reference();
+  const Mat3<long double> R = s.R_wb().template cast<long double>();
+  const Vec3<long double> w = angular_velocity_body(m, s).template cast<long double>();
+  return {so3_angle_between(R, ref.R) + (w - ref.w_body).norm() / ref.w_body.norm(),
+          std::abs((long double)(kinetic_energy(m, s) - E0)) / E0,
+          (long double)((s.L_world - L0).norm() / L0.norm())};
+}
+
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("torque-free asymmetric body: observed order within 0.3 of the scheme's order",
+                        "[integrate][battery]", PreciseSetups) {
+  using I = typename TestType::Integrator;
+  // Steps chosen per order so that the truncation error stays well above round-off
+  // (in double, RK4 at 2 s / 400 steps errs by ~1e-9) and in the asymptotic range.
+  const int n = I::order >= 4 ? 200 : (I::order >= 2 ? 1000 : 4000);
+  const auto coarse = run<TestType>(n), fine = run<TestType>(2 * n);
+  const double observed = std::log2(double(coarse.error / fine.error));
+  INFO(I::name << " errors " << double(coarse.error) << " -> " << double(fine.error) << ", observed order "
+               << observed);
+  CHECK(std::abs(observed - I::order) <= 0.3);
+  // Energy: an order-p scheme's relative drift falls at least as fast as h^p (some schemes do
+  // better). It is the sum of a secular part and a part that oscillates with the phase of the
+  // motion, so its ratio is noisier than the solution error's: 0.5 of slack instead of 0.3.
+  if (fine.energy_drift > 1e3 * eps<typename TestType::T>()) {
+    const double energy_order = std::log2(double(coarse.energy_drift / fine.energy_drift));
+    INFO("energy drift " << double(coarse.energy_drift) << " -> " << double(fine.energy_drift));
+    CHECK(energy_order >= I::order - 0.5);
+  }
+}
+
+TEMPLATE_LIST_TEST_CASE("torque-free asymmetric body: world L exact, energy bounded, in every scalar",
+                        "[integrate][battery]", AllSetups) {
+  using T = typename TestType::T;
+  using I = typename TestType::Integrator;
+  const auto result = run<TestType>(2000);
+  if constexpr (std::is_same_v<I, GyroscopicImplicitEuler>) {
+    // Implicit Euler on the gyroscopic term dissipates: energy decreases, never increases,
+    // and L_world is rebuilt from R J w each step, so it moves by O(h) too.
+    CHECK(result.L_drift <= 0.05);
+  } else {
+    CHECK(result.L_drift == 0);  // no torque: L_world is never touched
+  }
+  // Energy error of an order-p scheme: about (h |w|)^p per radian turned, |w| ~ 3.2 rad/s, so
+  // (1e-3 * 3.2)^p * 6.4 rad, times a safety factor 20, plus round-off per step.
+  const double h_w = t_end / 2000 * 3.2;
+  const double bound = 20 * 6.4 * std::pow(h_w, I::order) + 2000 * 16 * double(eps<T>());
+  INFO("energy drift " << double(result.energy_drift) << " bound " << bound);
+  CHECK(double(result.energy_drift) <= bound);
+}
+
+TEMPLATE_LIST_TEST_CASE("re-orthonormalisation keeps R on SO(3) to 1e-12; without it the drift grows",
+                        "[integrate][battery]", DoubleSetups) {
+  using T = typename TestType::T;
+  using O = typename TestType::Orientation;
+  using I = typename TestType::Integrator;
+  const auto m = free_body<T>();
+  const T h = T(1e-2);
+  const int n = 5000;
+
+  State<O> projected = free_state<O>(m), drifting = projected;
+  I with_projection, without_projection;
+  without_projection.projection = Projection::none;
+  T max_projected = 0;
+  for (int i = 0; i < n; ++i) {
+    with_projection.step(projected, m, T(i) * h, h, NoForces{});
+    without_projection.step(drifting, m, T(i) * h, h, NoForces{});
+    max_projected = std::max(max_projected, O::drift(projected.orientation));
+  }
+  CHECK(max_projected <= T(1e-12));
+  const T drift = O::drift(drifting.orientation);
+  INFO(I::name << " " << O::name << ": drift without projection after " << n << " steps: " << drift);
+  if constexpr (moves_on_group<I>) {
+    // On the group by construction: only round-off accumulates, a random walk of ~sqrt(n) ulps.
+    CHECK(drift <= T(1e-12));
+  } else {
+    // Additive: each step leaves SO(3) by O(h^(p+1)) and the departures add up. That it is
+    // measurably above round-off is what makes projection necessary.
+    CHECK(drift > T(1e3) * eps<T>());
+  }
+}

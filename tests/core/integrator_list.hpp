@@ -2,6 +2,7 @@
 // The integrators and orientation representations the property battery runs over: every
 // test written against `Setup` runs for each (integrator, representation, scalar).
 
+#include <string>
 #include <tuple>
 
 #include "rigid/core.hpp"
@@ -36,6 +37,19 @@ using PreciseSetups = Concat<AllIntegrators<double>, AllIntegrators<long double>
 template <typename I> constexpr bool moves_on_group = false;
 template <typename B> constexpr bool moves_on_group<LieRungeKutta<B>> = true;
 template <> constexpr bool moves_on_group<GyroscopicImplicitEuler> = true;
+template <> constexpr bool moves_on_group<SemiImplicitEuler> = true;  // by the Cayley map
+
+template <typename T> constexpr const char* scalar_name = "float";
+template <> constexpr const char* scalar_name<double> = "double";
+template <> constexpr const char* scalar_name<long double> = "long double";
+
+// "rk4 / quaternion / double": ctest names template-list cases by index, so every battery
+// case logs this first, and a failure says which combination it was.
+template <typename S>
+std::string setup_name() {
+  return std::string(S::Integrator::name) + " / " + std::string(S::Orientation::name) + " / " +
+         scalar_name<typename S::T>;
+}
 
 template <typename T>
 T eps() {

@@ -35,6 +35,7 @@ TEMPLATE_TEST_CASE("mass properties reject impossible bodies with the value name
 
 TEMPLATE_LIST_TEST_CASE("a step with bad input throws and leaves the state untouched", "[integrate][bad-input]",
                         AllSetups) {
+  INFO(setup_name<TestType>());
   using T = typename TestType::T;
   using O = typename TestType::Orientation;
   const auto m = MassProperties<T>::solid_box(T(1), Vec3<T>(T(1), T(2), T(3)));

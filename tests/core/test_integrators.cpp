@@ -28,6 +28,7 @@ template <> constexpr double projectile_error_coefficient<GyroscopicImplicitEule
 
 TEMPLATE_LIST_TEST_CASE("projectile under gravity: exact for order >= 2, Euler's analytic O(h) error",
                         "[integrate][battery]", AllSetups) {
+  INFO(setup_name<TestType>());
   using T = typename TestType::T;
   using O = typename TestType::Orientation;
   const auto m = MassProperties<T>::solid_box(T(2), Vec3<T>(T(1), T(2), T(3)));
@@ -51,6 +52,7 @@ TEMPLATE_LIST_TEST_CASE("projectile under gravity: exact for order >= 2, Euler's
 
 TEMPLATE_LIST_TEST_CASE("constant torque about a principal axis from rest turns by tau t^2 / (2 I)",
                         "[integrate][battery]", PreciseSetups) {
+  INFO(setup_name<TestType>());
   using T = typename TestType::T;
   using O = typename TestType::Orientation;
   using I = typename TestType::Integrator;
@@ -100,6 +102,7 @@ TEMPLATE_LIST_TEST_CASE("constant torque about a principal axis from rest turns 
 
 TEMPLATE_LIST_TEST_CASE("torque-free symmetric body: body-frame w precesses at (I3 - I1) w3 / I1",
                         "[integrate][battery]", PreciseSetups) {
+  INFO(setup_name<TestType>());
   using T = typename TestType::T;
   using O = typename TestType::Orientation;
   using I = typename TestType::Integrator;
@@ -131,5 +134,6 @@ TEMPLATE_LIST_TEST_CASE("torque-free symmetric body: body-frame w precesses at (
 }
 
 TEMPLATE_LIST_TEST_CASE("every integrator satisfies the Integrator concept", "[integrate]", AllSetups) {
+  INFO(setup_name<TestType>());
   STATIC_REQUIRE(Integrator<typename TestType::Integrator, typename TestType::Orientation>);
 }

@@ -30,17 +30,30 @@ template <OrientationRepresentation O>
 }
 
 // w = R I0^-1 R^T L, in the world frame. For an isotropic body it is L / I, whatever R is.
+template <Scalar T, typename OrientationValue>
+[[nodiscard]] Vec3<T> angular_velocity(const MassProperties<T>& m, const OrientationValue& orientation,
+                                       const Vec3<T>& L_world) {
+  if (m.isotropic()) return m.I_body_inverse()(0, 0) * L_world;
+  // Formed once: a quaternion would otherwise convert twice.
+  const Mat3<T> R = [&] {
+    if constexpr (std::is_same_v<OrientationValue, Mat3<T>>)
+      return orientation;
+    else
+      return orientation.toRotationMatrix();
+  }();
+  return R * m.apply_inverse_inertia(R.transpose() * L_world);
+}
+
 template <OrientationRepresentation O>
 [[nodiscard]] Vec3<typename O::Scalar> angular_velocity(const MassProperties<typename O::Scalar>& m,
                                                         const State<O>& s) {
-  if (m.isotropic()) return m.I_body_inverse()(0, 0) * s.L_world;
-  return O::to_world(s.orientation, m.I_body_inverse() * O::to_body(s.orientation, s.L_world));
+  return angular_velocity(m, s.orientation, s.L_world);
 }
 
 template <OrientationRepresentation O>
 [[nodiscard]] Vec3<typename O::Scalar> angular_velocity_body(
     const MassProperties<typename O::Scalar>& m, const State<O>& s) {
-  return m.I_body_inverse() * O::to_body(s.orientation, s.L_world);
+  return m.apply_inverse_inertia(O::to_body(s.orientation, s.L_world));
 }
 
 // The world velocity of the material point now at point_world.

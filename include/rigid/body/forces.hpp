@@ -54,6 +54,12 @@ struct NoForces {
   }
 };
 
+// A force field known at compile time to exert neither force nor torque: the integrators
+// then keep p and L constant instead of adding zero loads stage by stage, which is most of
+// the arithmetic of a free-flight step.
+template <typename F>
+inline constexpr bool exerts_no_load = std::is_same_v<std::remove_cvref_t<F>, NoForces>;
+
 // The common loads, each optional, plus user callbacks:
 //   gravity            f = m g
 //   linear damping     f = -c_v v

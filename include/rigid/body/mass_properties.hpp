@@ -27,8 +27,10 @@ class MassProperties {
     I_body_inv_ = I_body_.inverse();
     const Mat3<T> off_diagonal = I_body_ - Mat3<T>(I_body_.diagonal().asDiagonal());
     const T scale = I_body_.diagonal().maxCoeff();
+    principal_ = off_diagonal.cwiseAbs().maxCoeff() == T(0);
     isotropic_ = off_diagonal.cwiseAbs().maxCoeff() <= tolerance() * scale &&
                  (I_body_.diagonal().array() - I_body_(0, 0)).abs().maxCoeff() <= tolerance() * scale;
+    I_body_inv_diagonal_ = I_body_inv_.diagonal();
   }
 
   static MassProperties from_principal(T mass, const Vec3<T>& moments) {
@@ -80,6 +82,14 @@ class MassProperties {
   [[nodiscard]] T inverse_mass() const { return inv_mass_; }
   [[nodiscard]] const Mat3<T>& I_body() const { return I_body_; }
   [[nodiscard]] const Mat3<T>& I_body_inverse() const { return I_body_inv_; }
+  // The body axes are principal axes: I_body is diagonal (exactly), so I0^-1 a is three products.
+  [[nodiscard]] bool principal() const { return principal_; }
+  [[nodiscard]] const Vec3<T>& I_body_inverse_diagonal() const { return I_body_inv_diagonal_; }
+  // I0^-1 a in the body frame, with the diagonal fast path.
+  [[nodiscard]] Vec3<T> apply_inverse_inertia(const Vec3<T>& a_body) const {
+    if (principal_) return I_body_inv_diagonal_.cwiseProduct(a_body);
+    return I_body_inv_ * a_body;
+  }
   // I_body is a multiple of the identity: the world inertia is then R-independent, and the
   // gyroscopic term w x I w vanishes.
   [[nodiscard]] bool isotropic() const { return isotropic_; }
@@ -123,6 +133,8 @@ class MassProperties {
   T inv_mass_{};
   Mat3<T> I_body_;
   Mat3<T> I_body_inv_;
+  Vec3<T> I_body_inv_diagonal_;
+  bool principal_{};
   bool isotropic_{};
 };
 

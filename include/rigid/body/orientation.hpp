@@ -3,7 +3,8 @@
 // integrators are written once: a rotation matrix R_wb, or a unit quaternion q_wb.
 //
 // Additive updates (o += h rate) leave the group; project() brings the value back, drift()
-// measures how far it had gone, and exp_update() moves along the group exactly.
+// measures how far it had gone, and exp_update() moves along the group exactly; cayley_update()
+// moves along it too, by the Cayley map (no trigonometry, exp's equal to second order).
 
 #include <string_view>
 
@@ -39,9 +40,11 @@ struct MatrixOrientation {
   }
   static void add_scaled(Value& R, const Tangent& dR, T h) { R.noalias() += h * dR; }
   static Value exp_update(const Value& R, const Vec3<T>& phi_world) { return so3_exp(phi_world) * R; }
+  static Value cayley_update(const Value& R, const Vec3<T>& phi_world) { return so3_cayley(phi_world) * R; }
   static void project(Value& R) { orthonormalize(R); }
   static T drift(const Value& R) { return orthonormality_error(R); }
   static bool all_finite(const Value& R) { return R.allFinite(); }
+  static T finite_probe(const Value& R) { return (R - R).sum(); }  // 0 iff all finite
 };
 
 template <Scalar T>
@@ -69,9 +72,16 @@ struct QuaternionOrientation {
   static Tangent rate(const Value& q, const Vec3<T>& w_world) { return quat_rate(q, w_world); }
   static void add_scaled(Value& q, const Tangent& dq, T h) { q.coeffs().noalias() += h * dq; }
   static Value exp_update(const Value& q, const Vec3<T>& phi_world) { return quat_exp(phi_world) * q; }
-  static void project(Value& q) { q.normalize(); }
+  static Value cayley_update(const Value& q, const Vec3<T>& phi_world) { return quat_cayley(phi_world) * q; }
+  // Renormalise only when |q|^2 is off by more than round-off: the square root and division
+  // are most of the cost of a cheap step.
+  static void project(Value& q) {
+    const T n2 = q.squaredNorm();
+    if (std::abs(n2 - T(1)) > T(8) * std::numeric_limits<T>::epsilon()) q.coeffs() /= std::sqrt(n2);
+  }
   static T drift(const Value& q) { return orthonormality_error(to_matrix(q)); }
   static bool all_finite(const Value& q) { return q.coeffs().allFinite(); }
+  static T finite_probe(const Value& q) { return (q.coeffs() - q.coeffs()).sum(); }  // 0 iff all finite
 };
 
 template <typename O>

@@ -21,9 +21,12 @@ struct State {
 
   [[nodiscard]] Mat3<T> R_wb() const { return O::to_matrix(orientation); }
   [[nodiscard]] Quat<T> q_wb() const { return O::to_quaternion(orientation); }
+  // v - v is 0 for a finite v and NaN for an infinite or NaN one, so one sum tells all 18
+  // components apart without a branch per component.
   [[nodiscard]] bool all_finite() const {
-    return x_world.allFinite() && O::all_finite(orientation) && p_world.allFinite() &&
-           L_world.allFinite();
+    const T zero = (x_world - x_world).sum() + O::finite_probe(orientation) + (p_world - p_world).sum() +
+                   (L_world - L_world).sum();
+    return zero == T(0);
   }
   friend bool operator==(const State&, const State&) = default;
 };

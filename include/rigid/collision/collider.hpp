@@ -13,8 +13,10 @@
 // libccd's EPA has returned a NaN normal (libccd issue 25), so every value is checked before it
 // is used and a contact with a non-finite or degenerate value is dropped.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <fcl/fcl.h>
@@ -35,6 +37,24 @@ template <Scalar T>
   tf.linear() = p.rotation.template cast<double>();
   tf.translation() = p.position.template cast<double>();
   return tf;
+}
+
+// Whether every vertex lies on the inner side of every triangle's plane (to a relative
+// tolerance): O(V F), once per mesh.
+template <Scalar T>
+[[nodiscard]] bool mesh_is_convex(const TriangleMesh<T>& m) {
+  T scale = 0;
+  for (const auto& v : m.vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  const T tol = T(1e-9) * (T(1) + scale);
+  for (const auto& t : m.triangles) {
+    const Vec3<T>& a = m.vertices[t[0]];
+    const Vec3<T> n = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a);
+    const T len = n.norm();
+    if (!(len > T(0))) return false;
+    for (const auto& v : m.vertices)
+      if ((v - a).dot(n) / len > tol) return false;
+  }
+  return true;
 }
 
 template <Scalar T>
@@ -58,6 +78,18 @@ template <Scalar T>
           for (const auto& v : s.data->vertices) verts->push_back(to_fcl(v));
           auto faces = std::make_shared<std::vector<int>>();
           faces->reserve(s.data->triangles.size() * 4);
+          for (const auto& t : s.data->triangles) {
+            faces->push_back(3);
+            for (auto i : t) faces->push_back(static_cast<int>(i));
+          }
+          return std::make_shared<fcl::Convexd>(verts, static_cast<int>(s.data->triangles.size()), faces);
+        } else if (mesh_is_convex(*s.data)) {
+          // A convex mesh collides as the polyhedron it is: GJK/EPA on fcl::Convex gives one
+          // true contact normal and depth, where the triangle soup gives one per triangle
+          // pair with depths that mean nothing at edges (measured on this FCL).
+          auto verts = std::make_shared<std::vector<fcl::Vector3d>>();
+          for (const auto& v : s.data->vertices) verts->push_back(to_fcl(v));
+          auto faces = std::make_shared<std::vector<int>>();
           for (const auto& t : s.data->triangles) {
             faces->push_back(3);
             for (auto i : t) faces->push_back(static_cast<int>(i));
@@ -87,17 +119,24 @@ template <Scalar T>
 template <Scalar T>
 class Collider {
  public:
-  explicit Collider(Shape<T> shape) : shape_(std::move(shape)), geometry_(detail::make_fcl_geometry<T>(shape_)) {}
+  explicit Collider(Shape<T> shape)
+      : shape_(std::move(shape)), geometry_(detail::make_fcl_geometry<T>(shape_)),
+        convex_(kind() != ShapeKind::half_space &&
+                (kind() != ShapeKind::mesh || detail::mesh_is_convex(*std::get<Mesh<T>>(shape_).data))) {}
 
   [[nodiscard]] const Shape<T>& shape() const { return shape_; }
   [[nodiscard]] ShapeKind kind() const { return rigid::kind(shape_); }
   // Shared so that the broad phase's fcl::CollisionObject and every copy of this collider use
   // one geometry (one BVH per mesh).
   [[nodiscard]] const std::shared_ptr<fcl::CollisionGeometryd>& geometry() const { return geometry_; }
+  // A bounded convex solid (every primitive but the half-space, a hull, a convex mesh): FCL
+  // handles it with GJK/EPA, and the narrow phase can clip a manifold for it.
+  [[nodiscard]] bool convex() const { return convex_; }
 
  private:
   Shape<T> shape_;
   std::shared_ptr<fcl::CollisionGeometryd> geometry_;
+  bool convex_;
 };
 
 namespace detail {
@@ -147,6 +186,71 @@ std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, c
     out.push_back(k);
   }
   return out.size() - before;
+}
+
+// The primitive pairs FCL finds in contact: (triangle of A, triangle of B), -1 on a side that
+// is not a triangle mesh. Orientation by contact.o1, as in fcl_contacts.
+template <Scalar T>
+void fcl_primitive_pairs(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b, const Pose<T>& pb,
+                         std::vector<std::pair<int, int>>& pairs) {
+  static const fcl::CollisionRequestd request = fcl_collision_request();
+  thread_local fcl::CollisionResultd result;
+  result.clear();
+  fcl::collide(a.geometry().get(), to_fcl(pa), b.geometry().get(), to_fcl(pb), request, result);
+  const bool same_geometry = a.geometry() == b.geometry();
+  for (std::size_t i = 0; i < result.numContacts(); ++i) {
+    const fcl::Contactd& c = result.getContact(i);
+    const bool o1_is_a = same_geometry || c.o1 == a.geometry().get();
+    pairs.emplace_back(o1_is_a ? c.b1 : c.b2, o1_is_a ? c.b2 : c.b1);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+}
+
+// Two shapes FCL's collide() did not report: if GJK says they are within `margin` (also
+// exactly touching, where GJK/EPA may go either way), one contact of depth 0. For touching
+// shapes the nearest points coincide and give no direction, so A is first moved away from B
+// along the line between their origins by 2 margin, and the normal is taken there.
+template <Scalar T>
+bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b, const Pose<T>& pb,
+                        BodyId id_b, double margin, std::vector<Contact<T>>& out) {
+  fcl::DistanceRequestd request(/*enable_nearest_points=*/true);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  const bool same_geometry = a.geometry() == b.geometry();
+  auto nearest = [&](const fcl::Transform3d& ta, fcl::Vector3d& on_a, fcl::Vector3d& on_b) {
+    fcl::DistanceResultd result;
+    const double d = fcl::distance(a.geometry().get(), ta, b.geometry().get(), to_fcl(pb), request, result);
+    const bool o1_is_a = same_geometry || result.o1 == a.geometry().get();
+    on_a = result.nearest_points[o1_is_a ? 0 : 1];
+    on_b = result.nearest_points[o1_is_a ? 1 : 0];
+    return d;
+  };
+  fcl::Vector3d on_a, on_b;
+  const fcl::Transform3d ta = to_fcl(pa);
+  double d = nearest(ta, on_a, on_b);
+  if (!std::isfinite(d) || d > margin) return false;
+  fcl::Vector3d shift = fcl::Vector3d::Zero();
+  if (!(d > 0.0)) {
+    fcl::Vector3d away = (pa.position - pb.position).template cast<double>();
+    if (!(away.norm() > 0.0)) away = fcl::Vector3d::UnitZ();
+    shift = away.normalized() * (2.0 * margin);
+    fcl::Transform3d moved = ta;
+    moved.translation() += shift;
+    d = nearest(moved, on_a, on_b);
+    if (!std::isfinite(d) || !(d > 0.0) || d > 3.0 * margin) return false;
+    on_a -= shift;
+  }
+  const fcl::Vector3d diff = on_a + shift - on_b;
+  const double len = diff.norm();
+  if (!on_a.allFinite() || !on_b.allFinite() || !(len > 0.0)) return false;
+  Contact<T> k;
+  k.body_a = id_a;
+  k.body_b = id_b;
+  k.point_world = (0.5 * (on_a + on_b)).cast<T>();
+  k.normal_world = (diff / len).cast<T>();
+  k.depth = T(0);
+  out.push_back(k);
+  return true;
 }
 
 // The Euclidean distance between two separated shapes, or a value <= 0 if they overlap

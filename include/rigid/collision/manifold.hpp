@@ -100,7 +100,8 @@ void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& 
           } else {
             f.push(pose.to_world(support<T>(shape, dl)));
           }
-        } else if constexpr (std::is_same_v<S, ConvexHull<T>>) {
+        } else if constexpr (std::is_same_v<S, ConvexHull<T>> || std::is_same_v<S, Mesh<T>>) {
+          // (a mesh gets here only when it is convex)
           const auto& vs = s.data->vertices;
           T smax = -std::numeric_limits<T>::infinity();
           T rmax = 0;
@@ -173,12 +174,8 @@ bool plane_height(const Poly<T>& poly, const Vec3<T>& n, const Vec3<T>& x, T& he
 // Returns false when the features do not give one (point features, crossing edges): the
 // caller keeps its single contact then.
 template <Scalar T, typename Emit>
-bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pose<T>& pb, const Vec3<T>& n,
-                   T margin, int rim_points, Emit&& emit) {
-  Feature<T> fa, fb;
-  extreme_feature(a, pa, Vec3<T>(-n), rim_points, fa);
-  extreme_feature(b, pb, n, rim_points, fb);
-  if (fa.count < 2 || fb.count < 2) return false;
+bool clip_features(const Feature<T>& fa, const Feature<T>& fb, const Vec3<T>& n, T margin, Emit&& emit) {
+  if (fa.count < 3 && fb.count < 3) return false;
   // An orthonormal frame (u, v, n).
   const Vec3<T> helper = std::abs(n.x()) < T(0.6) ? Vec3<T>::UnitX() : Vec3<T>::UnitY();
   const Vec3<T> u = n.cross(helper).normalized();
@@ -204,6 +201,7 @@ bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, cons
   // clip polygon, interpolating the subject's 3D points along its own edges.
   Poly<T> next;
   const bool subject_is_segment = subject.size() == 2;
+  const bool subject_is_point = subject.size() == 1;
   for (std::size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
     const auto& c0 = clip[e];
     const auto& c1 = clip[(e + 1) % clip.size()];
@@ -211,6 +209,10 @@ bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, cons
     next.clear();
     const std::size_t m = subject.size();
     const std::size_t edges = subject_is_segment ? 1 : m;
+    if (subject_is_point) {
+      if (side(subject[0]) < T(0)) subject.clear();
+      continue;
+    }
     if (subject_is_segment) {
       // A segment: keep the part inside.
       const T s0 = side(subject[0]), s1 = side(subject[1]);
@@ -250,6 +252,23 @@ bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, cons
     any = true;
   }
   return any;
+}
+
+}  // namespace rigid::detail
+
+namespace rigid::detail {
+
+template <Scalar T, typename Emit>
+bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pose<T>& pb, const Vec3<T>& n,
+                   T margin, int rim_points, Emit&& emit) {
+  Feature<T> fa, fb;
+  extreme_feature(a, pa, Vec3<T>(-n), rim_points, fa);
+  extreme_feature(b, pb, n, rim_points, fb);
+  // A vertex against a vertex or an edge: the caller's single contact is as good. A vertex
+  // against a face is kept: its point and depth then come out exact, where EPA's are only
+  // within its tolerance (1e-4 measured for a capsule tip on a box).
+  if (fa.count + fb.count < 4) return false;
+  return clip_features(fa, fb, n, margin, emit);
 }
 
 }  // namespace rigid::detail

@@ -26,15 +26,17 @@ class GyroscopicImplicitEuler {
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
     using T = typename O::Scalar;
-    detail::check_step_input(s, t, h);
-    const Wrench<T> load = forces(t, s, m);
+    detail::check_step_size(t, h);
     State<O> next = s;
-    next.p_world.noalias() += h * load.force;
+    Vec3<T> w_body = angular_velocity_body(m, s);
+    if constexpr (!exerts_no_load<F>) {
+      const Wrench<T> load = forces(t, s, m);
+      next.p_world.noalias() += h * load.force;
+      w_body += h * m.apply_inverse_inertia(O::to_body(s.orientation, load.torque));
+    }
     next.x_world.noalias() += (h * m.inverse_mass()) * next.p_world;
 
     const Mat3<T>& J = m.I_body();
-    const Vec3<T> tau_body = O::to_body(s.orientation, load.torque);
-    Vec3<T> w_body = angular_velocity_body(m, s) + h * (m.I_body_inverse() * tau_body);
     if (!m.isotropic()) {  // for J = c E the gyroscopic term w x J w is identically zero
       const Vec3<T> Jw = J * w_body;
       const Vec3<T> residual = h * w_body.cross(Jw);

@@ -31,8 +31,10 @@ class LieRungeKutta {
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
     using T = typename O::Scalar;
-    detail::check_step_input(s, t, h);
+    detail::check_step_size(t, h);
     constexpr int S = Tableau::stages;
+    // Without loads p and L are constant and x moves by h v: only the rotation has stages.
+    constexpr bool free_flight = exerts_no_load<F>;
     std::array<Vec3<T>, S> k_dx, k_theta, k_dp, k_dL;
     detail::static_for<S>([&]<int i>() {
       State<O> stage = s;
@@ -40,31 +42,38 @@ class LieRungeKutta {
       detail::static_for<i>([&]<int j>() {
         if constexpr (!Tableau::a[i][j].is_zero()) {
           const T ha = h * Tableau::a[i][j].template as<T>();
-          stage.x_world.noalias() += ha * k_dx[j];
           theta.noalias() += ha * k_theta[j];
-          stage.p_world.noalias() += ha * k_dp[j];
-          stage.L_world.noalias() += ha * k_dL[j];
+          if constexpr (!free_flight) {
+            stage.x_world.noalias() += ha * k_dx[j];
+            stage.p_world.noalias() += ha * k_dp[j];
+            stage.L_world.noalias() += ha * k_dL[j];
+          }
         }
       });
       if constexpr (i > 0) stage.orientation = O::exp_update(s.orientation, theta);
-      const Wrench<T> load = forces(t + Tableau::c[i].template as<T>() * h, stage, m);
       const Vec3<T> w = angular_velocity(m, stage);
-      k_dx[i] = velocity(m, stage);
       k_theta[i] = (i > 0) ? so3_dexp_inv(theta, w) : w;
-      k_dp[i] = load.force;
-      k_dL[i] = load.torque;
+      if constexpr (!free_flight) {
+        const Wrench<T> load = forces(t + Tableau::c[i].template as<T>() * h, stage, m);
+        k_dx[i] = velocity(m, stage);
+        k_dp[i] = load.force;
+        k_dL[i] = load.torque;
+      }
     });
     State<O> next = s;
     Vec3<T> theta = Vec3<T>::Zero();
     detail::static_for<S>([&]<int i>() {
       if constexpr (!Tableau::b[i].is_zero()) {
         const T hb = h * Tableau::b[i].template as<T>();
-        next.x_world.noalias() += hb * k_dx[i];
         theta.noalias() += hb * k_theta[i];
-        next.p_world.noalias() += hb * k_dp[i];
-        next.L_world.noalias() += hb * k_dL[i];
+        if constexpr (!free_flight) {
+          next.x_world.noalias() += hb * k_dx[i];
+          next.p_world.noalias() += hb * k_dp[i];
+          next.L_world.noalias() += hb * k_dL[i];
+        }
       }
     });
+    if constexpr (free_flight) next.x_world.noalias() += (h * m.inverse_mass()) * s.p_world;
     next.orientation = O::exp_update(s.orientation, theta);
     if (projection == Projection::after_step) O::project(next.orientation);
     detail::commit(s, next, t);

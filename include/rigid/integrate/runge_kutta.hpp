@@ -26,21 +26,40 @@ class ExplicitRungeKutta {
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
     using T = typename O::Scalar;
-    detail::check_step_input(s, t, h);
-    std::array<StateRate<O>, Tableau::stages> k;
-    detail::static_for<Tableau::stages>([&]<int i>() {
-      State<O> stage = s;
-      detail::static_for<i>([&]<int j>() {
-        if constexpr (!Tableau::a[i][j].is_zero())
-          add_scaled(stage, k[j], h * Tableau::a[i][j].template as<T>());
-      });
-      k[i] = state_rate(m, stage, t + Tableau::c[i].template as<T>() * h, forces);
-    });
+    detail::check_step_size(t, h);
     State<O> next = s;
-    detail::static_for<Tableau::stages>([&]<int i>() {
-      if constexpr (!Tableau::b[i].is_zero())
-        add_scaled(next, k[i], h * Tableau::b[i].template as<T>());
-    });
+    if constexpr (exerts_no_load<F>) {
+      // p and L are constant, so v is, and x advances by h v exactly; only the orientation
+      // needs the stages.
+      std::array<typename O::Tangent, Tableau::stages> k;
+      detail::static_for<Tableau::stages>([&]<int i>() {
+        typename O::Value stage = s.orientation;
+        detail::static_for<i>([&]<int j>() {
+          if constexpr (!Tableau::a[i][j].is_zero())
+            O::add_scaled(stage, k[j], h * Tableau::a[i][j].template as<T>());
+        });
+        k[i] = O::rate(stage, angular_velocity(m, stage, s.L_world));
+      });
+      detail::static_for<Tableau::stages>([&]<int i>() {
+        if constexpr (!Tableau::b[i].is_zero())
+          O::add_scaled(next.orientation, k[i], h * Tableau::b[i].template as<T>());
+      });
+      next.x_world.noalias() += (h * m.inverse_mass()) * s.p_world;
+    } else {
+      std::array<StateRate<O>, Tableau::stages> k;
+      detail::static_for<Tableau::stages>([&]<int i>() {
+        State<O> stage = s;
+        detail::static_for<i>([&]<int j>() {
+          if constexpr (!Tableau::a[i][j].is_zero())
+            add_scaled(stage, k[j], h * Tableau::a[i][j].template as<T>());
+        });
+        k[i] = state_rate(m, stage, t + Tableau::c[i].template as<T>() * h, forces);
+      });
+      detail::static_for<Tableau::stages>([&]<int i>() {
+        if constexpr (!Tableau::b[i].is_zero())
+          add_scaled(next, k[i], h * Tableau::b[i].template as<T>());
+      });
+    }
     if (projection == Projection::after_step) O::project(next.orientation);
     detail::commit(s, next, t);
   }

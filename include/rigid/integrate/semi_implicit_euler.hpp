@@ -1,10 +1,12 @@
 #pragma once
 // Semi-implicit (symplectic) Euler: momenta first from the loads at the old state, then
 // positions from the new momenta,
-//   p1 = p0 + h f(s0),  L1 = L0 + h tau(s0),  x1 = x0 + h p1/m,  R1 = R0 + h [w1]x R0,
+//   p1 = p0 + h f(s0),  L1 = L0 + h tau(s0),  x1 = x0 + h p1/m,  R1 = cay(h w1) R0,
 // with w1 = R0 I0^-1 R0^T L1. For translation under a position-dependent force this is the
 // symplectic Euler map (Hairer, Lubich, Wanner, Geometric Numerical Integration, §VI.3),
-// which keeps energy errors bounded instead of drifting.
+// which keeps energy errors bounded instead of drifting. The rotation moves by the Cayley map,
+// which is on SO(3) to round-off, costs no trigonometry and differs from exp(h [w1]x) only at
+// O(h^3), below the scheme's O(h^2) local error; explicit Euler is the additive R += h [w]x R.
 
 #include "rigid/integrate/step_common.hpp"
 
@@ -15,20 +17,23 @@ class SemiImplicitEuler {
   static constexpr std::string_view name = "semi-implicit-euler";
   static constexpr int order = 1;
 
+  // The Cayley update is on the group; projection removes only the round-off random walk.
   Projection projection = Projection::after_step;
 
   template <OrientationRepresentation O, ForceField<O> F>
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
     using T = typename O::Scalar;
-    detail::check_step_input(s, t, h);
-    const Wrench<T> load = forces(t, s, m);
+    detail::check_step_size(t, h);
     State<O> next = s;
-    next.p_world.noalias() += h * load.force;
-    next.L_world.noalias() += h * load.torque;
+    if constexpr (!exerts_no_load<F>) {
+      const Wrench<T> load = forces(t, s, m);
+      next.p_world.noalias() += h * load.force;
+      next.L_world.noalias() += h * load.torque;
+    }
     next.x_world.noalias() += (h * m.inverse_mass()) * next.p_world;
     const Vec3<T> w1 = angular_velocity(m, next);  // orientation still R0
-    O::add_scaled(next.orientation, O::rate(s.orientation, w1), h);
+    next.orientation = O::cayley_update(s.orientation, h * w1);
     if (projection == Projection::after_step) O::project(next.orientation);
     detail::commit(s, next, t);
   }

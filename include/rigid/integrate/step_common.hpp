@@ -40,11 +40,23 @@ void add_scaled(State<O>& s, const StateRate<O>& k, typename O::Scalar h) {
 
 namespace detail {
 
-template <OrientationRepresentation O>
-void check_step_input(const State<O>& s, typename O::Scalar t, typename O::Scalar h) {
+// h and t are checked before anything is computed. The state is checked once, on the way out
+// (commit): every component of the old state is carried into the new one, so a non-finite
+// input always shows in the result, and only then is the input examined to tell the caller's
+// bad state (InvalidArgument) from a step that blew up (NumericalError). A valid step thus pays
+// for one finiteness check, not two.
+template <Scalar T>
+void check_step_size(T t, T h) {
   if (!(h > 0) || !std::isfinite(h))
     throw InvalidArgument(concat("step size h must be finite and > 0, got ", h));
   if (!std::isfinite(t)) throw InvalidArgument(concat("time t must be finite, got ", t));
+}
+
+// For a scheme that could not survive a non-finite input (an iteration that would never
+// converge on NaN): the state checked up front as well.
+template <OrientationRepresentation O>
+void check_step_input(const State<O>& s, typename O::Scalar t, typename O::Scalar h) {
+  check_step_size(t, h);
   require_finite(s, "state before the step");
 }
 
@@ -52,9 +64,11 @@ void check_step_input(const State<O>& s, typename O::Scalar t, typename O::Scala
 // overflowing spin) leaves the caller's state as it was.
 template <OrientationRepresentation O>
 void commit(State<O>& s, const State<O>& next, typename O::Scalar t) {
-  if (!next.all_finite())
+  if (!next.all_finite()) [[unlikely]] {
+    require_finite(s, "state before the step");
     throw NumericalError(concat("step from t = ", t,
                                 " produced a non-finite state; the state was left unchanged"));
+  }
   s = next;
 }
 

@@ -23,6 +23,15 @@ template <typename T>
   return Quat<T>(c, s * phi.x(), s * phi.y(), s * phi.z());
 }
 
+// The unit quaternion of so3_cayley(a): a rotation by theta = 2 atan(|a|/2) about a, whose
+// half-angle tangent is |a|/2, so q = (1, a/2) / sqrt(1 + |a/2|^2).
+template <typename T>
+[[nodiscard]] Quat<T> quat_cayley(const Vec3<T>& a) {
+  const Vec3<T> b = T(0.5) * a;
+  const T scale = T(1) / std::sqrt(T(1) + b.squaredNorm());
+  return Quat<T>(scale, scale * b.x(), scale * b.y(), scale * b.z());
+}
+
 // dq/dt = 1/2 (0, w) * q, w in the world frame (DESIGN.md §1), as coefficients [x y z w]
 // (Eigen's storage order).
 template <typename T>

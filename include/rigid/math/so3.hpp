@@ -74,24 +74,51 @@ template <typename T>
   return u - T(0.5) * pxu + c * phi.cross(pxu);
 }
 
+// The Cayley map cay(a) = (E - [a/2]x)^-1 (E + [a/2]x) = E + 2/(1 + |a/2|^2) ([a/2]x + [a/2]x^2):
+// a rotation by 2 atan(|a|/2) about a, which agrees with exp([a]x) to O(|a|^3) and is
+// orthogonal to round-off without any trigonometric call (Iserles et al. 2000, §8.3).
+template <typename T>
+[[nodiscard]] Mat3<T> so3_cayley(const Vec3<T>& a) {
+  const Vec3<T> b = T(0.5) * a;
+  const T b2 = b.squaredNorm();
+  const T s = T(2) / (T(1) + b2);
+  // [b]x^2 = b b^T - |b|^2 E, written out: the 3x3 product would cost three times as much.
+  Mat3<T> C;
+  C << T(1) + s * (b.x() * b.x() - b2), s * (b.x() * b.y() - b.z()), s * (b.x() * b.z() + b.y()),
+       s * (b.y() * b.x() + b.z()), T(1) + s * (b.y() * b.y() - b2), s * (b.y() * b.z() - b.x()),
+       s * (b.z() * b.x() - b.y()), s * (b.z() * b.y() + b.x()), T(1) + s * (b.z() * b.z() - b2);
+  return C;
+}
+
 // ||R^T R - E||_F: how far a matrix has drifted off the rotation group.
 template <typename T>
 [[nodiscard]] T orthonormality_error(const Mat3<T>& R) {
   return (R.transpose() * R - Mat3<T>::Identity()).norm();
 }
 
-// The nearest rotation to a matrix already close to one, by Bjorck-Bowie iteration
-// R <- R (3E - R^T R) / 2, which converges quadratically to the orthogonal polar factor
-// (Bjorck and Bowie 1971, SIAM J. Numer. Anal. 8). A step drifts by O(h^p) at most, so one
-// or two sweeps reach round-off; the loop stops as soon as a sweep no longer helps.
+// The nearest rotation to a matrix already close to one: the orthogonal polar factor
+// R (R^T R)^(-1/2). With D = R^T R - E, the series (E + D)^(-1/2) = E - D/2 + 3/8 D^2 - ...
+// cut after D^2 leaves a defect of O(|D|^3) (a third-order Bjorck-Bowie iteration; Bjorck and
+// Bowie 1971, SIAM J. Numer. Anal. 8; Higham, Functions of Matrices §8.3). An integrator step
+// drifts by |D| ~ 1e-5 at most in practice, so one sweep reaches round-off; the loop guards
+// larger departures and stops as soon as the defect is at the level of round-off.
 template <typename T>
 void orthonormalize(Mat3<T>& R) {
-  constexpr int max_sweeps = 4;
-  const T tolerance = T(4) * std::numeric_limits<T>::epsilon();
+  constexpr int max_sweeps = 6;
+  const T tolerance = T(16) * std::numeric_limits<T>::epsilon();
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
-    const Mat3<T> defect = R.transpose() * R - Mat3<T>::Identity();
-    if (defect.cwiseAbs().maxCoeff() <= tolerance) return;
-    R = R * (Mat3<T>::Identity() - T(0.5) * defect);
+    // D = R^T R - E is symmetric: six column dot products.
+    const auto c0 = R.col(0), c1 = R.col(1), c2 = R.col(2);
+    const T d00 = c0.dot(c0) - T(1), d11 = c1.dot(c1) - T(1), d22 = c2.dot(c2) - T(1);
+    const T d01 = c0.dot(c1), d02 = c0.dot(c2), d12 = c1.dot(c2);
+    const T defect2 = d00 * d00 + d11 * d11 + d22 * d22 + T(2) * (d01 * d01 + d02 * d02 + d12 * d12);
+    if (defect2 <= tolerance * tolerance) return;
+    Mat3<T> D;
+    D << d00, d01, d02, d01, d11, d12, d02, d12, d22;
+    // Below |D| ~ sqrt(eps) the D^2 term is under round-off and the first-order sweep suffices.
+    Mat3<T> correction = Mat3<T>::Identity() - T(0.5) * D;
+    if (defect2 > std::numeric_limits<T>::epsilon()) correction.noalias() += T(0.375) * (D * D);
+    R = (R * correction).eval();
   }
 }
 

@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "rigid/mesh/triangle_mesh.hpp"
 
@@ -100,7 +101,7 @@ MeshIntegrals<T> integrate(const TriangleMesh<T>& mesh, const Vec3<T>& o, Weight
 
 // Signed-volume integrals about o. Indices must be in range (validate first).
 template <Scalar T>
-[[nodiscard]] MeshIntegrals<T> solid_integrals(const TriangleMesh<T>& mesh, const Vec3<T>& o) {
+[[nodiscard]] MeshIntegrals<T> solid_integrals(const TriangleMesh<T>& mesh, const std::type_identity_t<Vec3<T>>& o) {
   // Weight 6 V_t = a . (b x c): V = sum / 6, first = sum s / 24, second = sum (...) / 120.
   return detail::integrate<T>(
       mesh, o, [](const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& c) { return a.dot(b.cross(c)); },
@@ -109,7 +110,7 @@ template <Scalar T>
 
 // Surface integrals (unit surface density) about o; orientation does not enter.
 template <Scalar T>
-[[nodiscard]] MeshIntegrals<T> shell_integrals(const TriangleMesh<T>& mesh, const Vec3<T>& o) {
+[[nodiscard]] MeshIntegrals<T> shell_integrals(const TriangleMesh<T>& mesh, const std::type_identity_t<Vec3<T>>& o) {
   // Weight 2 A_t = |(b - a) x (c - a)|: A = sum / 2, first = sum s / 6, second = sum (...) / 24.
   return detail::integrate<T>(
       mesh, o,

@@ -20,6 +20,9 @@ enum class MassDistribution {
   solid,  // uniform volume density (kg/m^3)
   shell,  // uniform surface density (kg/m^2) on the triangles, hollow inside
 };
+// A shell is the skin of the solid the mesh bounds, so it is validated exactly like a solid
+// (closed, manifold, consistently wound, non-zero volume); its orientation does not change
+// the shell integrals, but an inward mesh is still reported (or rejected) the same way.
 
 template <Scalar T>
 struct MeshMassOptions {

@@ -3,6 +3,7 @@
 // mesh rigidly. Both are used to re-express a mesh in another frame, and by the tests to
 // build inside-out and far-from-origin copies of a mesh.
 
+#include <type_traits>
 #include <utility>
 
 #include "rigid/mesh/triangle_mesh.hpp"
@@ -25,7 +26,8 @@ template <Scalar T>
 // Every vertex v becomes R v + t. R is expected to be a rotation: a reflection would turn
 // the mesh inside out, which flip_orientation() then undoes.
 template <Scalar T>
-[[nodiscard]] TriangleMesh<T> transformed(TriangleMesh<T> mesh, const Mat3<T>& R, const Vec3<T>& t) {
+[[nodiscard]] TriangleMesh<T> transformed(TriangleMesh<T> mesh, const std::type_identity_t<Mat3<T>>& R,
+                                         const std::type_identity_t<Vec3<T>>& t) {
   for (auto& v : mesh.vertices) v = R * v + t;
   return mesh;
 }

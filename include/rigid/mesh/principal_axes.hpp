@@ -15,6 +15,7 @@
 // Every distinct axis is signed so its largest-magnitude component is positive (lowest index
 // on ties), and the last axis is the cross product of the first two.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 

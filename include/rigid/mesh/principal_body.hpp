@@ -4,6 +4,8 @@
 // is re-expressed in that frame, so collision geometry and inertia describe the same body.
 // The pose that puts the body back where the file had it is kept alongside.
 
+#include <utility>
+
 #include "rigid/body/mass_properties.hpp"
 #include "rigid/body/state.hpp"
 #include "rigid/mesh/mass_properties.hpp"

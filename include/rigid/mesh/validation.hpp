@@ -140,49 +140,65 @@ void check_triangles(const TriangleMesh<T>& mesh) {
                                mesh.vertices[v].transpose(), ")"));
 }
 
-// Sorting directed edges by their undirected key groups each edge's uses together; the
-// payload (3 t + corner, then the direction bit) sorts the uses within a group in triangle
-// order, so the result does not depend on the sort's stability.
+// Each undirected edge (lo, hi) is filed under its lower vertex by a counting sort (linear
+// in the edge count), and each vertex's short list is then sorted by (hi, payload); a group
+// of equal (lo, hi) is then every use of one edge. The payload (3 t + corner, then the
+// direction bit) orders the uses within a group by triangle, so the result does not depend
+// on any sort's stability.
 template <Scalar T>
 void check_edges(const TriangleMesh<T>& mesh) {
   const std::size_t n = mesh.triangles.size();
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> edges;
-  edges.reserve(3 * n);
+  const std::size_t nv = mesh.vertices.size();
+  struct Use {
+    std::uint32_t hi;  // the edge's higher vertex (lo is the bucket)
+    std::uint64_t payload;
+    bool operator<(const Use& o) const {
+      return hi != o.hi ? hi < o.hi : payload < o.payload;
+    }
+  };
+  std::vector<std::size_t> start(nv + 1, 0);
+  for (const auto& tri : mesh.triangles)
+    for (std::size_t k = 0; k < 3; ++k) ++start[std::min(tri[k], tri[(k + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<Use> uses(3 * n);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
   for (std::size_t t = 0; t < n; ++t) {
     const auto& tri = mesh.triangles[t];
     for (std::size_t k = 0; k < 3; ++k) {
       const std::uint32_t i = tri[k], j = tri[(k + 1) % 3];
-      const std::uint64_t key = (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
-      edges.emplace_back(key, ((3 * std::uint64_t(t) + k) << 1) | std::uint64_t(i > j));
+      uses[fill[std::min(i, j)]++] = Use{std::max(i, j), ((3 * std::uint64_t(t) + k) << 1) | std::uint64_t(i > j)};
     }
   }
-  std::sort(edges.begin(), edges.end());
 
   std::size_t worst_begin = 0, worst_end = 0;  // the defective group met first
+  std::uint32_t worst_lo = 0;
   MeshDefect worst_defect = MeshDefect::open_edge;
   std::uint64_t worst_use = std::numeric_limits<std::uint64_t>::max();
-  for (std::size_t g = 0; g < edges.size();) {
-    std::size_t e = g + 1;
-    while (e < edges.size() && edges[e].first == edges[g].first) ++e;
-    const std::size_t uses = e - g;
-    const bool defective =
-        uses != 2 || (edges[g].second & 1u) == (edges[g + 1].second & 1u);
-    if (defective && edges[g].second < worst_use) {
-      worst_use = edges[g].second;
-      worst_begin = g;
-      worst_end = e;
-      worst_defect = uses == 1   ? MeshDefect::open_edge
-                     : uses > 2  ? MeshDefect::non_manifold_edge
-                                 : MeshDefect::inconsistent_winding;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto first = uses.begin() + std::ptrdiff_t(start[v]), last = uses.begin() + std::ptrdiff_t(start[v + 1]);
+    std::sort(first, last);
+    for (std::size_t g = start[v]; g < start[v + 1];) {
+      std::size_t e = g + 1;
+      while (e < start[v + 1] && uses[e].hi == uses[g].hi) ++e;
+      const std::size_t count = e - g;
+      const bool defective = count != 2 || (uses[g].payload & 1u) == (uses[g + 1].payload & 1u);
+      if (defective && uses[g].payload < worst_use) {
+        worst_use = uses[g].payload;
+        worst_begin = g;
+        worst_end = e;
+        worst_lo = std::uint32_t(v);
+        worst_defect = count == 1  ? MeshDefect::open_edge
+                       : count > 2 ? MeshDefect::non_manifold_edge
+                                   : MeshDefect::inconsistent_winding;
+      }
+      g = e;
     }
-    g = e;
   }
   if (worst_end == 0) return;
 
   const auto triangle_of = [](std::uint64_t payload) { return std::size_t(payload >> 1) / 3; };
-  const std::uint64_t key = edges[worst_begin].first;
-  const std::string edge = concat("edge (", key >> 32, ", ", key & 0xffffffffu, ")");
-  const std::size_t t0 = triangle_of(edges[worst_begin].second);
+  const std::string edge = concat("edge (", worst_lo, ", ", uses[worst_begin].hi, ")");
+  const std::size_t t0 = triangle_of(uses[worst_begin].payload);
   switch (worst_defect) {
     case MeshDefect::open_edge:
       throw InvalidMesh(worst_defect, t0,
@@ -193,14 +209,14 @@ void check_edges(const TriangleMesh<T>& mesh) {
       std::string list;
       const std::size_t shown = std::min<std::size_t>(worst_end - worst_begin, 8);
       for (std::size_t u = 0; u < shown; ++u)
-        list += concat(u ? ", " : "", triangle_of(edges[worst_begin + u].second));
+        list += concat(u ? ", " : "", triangle_of(uses[worst_begin + u].payload));
       if (shown < worst_end - worst_begin) list += ", ...";
       throw InvalidMesh(worst_defect, t0,
                         concat(edge, " is non-manifold: ", worst_end - worst_begin,
                                " triangles share it (", list, "), a closed surface has two"));
     }
     default: {
-      const std::size_t t1 = triangle_of(edges[worst_begin + 1].second);
+      const std::size_t t1 = triangle_of(uses[worst_begin + 1].payload);
       throw InvalidMesh(worst_defect, t1,
                         concat("inconsistent winding: ", format_triangle(mesh, t0), " and ",
                                format_triangle(mesh, t1), " traverse ", edge,

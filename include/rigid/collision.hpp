@@ -1,0 +1,14 @@
+#pragma once
+// Collision detection (target rigid::collision, needs FCL and libccd): shapes and their mass
+// properties, the narrow phase, the broad phase, time of impact.
+
+#include "rigid/collision/broad_phase.hpp"
+#include "rigid/collision/collider.hpp"
+#include "rigid/collision/contact.hpp"
+#include "rigid/collision/convex_hull.hpp"
+#include "rigid/collision/manifold.hpp"
+#include "rigid/collision/mass.hpp"
+#include "rigid/collision/narrow_phase.hpp"
+#include "rigid/collision/pose.hpp"
+#include "rigid/collision/shapes.hpp"
+#include "rigid/collision/time_of_impact.hpp"

@@ -1,0 +1,25 @@
+#pragma once
+// One entry point for mesh files, by extension (case-insensitive): .obj or .stl.
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <string>
+
+#include "rigid/io/obj_reader.hpp"
+#include "rigid/io/read_options.hpp"
+#include "rigid/io/stl_reader.hpp"
+
+namespace rigid::io {
+
+template <Scalar T>
+[[nodiscard]] TriangleMesh<T> read_mesh(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".obj") return read_obj<T>(path, options);
+  if (ext == ".stl") return read_stl<T>(path, options);
+  throw ReadError(rigid::detail::concat("cannot read '", path.string(), "': unknown extension '", ext,
+                                        "' (expected .obj or .stl)"));
+}
+
+}  // namespace rigid::io

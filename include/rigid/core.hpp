@@ -1,5 +1,5 @@
 #pragma once
-// Everything that needs only Eigen: math, bodies, forces, integrators.
+// Everything that needs only Eigen: math, bodies, forces, integrators, mesh mass properties.
 
 #include "rigid/body/derived.hpp"
 #include "rigid/body/forces.hpp"
@@ -12,3 +12,4 @@
 #include "rigid/math/skew.hpp"
 #include "rigid/math/so3.hpp"
 #include "rigid/math/types.hpp"
+#include "rigid/mesh/all.hpp"

@@ -3,3 +3,7 @@
 // never needs FCL or libccd.
 
 #include "rigid/core.hpp"
+
+#if defined(RIGID_HAS_IO)
+#include "rigid/io/mesh_reader.hpp"
+#endif

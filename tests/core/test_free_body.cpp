@@ -149,3 +149,28 @@ TEMPLATE_LIST_TEST_CASE("re-orthonormalisation keeps R on SO(3) to 1e-12; withou
     CHECK(drift > T(1e3) * eps<T>());
   }
 }
+
+TEST_CASE("the implicit gyroscopic term keeps an intermediate-axis body stable at a large step", "[integrate]") {
+  // A 1 x 2 x 3 box spun at 10 rad/s near its intermediate axis, stepped at h = 0.05 s
+  // (h |w| = 0.5 rad a step). Semi-implicit Euler treats w x I w explicitly and pumps energy
+  // in; one Newton step of implicit Euler (Catto 2015) must never let the energy rise.
+  using O = MatrixOrientation<double>;
+  const auto m = free_body<double>();
+  const State<O> s0 = make_state<O>(m, Vec3<double>::Zero(), O::identity(), Vec3<double>::Zero(),
+                                    Vec3<double>(0.1, 10, 0.1));
+  const double E0 = kinetic_energy(m, s0), h = 0.05;
+  State<O> implicit_state = s0, explicit_state = s0;
+  double previous = E0, worst_rise = 0;
+  for (int i = 0; i < 400; ++i) {
+    GyroscopicImplicitEuler{}.step(implicit_state, m, i * h, h, NoForces{});
+    SemiImplicitEuler{}.step(explicit_state, m, i * h, h, NoForces{});
+    const double E = kinetic_energy(m, implicit_state);
+    worst_rise = std::max(worst_rise, E - previous);
+    previous = E;
+  }
+  CHECK(worst_rise <= 16 * eps<double>() * E0);  // round-off only
+  CHECK(kinetic_energy(m, implicit_state) <= E0);
+  const double explicit_gain = kinetic_energy(m, explicit_state) / E0 - 1;
+  INFO("semi-implicit Euler energy gain after 20 s: " << explicit_gain);
+  CHECK(explicit_gain > 0.1);  // what the implicit treatment is for
+}

@@ -1,0 +1,6 @@
+if(NOT TARGET rigid::io)
+  message(STATUS "rigid: tinyobjloader missing, example 'inertia' skipped")
+  return()
+endif()
+add_executable(inertia main.cpp)
+target_link_libraries(inertia PRIVATE rigid::io CLI11::CLI11 nlohmann_json::nlohmann_json rigid_warnings)

@@ -64,6 +64,12 @@ if(RIGID_INSTALL)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/rigid)
 endif()
 
+# Scenes shared by examples, tests and benchmarks (defined once; not part of the installed
+# library): an INTERFACE target rigid_scenes when the folder has build rules.
+if((RIGID_BUILD_TESTS OR RIGID_BUILD_EXAMPLES OR RIGID_BUILD_BENCHMARKS) AND EXISTS ${PROJECT_SOURCE_DIR}/scenes/CMakeLists.txt)
+  add_subdirectory(scenes)
+endif()
+
 if(RIGID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -11,7 +11,8 @@
 namespace rigid::examples {
 
 using Integrators = std::tuple<ExplicitEuler, SemiImplicitEuler, ExplicitMidpoint, Heun, Kutta3, RungeKutta4,
-                               LieEuler, LieRungeKutta4, GyroscopicImplicitEuler>;
+                               LieEuler, LieRungeKutta4, GyroscopicImplicitEuler, Split2, Split4, ExactFree,
+                               ExactFreeKick>;
 
 inline std::vector<std::string> integrator_names() {
   return std::apply([](auto... integrators) { return std::vector<std::string>{std::string(decltype(integrators)::name)...}; },

@@ -8,6 +8,7 @@
 #include "rigid/body/state.hpp"
 #include "rigid/error.hpp"
 #include "rigid/integrate/all.hpp"
+#include "rigid/math/elliptic.hpp"
 #include "rigid/math/quaternion.hpp"
 #include "rigid/math/skew.hpp"
 #include "rigid/math/so3.hpp"

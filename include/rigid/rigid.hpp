@@ -4,6 +4,10 @@
 
 #include "rigid/core.hpp"
 
+#if defined(RIGID_HAS_COLLISION)
+#include "rigid/collision.hpp"
+#endif
+
 #if defined(RIGID_HAS_IO)
 #include "rigid/io/mesh_reader.hpp"
 #endif

@@ -21,7 +21,7 @@ template <typename O>
 using IntegratorsFor = std::tuple<Setup<ExplicitEuler, O>, Setup<SemiImplicitEuler, O>,
                                   Setup<ExplicitMidpoint, O>, Setup<Heun, O>, Setup<Kutta3, O>,
                                   Setup<RungeKutta4, O>, Setup<LieEuler, O>, Setup<LieRungeKutta4, O>,
-                                  Setup<GyroscopicImplicitEuler, O>>;
+                                  Setup<GyroscopicImplicitEuler, O>, Setup<Split2, O>, Setup<Split4, O>>;
 
 template <typename... Tuples>
 using Concat = decltype(std::tuple_cat(std::declval<Tuples>()...));
@@ -38,6 +38,8 @@ template <typename I> constexpr bool moves_on_group = false;
 template <typename B> constexpr bool moves_on_group<LieRungeKutta<B>> = true;
 template <> constexpr bool moves_on_group<GyroscopicImplicitEuler> = true;
 template <> constexpr bool moves_on_group<SemiImplicitEuler> = true;  // by the Cayley map
+template <> constexpr bool moves_on_group<Split2> = true;  // exact rotations about body axes
+template <> constexpr bool moves_on_group<Split4> = true;
 
 template <typename T> constexpr const char* scalar_name = "float";
 template <> constexpr const char* scalar_name<double> = "double";

@@ -83,8 +83,11 @@ TEMPLATE_LIST_TEST_CASE("constant torque about a principal axis from rest turns 
   } else if constexpr (std::is_same_v<I, GyroscopicImplicitEuler>) {
     // The torque first updates w, then the body turns by h w_{k+1}: tau h^2 n(n+1) / (2 I).
     CHECK(std::abs(e1 - (tau * t_end * h / (T(2) * I_axis))) <= T(1e3) * eps<T>());
-  } else if constexpr (std::is_same_v<I, LieRungeKutta4>) {
-    // On the group the angle obeys theta' = tau t / I, integrated exactly by RK4.
+  } else if constexpr (std::is_same_v<I, LieRungeKutta4> || std::is_same_v<I, Split2> ||
+                       std::is_same_v<I, Split4>) {
+    // On the group the angle obeys theta' = tau t / I, which RK4 integrates exactly; the
+    // splittings kick L along the axis by h tau / 2 around an exact free turn at the mid-step
+    // rate, the midpoint rule, exact for a rate linear in t.
     CHECK(std::abs(e1) <= T(1e3) * eps<T>());
   } else {
     // Additive schemes: the error falls at least as h^p, p the scheme's order. On this linear

@@ -122,7 +122,9 @@ class Collider {
   explicit Collider(Shape<T> shape)
       : shape_(std::move(shape)), geometry_(detail::make_fcl_geometry<T>(shape_)),
         convex_(kind() != ShapeKind::half_space &&
-                (kind() != ShapeKind::mesh || detail::mesh_is_convex(*std::get<Mesh<T>>(shape_).data))) {}
+                (kind() != ShapeKind::mesh || detail::mesh_is_convex(*std::get<Mesh<T>>(shape_).data))) {
+    if (kind() == ShapeKind::mesh && !convex_) build_neighbours(*std::get<Mesh<T>>(shape_).data);
+  }
 
   [[nodiscard]] const Shape<T>& shape() const { return shape_; }
   [[nodiscard]] ShapeKind kind() const { return rigid::kind(shape_); }
@@ -133,20 +135,60 @@ class Collider {
   // handles it with GJK/EPA, and the narrow phase can clip a manifold for it.
   [[nodiscard]] bool convex() const { return convex_; }
 
+  // For a non-convex mesh: the triangles sharing a vertex with triangle t (t included), in
+  // [begin, end). The narrow phase widens FCL's crossing triangles by these, so that the
+  // triangle under a body's corner is seen where the body does not cross it.
+  [[nodiscard]] std::pair<const int*, const int*> neighbours(int t) const {
+    const auto& off = neighbours_->first;
+    const auto& idx = neighbours_->second;
+    const auto i = static_cast<std::size_t>(t);
+    return {idx.data() + off[i], idx.data() + off[i + 1]};
+  }
+  [[nodiscard]] bool has_neighbours() const { return neighbours_ != nullptr; }
+
  private:
+  void build_neighbours(const TriangleMesh<T>& m) {
+    // Vertex -> triangles, then triangle -> union over its vertices (CSR both times).
+    const std::size_t nv = m.vertices.size(), nt = m.triangles.size();
+    std::vector<std::size_t> vstart(nv + 1, 0);
+    for (const auto& t : m.triangles)
+      for (auto v : t) ++vstart[v + 1];
+    for (std::size_t v = 0; v < nv; ++v) vstart[v + 1] += vstart[v];
+    std::vector<int> vtris(vstart[nv]);
+    std::vector<std::size_t> fill(vstart.begin(), vstart.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (auto v : m.triangles[t]) vtris[fill[v]++] = static_cast<int>(t);
+    auto csr = std::make_shared<std::pair<std::vector<std::size_t>, std::vector<int>>>();
+    csr->first.reserve(nt + 1);
+    csr->first.push_back(0);
+    std::vector<int> scratch;
+    for (std::size_t t = 0; t < nt; ++t) {
+      scratch.clear();
+      for (auto v : m.triangles[t]) scratch.insert(scratch.end(), vtris.begin() + static_cast<std::ptrdiff_t>(vstart[v]),
+                                                   vtris.begin() + static_cast<std::ptrdiff_t>(vstart[v + 1]));
+      std::sort(scratch.begin(), scratch.end());
+      scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
+      csr->second.insert(csr->second.end(), scratch.begin(), scratch.end());
+      csr->first.push_back(csr->second.size());
+    }
+    neighbours_ = std::move(csr);
+  }
+
   Shape<T> shape_;
   std::shared_ptr<fcl::CollisionGeometryd> geometry_;
   bool convex_;
+  std::shared_ptr<const std::pair<std::vector<std::size_t>, std::vector<int>>> neighbours_;
 };
 
 namespace detail {
 
-// How many contacts FCL may report for one pair. Box-box gives up to 8 (a manifold), a mesh
-// one per intersecting triangle pair.
+// How many contacts FCL may report for one pair. Box-box gives up to 8 (a manifold); the
+// triangle queries for a mesh need one per triangle (pair) in contact.
 inline constexpr std::size_t fcl_max_contacts = 64;
+inline constexpr std::size_t fcl_max_triangle_pairs = std::size_t(1) << 16;
 
-inline fcl::CollisionRequestd fcl_collision_request() {
-  fcl::CollisionRequestd request(fcl_max_contacts, /*enable_contact=*/true);
+inline fcl::CollisionRequestd fcl_collision_request(std::size_t max_contacts = fcl_max_contacts) {
+  fcl::CollisionRequestd request(max_contacts, /*enable_contact=*/true);
   request.gjk_solver_type = fcl::GST_LIBCCD;
   return request;
 }
@@ -193,7 +235,7 @@ std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, c
 template <Scalar T>
 void fcl_primitive_pairs(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b, const Pose<T>& pb,
                          std::vector<std::pair<int, int>>& pairs) {
-  static const fcl::CollisionRequestd request = fcl_collision_request();
+  static const fcl::CollisionRequestd request = fcl_collision_request(fcl_max_triangle_pairs);
   thread_local fcl::CollisionResultd result;
   result.clear();
   fcl::collide(a.geometry().get(), to_fcl(pa), b.geometry().get(), to_fcl(pb), request, result);

@@ -162,47 +162,55 @@ void capsule_capsule(const Capsule<T>& a, const Pose<T>& pa, const Capsule<T>& b
   balls(Vec3<T>(p1 + s * d1), a.radius, Vec3<T>(p2 + t * d2), b.radius, sink);
 }
 
-// Any bounded shape A against half-space B: each candidate point (a corner, the deepest point
-// of a sphere around a segment end, a rim point, a vertex) below the plane is a contact.
-template <Scalar T>
-void against_half_space(const Shape<T>& a, const Pose<T>& pa, const HalfSpace<T>& b, const Pose<T>& pb,
-                        int rim_points, Sink<T>& sink) {
-  const Vec3<T> n = pb.rotation * b.normal;
-  const T plane = n.dot(pb.position) + b.offset;
-  auto point = [&](const Vec3<T>& p_world) { sink.from_a_surface(p_world, n, n.dot(p_world) - plane); };
+// The points of a bounded shape that can be deepest below a plane with outward normal n
+// (world): the corners of a box, a hull's or mesh's vertices, the deepest points of the
+// spheres at a capsule's segment ends, and per cylinder cap its deepest rim point (exact)
+// plus a body-fixed regular polygon of rim points, so that a cap lying flat gives a
+// manifold (the merge removes coincidences). f(point) for each.
+template <Scalar T, typename F>
+void plane_candidates(const Shape<T>& a, const Pose<T>& pa, const Vec3<T>& n, int rim_points, F&& f) {
   std::visit(
       [&](const auto& s) {
         using S = std::decay_t<decltype(s)>;
         if constexpr (std::is_same_v<S, Sphere<T>>) {
-          point(pa.position - s.radius * n);
+          f(Vec3<T>(pa.position - s.radius * n));
         } else if constexpr (std::is_same_v<S, Box<T>>) {
           const Vec3<T> h = s.half_extents();
           for (int i = 0; i < 8; ++i)
-            point(pa.to_world(Vec3<T>(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z())));
+            f(pa.to_world(Vec3<T>(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z())));
         } else if constexpr (std::is_same_v<S, Capsule<T>>) {
           const auto [e0, e1] = capsule_segment(s, pa);
-          point(e0 - s.radius * n);
-          if (s.cylinder_height > T(0)) point(e1 - s.radius * n);
+          f(Vec3<T>(e0 - s.radius * n));
+          if (s.cylinder_height > T(0)) f(Vec3<T>(e1 - s.radius * n));
         } else if constexpr (std::is_same_v<S, Cylinder<T>>) {
-          // Per cap: its deepest rim point (exact), plus a body-fixed regular polygon of rim
-          // points so that a cap lying flat gives a manifold; the merge removes coincidences.
           const Vec3<T> axis = pa.rotation.col(2);
           const Vec3<T> radial = n - n.dot(axis) * axis;
           const T rlen = radial.norm();
           const int k = std::clamp(rim_points, 3, 32);
           for (T side : {T(1), T(-1)}) {
             const Vec3<T> centre = pa.position + side * (s.height / T(2)) * axis;
-            if (rlen > T(1e-9)) point(centre - (s.radius / rlen) * radial);
+            if (rlen > T(1e-9)) f(Vec3<T>(centre - (s.radius / rlen) * radial));
             for (int i = 0; i < k; ++i) {
               const T ang = T(2) * std::numbers::pi_v<T> * T(i) / T(k);
-              point(centre + s.radius * (std::cos(ang) * pa.rotation.col(0) + std::sin(ang) * pa.rotation.col(1)));
+              f(Vec3<T>(centre + s.radius * (std::cos(ang) * pa.rotation.col(0) + std::sin(ang) * pa.rotation.col(1))));
             }
           }
         } else if constexpr (std::is_same_v<S, ConvexHull<T>> || std::is_same_v<S, Mesh<T>>) {
-          for (const auto& v : s.data->vertices) point(pa.to_world(v));
+          for (const auto& v : s.data->vertices) f(pa.to_world(v));
         }
       },
       a);
+}
+
+// Any bounded shape A against half-space B: each candidate point below the plane (within the
+// margin) is a contact.
+template <Scalar T>
+void against_half_space(const Shape<T>& a, const Pose<T>& pa, const HalfSpace<T>& b, const Pose<T>& pb,
+                        int rim_points, Sink<T>& sink) {
+  const Vec3<T> n = pb.rotation * b.normal;
+  const T plane = n.dot(pb.position) + b.offset;
+  plane_candidates(a, pa, n, rim_points,
+                   [&](const Vec3<T>& p) { sink.from_a_surface(p, n, n.dot(p) - plane); });
 }
 
 // The closest point of triangle (a, b, c) to p, by its Voronoi regions (Ericson, "Real-Time
@@ -239,7 +247,6 @@ Vec3<T> closest_on_triangle(const Vec3<T>& p, const Vec3<T>& a, const Vec3<T>& b
 template <Scalar T>
 void sphere_mesh(const Sphere<T>& a, const Pose<T>& pa, const Mesh<T>& b, const Pose<T>& pb,
                  const std::vector<std::uint32_t>& triangles, Sink<T>& sink) {
-  const std::size_t first = sink.out.size();
   const Vec3<T> c = pb.to_body(pa.position);  // in the mesh frame
   struct Candidate {
     Vec3<T> q, n;
@@ -277,15 +284,18 @@ void sphere_mesh(const Sphere<T>& a, const Pose<T>& pa, const Mesh<T>& b, const 
     const Vec3<T> n = pb.rotation * k.n;
     sink.from_a_surface(pa.position - a.radius * n, n, k.s);
   }
-  (void)first;
 }
 
 // A non-convex mesh against anything bounded, from the primitive pairs FCL's BVH found. The
 // reference plane is always a triangle's own plane, never an EPA direction against a lone
 // triangle (on this FCL those come out sideways, with depths up to the triangle's size).
-//   convex X vs triangle t of mesh B: used when X's origin is in front of t (so a wall that
-//     X only overlaps past a mesh edge does not push it sideways); X's extreme feature along
-//     -n_t is clipped against t.
+//   convex X vs triangle t: used when X's origin is in front of t (so a wall that X only
+//     overlaps past a mesh edge does not push it sideways). The contacts: X's extreme
+//     feature along -n_t clipped against t (a face resting on t, also one larger than t),
+//     and X's plane candidates (corners, vertices, rim points, as against a half-space) that
+//     lie over t and below its plane (a tilted corner). The triangles: those FCL finds crossing
+//     X and their vertex neighbours (the one under a corner need not cross X). A mesh peak poking into the middle
+//     of a face of X that is not parallel to the peak's triangles is not seen.
 //   triangle s of mesh A vs triangle t of mesh B: used when the two face each other
 //     (n_s . n_t < -1/2) and each body's origin is in front of the other's triangle; s is
 //     clipped against t. (The front rules assume the origin, the centre of mass, lies inside
@@ -338,24 +348,60 @@ void mesh_contacts(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b
     }
     return;
   }
+  // A convex body X against single triangles.
+  const bool mesh_is_b = b_tri;
+  const Mesh<T>& m = mesh_is_b ? *mb : *ma;
+  const Pose<T>& pm = mesh_is_b ? pb : pa;
+  const Collider<T>& x = mesh_is_b ? a : b;
+  const Pose<T>& px = mesh_is_b ? pa : pb;
+  sink.flip = !mesh_is_b;
+  struct Tri {
+    Vec3<T> v0, e1, e2, n;
+    T d11, d12, d22, det;
+  };
+  thread_local std::vector<Tri> tris;
+  tris.clear();
   for (const auto& [ia, ib] : pairs) {
-    if (b_tri) {
-      if (ib < 0) continue;
-      triangle_feature(*mb, pb, ib, fb, nb);
-      if (!((pa.position - fb.points[0]).dot(nb) > T(0))) continue;
-      extreme_feature(a.shape(), pa, Vec3<T>(-nb), options.cylinder_rim_points, fa);
-      sink.flip = false;
-      clip_features(fa, fb, nb, options.margin, [&](const Vec3<T>& pt, T depth) { sink.emit(pt, nb, depth); });
-    } else if (a_tri) {
-      if (ia < 0) continue;
-      triangle_feature(*ma, pa, ia, fa, na);
-      if (!((pb.position - fa.points[0]).dot(na) > T(0))) continue;
-      extreme_feature(b.shape(), pb, Vec3<T>(-na), options.cylinder_rim_points, fb);
-      // The mesh A is the reference here: clip with the roles swapped, then flip.
-      sink.flip = true;
-      clip_features(fb, fa, na, options.margin, [&](const Vec3<T>& pt, T depth) { sink.emit(pt, na, depth); });
-    }
+    const int t = mesh_is_b ? ib : ia;
+    if (t < 0) continue;
+    Vec3<T> n;
+    triangle_feature(m, pm, t, fb, n);
+    if (!((px.position - fb.points[0]).dot(n) > T(0))) continue;  // X's origin behind the triangle
+    // (1) X's extreme feature along -n clipped against the triangle: a face of X resting on
+    // the triangle, also where X's face is larger than the triangle.
+    extreme_feature(x.shape(), px, Vec3<T>(-n), options.cylinder_rim_points, fa);
+    clip_features(fa, fb, n, options.margin, [&](const Vec3<T>& pt, T depth) { sink.emit(pt, n, depth); });
+    Tri tri{fb.points[0], fb.points[1] - fb.points[0], fb.points[2] - fb.points[0], n, 0, 0, 0, 0};
+    tri.d11 = tri.e1.dot(tri.e1), tri.d12 = tri.e1.dot(tri.e2), tri.d22 = tri.e2.dot(tri.e2);
+    tri.det = tri.d11 * tri.d22 - tri.d12 * tri.d12;
+    if (tri.det > T(0)) tris.push_back(tri);
   }
+  if (tris.empty()) return;
+  // (2) Each of X's plane candidates (for the mean normal) goes to the one triangle it lies
+  // over best: projected along each triangle's own normal, a point can fall into the gap
+  // between two tilted neighbours, so the triangle with the least barycentric overshoot wins
+  // (within the tolerance below), and the contact uses that triangle's plane.
+  Vec3<T> mean = Vec3<T>::Zero();
+  for (const auto& t : tris) mean += t.n;
+  mean.normalize();
+  plane_candidates(x.shape(), px, mean, options.cylinder_rim_points, [&](const Vec3<T>& p) {
+    const Tri* best = nullptr;
+    T best_over = std::numeric_limits<T>::infinity(), best_s = 0;
+    for (const auto& t : tris) {
+      const Vec3<T> w = p - t.v0;
+      const T w1 = w.dot(t.e1), w2 = w.dot(t.e2);
+      const T beta = (t.d22 * w1 - t.d12 * w2) / t.det, gamma = (t.d11 * w2 - t.d12 * w1) / t.det;
+      const T over = std::max({-beta, -gamma, beta + gamma - T(1), T(0)});
+      const T sep = t.n.dot(w);
+      if (over < best_over || (over == best_over && sep < best_s)) best = &t, best_over = over, best_s = sep;
+    }
+    if (!best || !(best_s <= options.margin)) return;
+    // The gap between two neighbours' prisms at depth s is about |s| times the angle between
+    // their normals: accept an overshoot (as a distance, barycentric overshoot times the
+    // triangle's size sqrt(2 area)) up to |s| / 4, neighbours up to ~14 degrees apart.
+    const T size = std::sqrt(std::sqrt(best->det));
+    if (best_over * size <= std::abs(best_s) / T(4) + options.margin) sink.from_a_surface(p, best->n, best_s);
+  });
   sink.flip = false;
 }
 
@@ -481,7 +527,25 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
     // A non-convex mesh: contacts triangle by triangle, against each triangle's own plane.
     thread_local std::vector<std::pair<int, int>> pairs;
     pairs.clear();
+    // FCL's BVH: the triangles that cross the other body (or, for two meshes, the
+    // triangle pairs that cross each other).
     detail::fcl_primitive_pairs(a, pa, b, pb, pairs);
+    if (a.convex() || b.convex()) {
+      // Widen by the triangles around each crossing one (see Collider::neighbours).
+      const Collider<T>& m = a.convex() ? b : a;
+      thread_local std::vector<int> triangles;
+      triangles.clear();
+      for (const auto& [ia, ib] : pairs) {
+        const int t = a.convex() ? ib : ia;
+        if (t < 0) continue;
+        const auto [first_n, last_n] = m.neighbours(t);
+        triangles.insert(triangles.end(), first_n, last_n);
+      }
+      std::sort(triangles.begin(), triangles.end());
+      triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
+      pairs.clear();
+      for (const int t : triangles) pairs.emplace_back(a.convex() ? -1 : t, a.convex() ? t : -1);
+    }
     detail::mesh_contacts(a, pa, b, pb, pairs, options, sink);
     done = true;
   }

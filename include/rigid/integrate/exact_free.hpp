@@ -26,7 +26,7 @@ namespace detail {
 
 // The exact free rotation over dt, from the current (R, L): R <- R V D V^T, L unchanged.
 template <OrientationRepresentation O>
-void exact_free_rotation(State<O>& s, const PrincipalAxes<typename O::Scalar>& axes, typename O::Scalar dt) {
+void exact_free_rotation(State<O>& s, const BodyPrincipalFrame<typename O::Scalar>& axes, typename O::Scalar dt) {
   using T = typename O::Scalar;
   typename O::Value op = to_principal<O>(s.orientation, axes);
   const Vec3<T> M = O::to_body(op, s.L_world);
@@ -50,7 +50,7 @@ class ExactFreeFlowIntegrator {
             typename O::Scalar h, const F& forces) const {
     using T = typename O::Scalar;
     detail::check_step_input(s, t, h);
-    const PrincipalAxes<T> axes = principal_axes(m.I_body());
+    const BodyPrincipalFrame<T> axes = body_principal_frame(m.I_body());
     State<O> next = s;
     detail::compose_kick_free_kick<1>(next, m, t, h, forces, std::array<T, 1>{T(1)}, !AllowTorque, name,
                                       [&](State<O>& st, T dt) { exact_free_rotation(st, axes, dt); });

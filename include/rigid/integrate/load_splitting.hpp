@@ -42,17 +42,22 @@ void rotate_in_body(typename O::Value& o, const Mat3<typename O::Scalar>& D) {
 
 // The body-frame orientation in the principal frame and back: R_p = R V, R = R_p V^T.
 template <OrientationRepresentation O>
-[[nodiscard]] typename O::Value to_principal(const typename O::Value& o, const PrincipalAxes<typename O::Scalar>& axes) {
+[[nodiscard]] typename O::Value to_principal(const typename O::Value& o, const BodyPrincipalFrame<typename O::Scalar>& axes) {
   if (axes.body_axes_are_principal) return o;
   typename O::Value out = o;
   rotate_in_body<O>(out, axes.V);
   return out;
 }
 template <OrientationRepresentation O>
-[[nodiscard]] typename O::Value from_principal(const typename O::Value& o, const PrincipalAxes<typename O::Scalar>& axes) {
+[[nodiscard]] typename O::Value from_principal(const typename O::Value& o, const BodyPrincipalFrame<typename O::Scalar>& axes) {
   if (axes.body_axes_are_principal) return o;
   typename O::Value out = o;
-  rotate_in_body<O>(out, axes.V.transpose());
+  // V^T element by element: GCC 12 at -O1 reports a false "maybe uninitialized" inside
+  // Eigen's aliasing check when a Matrix is built from a Transpose expression.
+  Mat3<typename O::Scalar> V_transpose;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) V_transpose(i, j) = axes.V(j, i);
+  rotate_in_body<O>(out, V_transpose);
   return out;
 }
 

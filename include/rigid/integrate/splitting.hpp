@@ -30,7 +30,7 @@ namespace detail {
 
 // The Strang splitting of the free rotation over dt, on the principal-frame orientation.
 template <OrientationRepresentation O>
-void strang_free_rotation(State<O>& s, const PrincipalAxes<typename O::Scalar>& axes, typename O::Scalar dt) {
+void strang_free_rotation(State<O>& s, const BodyPrincipalFrame<typename O::Scalar>& axes, typename O::Scalar dt) {
   using T = typename O::Scalar;
   std::array<int, 3> ix{0, 1, 2};
   std::sort(ix.begin(), ix.end(), [&](int a, int b) { return axes.moments[a] < axes.moments[b]; });
@@ -83,7 +83,7 @@ class RotationSplitting {
             typename O::Scalar h, const F& forces) const {
     using T = typename O::Scalar;
     detail::check_step_input(s, t, h);
-    const PrincipalAxes<T> axes = principal_axes(m.I_body());
+    const BodyPrincipalFrame<T> axes = body_principal_frame(m.I_body());
     State<O> next = s;
     const auto free = [&](State<O>& st, T dt) { strang_free_rotation(st, axes, dt); };
     if constexpr (Order == 2) {

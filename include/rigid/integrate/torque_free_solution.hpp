@@ -64,17 +64,20 @@
 namespace rigid {
 
 // I_body = V diag(moments) V^T with V a rotation (det +1). A diagonal I_body (the body axes
-// are principal, the fast path) gives V = E without any eigen-decomposition.
+// are principal, the fast path) gives V = E without any eigen-decomposition. Unlike
+// principal_axes() (mesh/principal_axes.hpp), which sorts the moments and fixes canonical
+// axes for presenting a mesh, this keeps the body's own axes and order when they are already
+// principal: the integrators only need some principal frame, and the cheapest one.
 template <Scalar T>
-struct PrincipalAxes {
+struct BodyPrincipalFrame {
   Vec3<T> moments;
   Mat3<T> V = Mat3<T>::Identity();  // columns: the principal axes in body coordinates
   bool body_axes_are_principal = true;
 };
 
 template <Scalar T>
-[[nodiscard]] PrincipalAxes<T> principal_axes(const Mat3<T>& I_body) {
-  PrincipalAxes<T> out;
+[[nodiscard]] BodyPrincipalFrame<T> body_principal_frame(const Mat3<T>& I_body) {
+  BodyPrincipalFrame<T> out;
   if (I_body(0, 1) == T(0) && I_body(0, 2) == T(0) && I_body(1, 2) == T(0) && I_body(1, 0) == T(0) &&
       I_body(2, 0) == T(0) && I_body(2, 1) == T(0)) {
     out.moments = I_body.diagonal();
@@ -222,7 +225,12 @@ template <Scalar T>
   }
   const EllipticParameter<T> E(m, mc);
   const T K = E.K();
-  const T u0 = (sn0 == T(0)) ? T(0) : sn0 * carlson_rf(cn0 * cn0, dn0 * dn0, T(1));
+  const bool separatrix = (mc == T(0));
+  // On the separatrix sn = tanh, so the phase is asinh(sn / cn) (sinh = tanh / sech), which
+  // stays finite where cn^2 and dn^2 would underflow in R_F.
+  const T u0 = (sn0 == T(0)) ? T(0)
+               : separatrix  ? std::asinh(sn0 / cn0)
+                             : sn0 * carlson_rf(cn0 * cn0, dn0 * dn0, T(1));
   long long j0 = 0;
   T tau0 = u0, orient0 = T(1);  // Psi(tau0) = 2 j0 Psi(K) + orient0 Psi(u0)
   if (cn0 < T(0)) {
@@ -238,9 +246,18 @@ template <Scalar T>
     const T s2 = sn * sn;
     return (s2 == T(0)) ? T(0) : s2 * sn * carlson_rj(cn * cn, dn * dn, T(1), T(1) + n * s2) / T(3);
   };
+  // On the separatrix Psi has a closed form: with tanh^2/(1 + n tanh^2) =
+  // (1 - 1/(1 + n tanh^2)) / n and d/du [u + sqrt(n) atan(sqrt(n) tanh u)] = (1 + n)/(1 + n tanh^2 u),
+  //   Psi(u) = (u - atan(sqrt(n) tanh u) / sqrt(n)) / (1 + n),
+  // which also holds for u far out, where sech^2 u underflows and R_J(0, 0, 1, p) diverges.
+  const auto Psi_separatrix = [&](T u) {
+    const T rn = std::sqrt(n);
+    return (u - std::atan(rn * std::tanh(u)) / rn) / (T(1) + n);
+  };
   T phi = (G / I1) * t;
   if (n != T(0)) {
-    T dPsi = Psi(e1.sn, e1.cn, e1.dn) - orient0 * Psi(sn0, cn0, dn0);
+    T dPsi = separatrix ? Psi_separatrix(tau1) - Psi_separatrix(tau0)
+                        : Psi(e1.sn, e1.cn, e1.dn) - orient0 * Psi(sn0, cn0, dn0);
     if (j1 != j0) dPsi += T(2) * T(j1 - j0) * carlson_rj(T(0), mc, T(1), T(1) + n) / T(3);
     // G (I3 - I1) n / (I1 I3 lambda) with lambda signed as above.
     phi -= (s / (I1 * I1 * r)) * std::sqrt(I1 * I2 * I3 / D) * dPsi;
@@ -278,7 +295,7 @@ class TorqueFreeSolution {
     requires std::same_as<typename O::Scalar, T>
   static TorqueFreeSolution from_state(const MassProperties<T>& m, const State<O>& s) {
     require_finite(s, "state for the torque-free solution");
-    const PrincipalAxes<T> axes = principal_axes(m.I_body());
+    const BodyPrincipalFrame<T> axes = body_principal_frame(m.I_body());
     const Mat3<T> R_principal = s.R_wb() * axes.V;
     const Vec3<T> M0 = R_principal.transpose() * s.L_world;
     TorqueFreeSolution out(axes.moments, M0.cwiseQuotient(axes.moments), R_principal);

@@ -61,7 +61,7 @@ class EllipticParameter {
     // Level j is the Landen-transformed modulus k_j = c_j / a_j, and 1 - k_j = b_{j-1} / a_j
     // is kept separately: near m = 1 the first few k_j are all close to 1.
     T a = T(1), b = std::sqrt(mc), c = std::sqrt(m);
-    const T stop = std::sqrt(std::numeric_limits<T>::epsilon()) / T(4);
+    static const T stop = std::sqrt(std::numeric_limits<T>::epsilon()) / T(4);
     levels_ = 0;
     while (c / a > stop) {  // sn at the bottom level is sin with an error of order k_N^2 / 4
       RIGID_CHECK(levels_ < max_levels, "AGM did not converge for m = ", m, ", mc = ", mc);
@@ -101,7 +101,12 @@ class EllipticParameter {
   // The number j of whole half periods 2K nearest to u, so that u - 2 K j lies in [-K, K].
   [[nodiscard]] long long half_periods(T u) const {
     if (mc_ == T(0)) return 0;
-    return std::llround(u / (T(2) * K_));
+    const T j = std::round(u / (T(2) * K_));
+    // Beyond 2^62 half periods the reduced argument has no correct digit left anyway.
+    if (!(std::abs(j) < T(4.6e18)))
+      throw InvalidArgument(detail::concat("Jacobi elliptic functions: argument u = ", u,
+                                           " is too large to reduce modulo 2K = ", T(2) * K_));
+    return static_cast<long long>(j);
   }
 
   // sn, cn, dn for |r| <= K (r slightly beyond K by round-off is fine).
@@ -184,7 +189,7 @@ template <Scalar T>
   // R_C(1, 1 + e) = atan(sqrt e)/sqrt e (e > 0), atanh(sqrt -e)/sqrt -e (e < 0)
   //              = sum_k (-e)^k / (2k + 1)                    (|e| < 1).
   const T e = (y - x) / x;
-  const T series_limit = std::pow(std::numeric_limits<T>::epsilon(), T(1) / T(8));
+  static const T series_limit = std::pow(std::numeric_limits<T>::epsilon(), T(1) / T(8));
   T f;
   if (std::abs(e) < series_limit) {
     // Eight terms: the first omitted one is e^8 / 17 < eps / 17.
@@ -210,7 +215,7 @@ template <Scalar T>
       (x == T(0)) + (y == T(0)) + (z == T(0)) > 1)
     throw InvalidArgument(detail::concat("carlson_rf needs x, y, z >= 0 with at most one zero, got ",
                                          x, ", ", y, ", ", z));
-  const T tolerance = std::pow(std::numeric_limits<T>::epsilon(), T(1) / T(8)) / T(2);
+  static const T tolerance = std::pow(std::numeric_limits<T>::epsilon(), T(1) / T(8)) / T(2);
   const T A0 = (x + y + z) / T(3);
   T A = A0;
   T spread = std::max({std::abs(A0 - x), std::abs(A0 - y), std::abs(A0 - z)});
@@ -247,7 +252,7 @@ template <Scalar T>
       (x == T(0)) + (y == T(0)) + (z == T(0)) > 1)
     throw InvalidArgument(detail::concat("carlson_rj needs x, y, z >= 0 (at most one zero) and p > 0, got ",
                                          x, ", ", y, ", ", z, ", ", p));
-  const T tolerance = std::pow(std::numeric_limits<T>::epsilon() / T(4), T(1) / T(6)) / T(2);
+  static const T tolerance = std::pow(std::numeric_limits<T>::epsilon() / T(4), T(1) / T(6)) / T(2);
   const T A0 = (x + y + z + T(2) * p) / T(5);
   const T delta = (p - x) * (p - y) * (p - z);
   T A = A0;

@@ -1,0 +1,87 @@
+#pragma once
+// The single collision impulse of DESIGN.md §2 (Baraff, "An Introduction to Physically Based
+// Modeling: Rigid Body Simulation II", 1997; Mirtich 1996, impulse-based simulation):
+//
+//   j = -(1 + e) v_rel- / ( 1/m_a + 1/m_b + n.((Ia^-1 (ra x n)) x ra) + n.((Ib^-1 (rb x n)) x rb) )
+//
+// with n from B towards A and v_rel = n . (xdot_a - xdot_b). Used directly for an impact at
+// its exact time of impact (world/), and by the sequential-impulse solver (contact_solver.hpp)
+// as the normal row's effective mass. A static or kinematic body enters with 1/m = 0 and
+// I^-1 = 0.
+
+#include "rigid/math/types.hpp"
+
+namespace rigid {
+
+// What the impulse formula needs of one body: inverse mass, world inverse inertia, velocities.
+template <Scalar T>
+struct ImpulseBody {
+  T inv_mass = T(0);
+  Mat3<T> inv_inertia = Mat3<T>::Zero();  // world frame
+  Vec3<T> v = Vec3<T>::Zero();
+  Vec3<T> w = Vec3<T>::Zero();
+};
+
+// 1/m_a + 1/m_b + (ra x d).Ia^-1 (ra x d) + (rb x d).Ib^-1 (rb x d): the inverse of the
+// effective mass along the unit direction d (n.((I^-1 (r x n)) x r) = (r x n).I^-1 (r x n)).
+template <Scalar T>
+[[nodiscard]] T inverse_effective_mass(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
+                                       const Vec3<T>& rb, const Vec3<T>& d) {
+  const Vec3<T> ca = ra.cross(d), cb = rb.cross(d);
+  return a.inv_mass + b.inv_mass + ca.dot(a.inv_inertia * ca) + cb.dot(b.inv_inertia * cb);
+}
+
+// Velocity of A's material point at A's offset ra minus B's at rb.
+template <Scalar T>
+[[nodiscard]] Vec3<T> relative_velocity(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
+                                        const Vec3<T>& rb) {
+  return a.v + a.w.cross(ra) - b.v - b.w.cross(rb);
+}
+
+// Applies the impulse P to A at ra and -P to B at rb (velocities: p += P, L += r x P).
+template <Scalar T>
+void apply_impulse(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, const Vec3<T>& rb, const Vec3<T>& P) {
+  a.v += a.inv_mass * P;
+  a.w += a.inv_inertia * ra.cross(P);
+  b.v -= b.inv_mass * P;
+  b.w -= b.inv_inertia * rb.cross(P);
+}
+
+// The impulse magnitude j of DESIGN.md §2 for a colliding contact (v_rel- < 0); 0 when the
+// contact is separating or resting (v_rel- >= 0) or both bodies are immovable.
+template <Scalar T>
+[[nodiscard]] T collision_impulse(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
+                                  const Vec3<T>& rb, const Vec3<T>& n, T restitution) {
+  const T v_rel = n.dot(relative_velocity(a, ra, b, rb));
+  if (!(v_rel < T(0))) return T(0);
+  const T k = inverse_effective_mass(a, ra, b, rb, n);
+  if (!(k > T(0))) return T(0);
+  return -(T(1) + restitution) * v_rel / k;
+}
+
+// The impact of DESIGN.md §2 plus Coulomb friction in the same impulse: the normal impulse j
+// makes v_rel+ = -e v_rel-, then a tangential impulse opposes the tangential slip, at most
+// mu j (sticking if that suffices, sliding otherwise). Returns j.
+template <Scalar T>
+T resolve_impact(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, const Vec3<T>& rb, const Vec3<T>& n,
+                 T restitution, T friction) {
+  const T j = collision_impulse(a, ra, b, rb, n, restitution);
+  if (j == T(0)) return j;
+  apply_impulse(a, ra, b, rb, Vec3<T>(j * n));
+  if (friction > T(0)) {
+    const Vec3<T> dv = relative_velocity(a, ra, b, rb);
+    const Vec3<T> vt = dv - n.dot(dv) * n;
+    const T speed = vt.norm();
+    if (speed > T(0)) {
+      const Vec3<T> t = vt / speed;
+      const T kt = inverse_effective_mass(a, ra, b, rb, t);
+      if (kt > T(0)) {
+        const T jt = std::min(speed / kt, friction * j);  // stop the slip, within the cone
+        apply_impulse(a, ra, b, rb, Vec3<T>(-jt * t));
+      }
+    }
+  }
+  return j;
+}
+
+}  // namespace rigid

@@ -1,0 +1,38 @@
+#pragma once
+// The collision-enabled detector: the narrow phase of rigid/collision (analytic kernels for
+// spheres, boxes and half-spaces, FCL/libccd for the rest), one Collider per body built once
+// when the body is added. Needs the rigid::collision target. The world does its own broad
+// phase (sweep and prune over bounding boxes, world/broad_phase.hpp), so this is only the
+// pair query.
+
+#include <memory>
+#include <vector>
+
+#include "rigid/collision/narrow_phase.hpp"
+
+namespace rigid {
+
+template <Scalar T>
+class FclDetector {
+ public:
+  static constexpr bool enabled = true;
+  FclDetector() = default;
+  explicit FclDetector(ContactOptions<T> options) : options_(options) {}
+
+  void add(BodyId id, const Shape<T>& shape) {
+    if (colliders_.size() <= id) colliders_.resize(id + 1);
+    colliders_[id] = std::make_shared<const Collider<T>>(shape);
+  }
+
+  std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out) {
+    return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, options_);
+  }
+
+  [[nodiscard]] const ContactOptions<T>& options() const { return options_; }
+
+ private:
+  ContactOptions<T> options_{};
+  std::vector<std::shared_ptr<const Collider<T>>> colliders_;  // by body id
+};
+
+}  // namespace rigid

@@ -1,0 +1,29 @@
+#pragma once
+// The detector of a world without collision: bodies fly freely. It is the default, so a
+// World<T> compiles and runs with rigid::core alone (no FCL headers anywhere).
+//
+// A detector is any type with
+//   static constexpr bool enabled;                         // false: detection is skipped
+//   void add(BodyId, const Shape<T>&);                     // a body with a shape was added
+//   std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb,
+//                      std::vector<Contact<T>>& out);      // the pair's contacts, n from b to a
+
+#include <cstddef>
+#include <vector>
+
+#include "rigid/collision/contact.hpp"
+#include "rigid/collision/shapes.hpp"
+
+namespace rigid {
+
+template <Scalar T>
+struct NoContacts {
+  static constexpr bool enabled = false;
+  void add(BodyId, const Shape<T>&) {}
+  template <typename Pose>
+  std::size_t append(BodyId, const Pose&, BodyId, const Pose&, std::vector<Contact<T>>&) {
+    return 0;
+  }
+};
+
+}  // namespace rigid

@@ -1,16 +1,34 @@
-// The replacement lives in its own translation unit: inlined into the caller, GCC 12 pairs
-// this operator new with the library's sized delete and warns of a mismatch that is not one.
+// Counting heap allocations. Normally by replacing the global operator new (in its own
+// translation unit: inlined into the caller, GCC 12 pairs it with the library's sized delete
+// and warns of a mismatch that is not one). Under AddressSanitizer the runtime owns operator
+// new and would see our delete as a mismatched free, so there the sanitizer's own allocation
+// hook counts instead; it sees every malloc, and so every new.
 #include "allocation_counter.hpp"
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cstddef>
 
 namespace {
 std::atomic<long long> count{0};
 }
 
 long long rigid::testing::heap_allocations() { return count.load(std::memory_order_relaxed); }
+
+#if defined(__SANITIZE_ADDRESS__)
+// Declared here: GCC's runtime provides the function, but Debian ships its header only with
+// clang (sanitizer/allocator_interface.h).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+
+namespace {
+void on_malloc(const volatile void*, std::size_t) { count.fetch_add(1, std::memory_order_relaxed); }
+void on_free(const volatile void*) {}
+const int hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
+
+#else
+#include <cstdlib>
+#include <new>
 
 void* operator new(std::size_t size) {
   count.fetch_add(1, std::memory_order_relaxed);
@@ -22,3 +40,4 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif

@@ -4,8 +4,11 @@
 
 #include "rigid/core.hpp"
 
+#include "rigid/world/all.hpp"
+
 #if defined(RIGID_HAS_COLLISION)
 #include "rigid/collision.hpp"
+#include "rigid/world/collision_world.hpp"
 #endif
 
 #if defined(RIGID_HAS_IO)

@@ -9,6 +9,8 @@
 // as the normal row's effective mass. A static or kinematic body enters with 1/m = 0 and
 // I^-1 = 0.
 
+#include <algorithm>
+
 #include "rigid/math/types.hpp"
 
 namespace rigid {

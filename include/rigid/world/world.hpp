@@ -75,6 +75,8 @@ struct WorldSettings {
   T sleep_linear_speed = T(0.01);   // m/s
   T sleep_angular_speed = T(0.035);  // rad/s (2 degrees/s)
   T time_to_sleep = T(0.5);         // s
+  T sleep_max_penetration = T(1e-4);  // m: a body deeper than this in a contact stays awake
+                                      // (the position projection is still removing it)
 };
 
 template <Scalar T>
@@ -678,8 +680,12 @@ class World {
       b.sleep_time = (v.squaredNorm() < lin2 && w.squaredNorm() < ang2) ? b.sleep_time + h : T(0);
     }
     for (const auto& c : cache_) {
-      const Body& ba = bodies_[c.a];
-      const Body& bb = bodies_[c.b];
+      Body& ba = bodies_[c.a];
+      Body& bb = bodies_[c.b];
+      const BodyState& sa = states_[c.a];
+      const BodyState& sb = states_[c.b];
+      const T sep = c.n.dot(sa.orientation * c.local_a + sa.x_world - sb.orientation * c.local_b - sb.x_world);
+      if (-sep > settings_.sleep_max_penetration) ba.sleep_time = bb.sleep_time = T(0);
       if (ba.type == BodyType::dynamic && bb.type == BodyType::dynamic) {
         const BodyId ra = find(c.a), rb = find(c.b);
         if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);

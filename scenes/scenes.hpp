@@ -1,0 +1,145 @@
+#pragma once
+// The scenes of the examples, tests and benchmarks, defined once (issue 5). Each function
+// adds bodies to a collision-enabled world (World<T, I, FclDetector<T>>) and returns the ids
+// a caller measures. Geometry in SI units, z up, the ground is the half-space z <= 0.
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string_view>
+#include <vector>
+
+#include "rigid/collision/mass.hpp"
+#include "rigid/world/collision_world.hpp"
+
+namespace rigid::scenes {
+
+// The static ground z <= 0.
+template <typename W>
+BodyId ground(W& world, typename W::Scalar friction = 0.5, typename W::Scalar restitution = 0) {
+  using T = typename W::Scalar;
+  BodyDesc<T> d;
+  d.type = BodyType::fixed;
+  d.shape = Shape<T>{HalfSpace<T>{Vec3<T>::UnitZ(), T(0)}};
+  d.material = {restitution, friction};
+  return world.add_body(d);
+}
+
+template <typename W>
+BodyId sphere(W& world, typename W::Scalar radius, typename W::Scalar mass, const Vec3<typename W::Scalar>& x,
+              const Material<typename W::Scalar>& m, const Vec3<typename W::Scalar>& v = Vec3<typename W::Scalar>::Zero()) {
+  using T = typename W::Scalar;
+  BodyDesc<T> d;
+  d.shape = Shape<T>{Sphere<T>{radius}};
+  d.mass = MassProperties<T>::solid_sphere(mass, radius);
+  d.material = m;
+  d.position = x;
+  d.velocity = v;
+  return world.add_body(d);
+}
+
+template <typename W>
+BodyId cube(W& world, typename W::Scalar side, typename W::Scalar mass, const Vec3<typename W::Scalar>& x,
+            const Material<typename W::Scalar>& m,
+            const Mat3<typename W::Scalar>& R = Mat3<typename W::Scalar>::Identity()) {
+  using T = typename W::Scalar;
+  BodyDesc<T> d;
+  d.shape = Shape<T>{Box<T>{side, side, side}};
+  d.mass = MassProperties<T>::solid_box(mass, Vec3<T>::Constant(side));
+  d.material = m;
+  d.position = x;
+  d.orientation = R;
+  return world.add_body(d);
+}
+
+// bounce: a sphere whose lowest point is H above the ground, at rest; contact restitution e,
+// no friction. Returns the sphere's id.
+template <typename W>
+BodyId bounce(W& world, typename W::Scalar radius, typename W::Scalar height, typename W::Scalar restitution) {
+  using T = typename W::Scalar;
+  ground(world, T(0), restitution);
+  return sphere(world, radius, T(1), Vec3<T>(T(0), T(0), radius + height), Material<T>{restitution, T(0)});
+}
+
+// stack: n cubes of side s, 1 kg, exactly touching, at rest, friction 0.5. Ids bottom to top.
+template <typename W>
+std::vector<BodyId> stack(W& world, int n, typename W::Scalar side = 1) {
+  using T = typename W::Scalar;
+  ground(world, T(0.5), T(0));
+  std::vector<BodyId> ids;
+  for (int k = 0; k < n; ++k)
+    ids.push_back(cube(world, side, T(1), Vec3<T>(T(0), T(0), side / T(2) + T(k) * side), Material<T>{T(0), T(0.5)}));
+  return ids;
+}
+
+// A deterministic pseudo-random number in [-1, 1] (SplitMix64, Steele et al. 2014), so the
+// pile is the same on every platform and scalar.
+inline double unit_noise(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return double(z >> 11) * (2.0 / double(1ull << 53)) - 1.0;
+}
+
+enum class PileShape { sphere, box };
+
+// pile: n^3 spheres (radius 0.1) or cubes (side 0.2), 1 kg, at rest on a grid 0.25 m apart,
+// centred on x = y = 0, lowest centres at z = 0.5, each offset in x and y by up to +-1 cm;
+// friction 0.5, restitution 0. Returns the ids of the bodies (not the ground).
+template <typename W>
+std::vector<BodyId> pile(W& world, PileShape shape, int n) {
+  using T = typename W::Scalar;
+  world.reserve(std::size_t(n) * n * n + 1);
+  ground(world, T(0.5), T(0));
+  std::vector<BodyId> ids;
+  std::uint64_t rng = 20260513;
+  const T spacing = T(0.25), half = T(0.5) * spacing * T(n - 1);
+  const Material<T> m{T(0), T(0.5)};
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const T dx = T(0.01 * unit_noise(rng)), dy = T(0.01 * unit_noise(rng));
+        const Vec3<T> x(T(i) * spacing - half + dx, T(j) * spacing - half + dy, T(0.5) + T(k) * spacing);
+        ids.push_back(shape == PileShape::sphere ? sphere(world, T(0.1), T(1), x, m) : cube(world, T(0.2), T(1), x, m));
+      }
+  return ids;
+}
+
+// cradle: k equal spheres (radius 0.5, 1 kg) in a row along x, each touching the next, e = 1,
+// no friction; the first moves at v towards the others. Gravity must be switched off by the
+// caller's settings (WorldSettings::gravity = 0). Ids along the row.
+template <typename W>
+std::vector<BodyId> cradle(W& world, int k, typename W::Scalar speed) {
+  using T = typename W::Scalar;
+  std::vector<BodyId> ids;
+  const T r = T(0.5);
+  for (int i = 0; i < k; ++i)
+    ids.push_back(sphere(world, r, T(1), Vec3<T>(T(2) * r * T(i), T(0), T(0)), Material<T>{T(1), T(0)},
+                         i == 0 ? Vec3<T>(speed, T(0), T(0)) : Vec3<T>::Zero()));
+  return ids;
+}
+
+// incline: a static slope through the origin with outward normal n = (sin a, 0, cos a) and a
+// 1 kg cube of side 0.5 lying flat on it at rest; friction mu between them, restitution 0.
+// Downhill is (cos a, 0, -sin a). Returns the cube's id.
+template <typename W>
+BodyId incline(W& world, typename W::Scalar angle_rad, typename W::Scalar mu, typename W::Scalar side = 0.5) {
+  using T = typename W::Scalar;
+  const T s = std::sin(angle_rad), c = std::cos(angle_rad);
+  Mat3<T> R;  // rotation about y by the angle: R e_z = n
+  R << c, T(0), s, T(0), T(1), T(0), -s, T(0), c;
+  BodyDesc<T> d;
+  d.type = BodyType::fixed;
+  d.shape = Shape<T>{HalfSpace<T>{Vec3<T>(s, T(0), c), T(0)}};
+  d.material = {T(0), mu};
+  world.add_body(d);
+  return cube(world, side, T(1), Vec3<T>(T(0.5) * side * Vec3<T>(s, T(0), c)), Material<T>{T(0), mu}, R);
+}
+
+template <Scalar T>
+[[nodiscard]] Vec3<T> incline_downhill(T angle_rad) {
+  return Vec3<T>(std::cos(angle_rad), T(0), -std::sin(angle_rad));
+}
+
+}  // namespace rigid::scenes

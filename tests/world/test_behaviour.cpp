@@ -1,0 +1,187 @@
+// World behaviour with contacts: conservation in two-body collisions, energy in a closed box,
+// determinism, sleeping, static and kinematic bodies, failure and rollback.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "scenes/scenes.hpp"
+
+using namespace rigid;
+
+namespace {
+
+template <typename W>
+std::uint64_t hash_states(const W& w) {
+  // FNV-1a over the bytes of every state component (bit-identical states hash equal).
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&](const auto& m) {
+    unsigned char bytes[sizeof(m)];
+    std::memcpy(bytes, &m, sizeof(m));
+    for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+  };
+  for (BodyId i = 0; i < w.body_count(); ++i) {
+    const auto& s = w.state(i);
+    for (int k = 0; k < 3; ++k) add(s.x_world[k]), add(s.p_world[k]), add(s.L_world[k]);
+    for (int k = 0; k < 9; ++k) add(s.orientation(k));
+  }
+  return h;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("two spheres: momentum conserved, v_rel+ = -e v_rel-, energy kept at e = 1", "[world][collision]",
+                   float, double) {
+  using T = TestType;
+  for (const T e : {T(1), T(0.5), T(0)}) {
+    WorldSettings<T> s;
+    s.gravity.setZero();
+    CollisionWorld<T> w(s);
+    const Material<T> m{e, T(0)};
+    // Masses 1 and 3, head-on along a tilted line so that the normal is not an axis.
+    const Vec3<T> dir = Vec3<T>(T(1), T(0.3), T(-0.2)).normalized();
+    const BodyId a = scenes::sphere(w, T(0.5), T(1), Vec3<T>(-T(1.2) * dir), m, Vec3<T>(T(2) * dir));
+    const BodyId b = scenes::sphere(w, T(0.5), T(3), Vec3<T>(T(1.2) * dir), m, Vec3<T>(-T(1) * dir));
+    const Vec3<T> p0 = w.state(a).p_world + w.state(b).p_world;
+    const T ke0 = w.kinetic_energy();
+    const T vrel0 = (w.velocity(a) - w.velocity(b)).dot(dir);
+    for (int i = 0; i < 240; ++i) w.step(T(1) / T(240));
+    const T tol = T(200) * std::numeric_limits<T>::epsilon();
+    INFO("e = " << e);
+    CHECK((w.state(a).p_world + w.state(b).p_world - p0).norm() < tol * T(5));
+    // The normal is the line of centres: a -> b is -dir, so n (b to a) = -dir.
+    const T vrel1 = (w.velocity(a) - w.velocity(b)).dot(dir);
+    CHECK(std::abs(vrel1 + e * vrel0) < tol * T(10));
+    if (e == T(1)) CHECK(std::abs(w.kinetic_energy() - ke0) < tol * T(10) * ke0);
+    else CHECK(w.kinetic_energy() < ke0);
+  }
+}
+
+TEST_CASE("a closed box of bouncing balls with e <= 1 never gains energy", "[world][energy]") {
+  // Six static walls, 27 balls with pseudo-random velocities, gravity, friction. Free flight
+  // under semi-implicit Euler loses exactly m g^2 h^2 / 2 a step, impulses with e <= 1 and
+  // friction within the cone cannot add kinetic energy, and the position projection only
+  // undoes penetration the step itself created. Bound: the initial energy plus round-off.
+  for (const double e : {1.0, 0.5}) {
+    CollisionWorld<double> w;
+    const double L = 1.0;
+    auto wall = [&](const Vec3<double>& n) {
+      BodyDesc<double> d;
+      d.type = BodyType::fixed;
+      d.shape = Shape<double>{HalfSpace<double>{Vec3<double>(-n), -L}};  // {-n.r <= -L}: outside the box face
+      d.material = {e, 0.3};
+      w.add_body(d);
+    };
+    for (int k = 0; k < 3; ++k) wall(Vec3<double>::Unit(k)), wall(Vec3<double>(-Vec3<double>::Unit(k)));
+    std::uint64_t rng = 7;
+    for (int i = 0; i < 27; ++i) {
+      const Vec3<double> x(-0.6 + 0.6 * (i % 3), -0.6 + 0.6 * ((i / 3) % 3), -0.6 + 0.6 * (i / 9));
+      const Vec3<double> v(3 * scenes::unit_noise(rng), 3 * scenes::unit_noise(rng), 3 * scenes::unit_noise(rng));
+      scenes::sphere(w, 0.15, 1.0, x, Material<double>{e, 0.3}, v);
+    }
+    const double e0 = w.kinetic_energy() + w.potential_energy();
+    double worst = -1e300;
+    for (int i = 0; i < 1200; ++i) {
+      w.step(1.0 / 240.0);
+      worst = std::max(worst, w.diagnostics().total_energy() - e0);
+    }
+    INFO("e = " << e << ", largest excess over the initial energy " << worst);
+    CHECK(worst <= 1e-9 * std::abs(e0));
+    // Nothing left the box.
+    for (BodyId id = 6; id < w.body_count(); ++id) CHECK(w.state(id).x_world.cwiseAbs().maxCoeff() < L);
+  }
+}
+
+TEST_CASE("determinism: the same scene twice gives bit-identical states", "[world][determinism]") {
+  auto run = [] {
+    CollisionWorld<double> w;
+    scenes::pile(w, scenes::PileShape::box, 3);
+    for (int i = 0; i < 200; ++i) w.step(1.0 / 240.0);
+    return hash_states(w);
+  };
+  auto run_spheres = [] {
+    CollisionWorld<double> w;
+    scenes::pile(w, scenes::PileShape::sphere, 3);
+    for (int i = 0; i < 200; ++i) w.step(1.0 / 240.0);
+    return hash_states(w);
+  };
+  CHECK(run() == run());
+  CHECK(run_spheres() == run_spheres());
+}
+
+TEST_CASE("sleeping: a resting box sleeps, is not integrated, wakes on a force or a hit", "[world][sleep]") {
+  CollisionWorld<double> w;
+  scenes::ground(w);
+  const BodyId box = scenes::cube(w, 0.5, 1.0, Vec3<double>(0, 0, 0.25), Material<double>{0, 0.5});
+  for (int i = 0; i < 60; ++i) w.step(1.0 / 60.0);  // 1 s > time_to_sleep
+  REQUIRE(w.sleeping(box));
+  const auto asleep = w.state(box);
+  for (int i = 0; i < 30; ++i) w.step(1.0 / 60.0);
+  CHECK(w.state(box) == asleep);  // not integrated
+  CHECK(w.diagnostics().awake_bodies == 0);
+  w.apply_force(box, Vec3<double>(100, 0, 0));
+  CHECK_FALSE(w.sleeping(box));
+  w.step(1.0 / 60.0);
+  CHECK(w.velocity(box).x() > 0);
+  // Asleep again, then a falling ball wakes it.
+  for (int i = 0; i < 120; ++i) w.step(1.0 / 60.0);
+  REQUIRE(w.sleeping(box));
+  const BodyId ball = scenes::sphere(w, 0.1, 1.0, Vec3<double>(w.state(box).x_world.x(), 0, 1.0), Material<double>{0, 0.5});
+  bool woke = false;
+  for (int i = 0; i < 60 && !woke; ++i) {
+    w.step(1.0 / 60.0);
+    woke = !w.sleeping(box);
+  }
+  CHECK(woke);
+  CHECK(w.state(ball).x_world.z() > 0.5);  // it landed on the box, not through it
+}
+
+TEST_CASE("static bodies are never integrated, kinematic bodies move at their set velocity", "[world][types]") {
+  CollisionWorld<double> w;
+  const BodyId ground = scenes::ground(w);
+  BodyDesc<double> k;
+  k.type = BodyType::kinematic;
+  k.shape = Shape<double>{Box<double>{2.0, 2.0, 0.2}};
+  k.position = Vec3<double>(0, 0, 0.5);
+  k.velocity = Vec3<double>(0.5, 0, 0);
+  const BodyId paddle = w.add_body(k);
+  const BodyId box = scenes::cube(w, 0.2, 1.0, Vec3<double>(0, 0, 0.7), Material<double>{0, 0.8});
+  const auto g0 = w.state(ground);
+  for (int i = 0; i < 60; ++i) w.step(1.0 / 60.0);
+  CHECK(w.state(ground) == g0);
+  CHECK(w.state(paddle).x_world.x() == Approx(0.5).epsilon(1e-12));
+  // The box rides on the paddle (friction 0.8 > the acceleration needed): it moves with it.
+  CHECK(w.velocity(box).x() == Approx(0.5).epsilon(1e-6));
+  CHECK(w.state(box).x_world.z() == Approx(0.7).margin(1e-4));
+  CHECK_THROWS_AS(w.apply_force(ground, Vec3<double>::UnitX()), InvalidArgument);
+}
+
+TEST_CASE("a failed step with contacts restores every state", "[world][rollback]") {
+  CollisionWorld<double> w;
+  const auto ids = scenes::stack(w, 3);
+  for (int i = 0; i < 10; ++i) w.step(1.0 / 60.0);
+  const auto h0 = hash_states(w);
+  w.apply_force(ids[1], Vec3<double>(0, 0, 1e308));
+  CHECK_THROWS_AS(w.step(1e10), NumericalError);
+  CHECK(hash_states(w) == h0);
+  CHECK_THROWS_AS(w.step(-1.0), InvalidArgument);
+  CHECK(hash_states(w) == h0);
+}
+
+TEST_CASE("diagnostics: energy, momentum, contacts, penetration", "[world][diagnostics]") {
+  WorldSettings<double> settings;
+  settings.sleeping = false;  // a sleeping body's contact with the ground is not tested
+  CollisionWorld<double> w(settings);
+  const BodyId ball = scenes::bounce(w, 0.1, 1.0, 0.0);
+  w.step(1.0 / 240.0);
+  const auto& d = w.diagnostics();
+  CHECK(d.contact_count == 0);
+  CHECK(d.kinetic_energy == Approx(0.5 * std::pow(9.81 / 240.0, 2)));
+  CHECK(d.potential_energy == Approx(9.81 * w.state(ball).x_world.z()));
+  CHECK(d.linear_momentum.z() == Approx(-9.81 / 240.0));
+  for (int i = 0; i < 400; ++i) w.step(1.0 / 240.0);
+  CHECK(w.diagnostics().contact_count == 1);
+  CHECK(w.diagnostics().max_penetration < 1e-5);
+}

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rigid/collision.hpp"
+#include "rigid/mesh/primitives/tessellation.hpp"
 
 using namespace rigid;
 using T = double;
@@ -24,32 +25,6 @@ TriangleMesh<T> cube_mesh(const Vec3<T>& h) {
   return m;
 }
 
-// A non-convex terrain tile: a 16 x 16 grid of bumps, closed underneath by a box skirt.
-TriangleMesh<T> terrain(int n, T size) {
-  TriangleMesh<T> m;
-  auto height = [](T x, T y) { return T(0.05) * std::sin(T(3) * x) * std::cos(T(2) * y); };
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const T x = size * (T(i) / n - T(0.5)), y = size * (T(j) / n - T(0.5));
-      m.vertices.push_back(Vec3<T>(x, y, height(x, y)));
-    }
-  auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  // Skirt: one bottom vertex, triangles from each boundary edge down to it (closed, outward).
-  const auto bottom = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.push_back(Vec3<T>(0, 0, -1));
-  for (int i = 0; i < n; ++i) {
-    m.triangles.push_back({id(i + 1, 0), id(i, 0), bottom});
-    m.triangles.push_back({id(i, n), id(i + 1, n), bottom});
-    m.triangles.push_back({id(0, i), id(0, i + 1), bottom});
-    m.triangles.push_back({id(n, i + 1), id(n, i), bottom});
-  }
-  return m;
-}
 
 struct Entry {
   std::string name;
@@ -74,7 +49,7 @@ std::vector<Entry> kinds() {
           {"cylinder", Collider<T>(Cylinder<T>(0.5, 1)), 0.5},
           {"hull32", Collider<T>(make_convex_hull(cloud)), 0.5},
           {"cubemesh", Collider<T>(Mesh<T>(cube_mesh(Vec3<T>::Constant(0.5)))), 0.5},
-          {"terrain", Collider<T>(Mesh<T>(terrain(16, 4))), 0.0},
+          {"terrain", Collider<T>(Mesh<T>(tessellate::bumpy_terrain<T>(16, 4))), 0.0},
           {"ground", Collider<T>(HalfSpace<T>{}), 0.0}};
 }
 
@@ -92,6 +67,14 @@ void narrow(benchmark::State& state, const Entry& a, const Entry& b) {
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["contacts"] = double(n);
+}
+
+// Every body up or down by dz, so the broad phase refits each step as in a simulation.
+void move_all(BroadPhase<T>& bp, std::vector<Pose<T>>& poses, double dz) {
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    poses[i].position.z() += dz;
+    bp.set_pose(static_cast<BodyId>(i), poses[i]);
+  }
 }
 
 void broad_narrow(benchmark::State& state) {
@@ -116,11 +99,7 @@ void broad_narrow(benchmark::State& state) {
   int step = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const double dz = (step++ % 2 ? 1e-3 : -1e-3);
-    for (int i = 0; i < n; ++i) {
-      poses[static_cast<std::size_t>(i)].position.z() += dz;
-      bp.set_pose(static_cast<BodyId>(i), poses[static_cast<std::size_t>(i)]);
-    }
+    move_all(bp, poses, step++ % 2 ? 1e-3 : -1e-3);
     state.ResumeTiming();
     bp.contacts(out);
     benchmark::DoNotOptimize(out.data());
@@ -146,11 +125,7 @@ void broad_only(benchmark::State& state) {
   int step = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const double dz = (step++ % 2 ? 1e-3 : -1e-3);
-    for (int i = 0; i < n; ++i) {
-      poses[static_cast<std::size_t>(i)].position.z() += dz;
-      bp.set_pose(static_cast<BodyId>(i), poses[static_cast<std::size_t>(i)]);
-    }
+    move_all(bp, poses, step++ % 2 ? 1e-3 : -1e-3);
     state.ResumeTiming();
     bp.candidate_pairs(pairs);
     benchmark::DoNotOptimize(pairs.data());

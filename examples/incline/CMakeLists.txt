@@ -1,6 +1,4 @@
 if(NOT TARGET rigid_scenes OR NOT TARGET rigid::collision)
   return()
 endif()
-add_executable(incline main.cpp)
-target_include_directories(incline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(incline PRIVATE rigid_scenes CLI11::CLI11 nlohmann_json::nlohmann_json rigid_warnings)
+rigid_add_example(NAME incline LIBRARIES rigid_scenes)

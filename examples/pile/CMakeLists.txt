@@ -1,6 +1,4 @@
 if(NOT TARGET rigid_scenes OR NOT TARGET rigid::collision)
   return()
 endif()
-add_executable(pile main.cpp)
-target_include_directories(pile PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(pile PRIVATE rigid_scenes CLI11::CLI11 nlohmann_json::nlohmann_json rigid_warnings)
+rigid_add_example(NAME pile LIBRARIES rigid_scenes)

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "rigid/collision.hpp"
+#include "rigid/mesh/primitives/tessellation.hpp"
 
 namespace rigid::test {
 
@@ -59,28 +60,7 @@ TriangleMesh<T> l_prism_mesh(T h) {
 // the given size, closed underneath by triangles to one vertex at z = -1.
 template <Scalar T>
 TriangleMesh<T> terrain_mesh(int n, T size) {
-  TriangleMesh<T> m;
-  auto height = [](T x, T y) { return T(0.05) * std::sin(T(3) * x) * std::cos(T(2) * y); };
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const T x = size * (T(i) / T(n) - T(0.5)), y = size * (T(j) / T(n) - T(0.5));
-      m.vertices.push_back(Vec3<T>(x, y, height(x, y)));
-    }
-  auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  const auto bottom = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.push_back(Vec3<T>(T(0), T(0), T(-1)));
-  for (int i = 0; i < n; ++i) {
-    m.triangles.push_back({id(i + 1, 0), id(i, 0), bottom});
-    m.triangles.push_back({id(i, n), id(i + 1, n), bottom});
-    m.triangles.push_back({id(0, i), id(0, i + 1), bottom});
-    m.triangles.push_back({id(n, i + 1), id(n, i), bottom});
-  }
-  return m;
+  return tessellate::bumpy_terrain<T>(n, size);
 }
 
 template <Scalar T>

@@ -72,6 +72,27 @@ std::vector<BodyId> stack(W& world, int n, typename W::Scalar side = 1) {
   return ids;
 }
 
+// pyramid: `base` cubes of side s (1 kg) in the bottom row, one fewer in each row above, in
+// the x-z plane, each row's cubes centred over the gaps of the row below, exactly touching, at
+// rest, friction 0.5, restitution 0 (base 20: 210 boxes; base 10: a 10-layer pyramid of 55).
+// Neighbours in a row are `gap` sides apart, so side faces do not touch. Ids bottom row first.
+template <typename W>
+std::vector<BodyId> pyramid(W& world, int base, typename W::Scalar side = 1, typename W::Scalar gap = 0.05) {
+  using T = typename W::Scalar;
+  world.reserve(std::size_t(base) * std::size_t(base + 1) / 2 + 1);
+  ground(world, T(0.5), T(0));
+  std::vector<BodyId> ids;
+  const T pitch = side + gap * side;
+  for (int row = 0; row < base; ++row) {
+    const int count = base - row;
+    const T x0 = -T(0.5) * pitch * T(count - 1);
+    for (int i = 0; i < count; ++i)
+      ids.push_back(cube(world, side, T(1), Vec3<T>(x0 + T(i) * pitch, T(0), side / T(2) + T(row) * side),
+                         Material<T>{T(0), T(0.5)}));
+  }
+  return ids;
+}
+
 // A deterministic pseudo-random number in [-1, 1] (SplitMix64, Steele et al. 2014), so the
 // pile is the same on every platform and scalar.
 inline double unit_noise(std::uint64_t& state) {

@@ -6,6 +6,7 @@
 
 #include "rigid/math/quaternion.hpp"
 #include "rigid/math/so3.hpp"
+#include "rigid/math/symmetric_eigen.hpp"
 
 using namespace rigid;
 
@@ -73,4 +74,40 @@ TEMPLATE_TEST_CASE("orthonormalize returns the nearest rotation to a perturbed o
   const Eigen::JacobiSVD<Mat3<T>> svd(R + T(1e-3) * P, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Mat3<T> polar = svd.matrixU() * svd.matrixV().transpose();
   CHECK((A - polar).norm() <= 64 * eps);
+}
+
+TEMPLATE_TEST_CASE("symmetric_eigen recovers the spectrum and eigenvectors of Q D Q^T", "[math]", float, double,
+                   long double) {
+  using T = TestType;
+  const T eps = std::numeric_limits<T>::epsilon();
+  // A 3x3 with known spectrum: D = diag(1, 2.5, 7) rotated by a generic Q (exact rotation from
+  // so3_exp); Jacobi's eigenvalues are accurate to a few eps relative to |A| (Golub and Van
+  // Loan §8.5.4), the eigenvectors to eps |A| / gap with gaps >= 1.5 here.
+  const Mat3<T> Q = so3_exp<T>(Vec3<T>(T(0.4), T(-1.2), T(0.7)));
+  const Vec3<T> d(T(7), T(1), T(2.5));
+  const Mat3<T> A = Q * d.asDiagonal() * Q.transpose();
+  const auto eig = symmetric_eigen<T, 3>(A);
+  CHECK(std::abs(eig.values[0] - T(1)) <= 32 * eps * T(7));
+  CHECK(std::abs(eig.values[1] - T(2.5)) <= 32 * eps * T(7));
+  CHECK(std::abs(eig.values[2] - T(7)) <= 32 * eps * T(7));
+  const int column_of[3] = {1, 2, 0};  // Q's column holding each ascending eigenvalue
+  for (int k = 0; k < 3; ++k)
+    CHECK(std::abs(std::abs(eig.vectors.col(k).dot(Q.col(column_of[k]))) - T(1)) <= 64 * eps * T(7) / T(1.5));
+  CHECK((eig.vectors.transpose() * eig.vectors - Mat3<T>::Identity()).norm() <= 32 * eps);
+
+  // A singular 4x4 (rank 3, the shape of a box's four coplanar contact rows): the zero
+  // eigenvalue comes out at round-off and V diag(values) V^T rebuilds the matrix.
+  using Mat4 = Eigen::Matrix<T, 4, 4>;
+  Eigen::Matrix<T, 4, 3> B;
+  B << T(1), T(0.5), T(-0.5), T(1), T(-0.5), T(0.5), T(1), T(0.5), T(0.5), T(1), T(-0.5), T(-0.5);
+  const Mat4 K = B * B.transpose();
+  const auto e4 = symmetric_eigen<T, 4>(K);
+  const T scale = K.norm();
+  CHECK(std::abs(e4.values[0]) <= 32 * eps * scale);
+  CHECK(e4.values[1] > T(0.1));
+  CHECK((e4.vectors * e4.values.asDiagonal() * e4.vectors.transpose() - K).norm() <= 32 * eps * scale);
+
+  // Already diagonal with a repeated value: returned as is, sorted.
+  const auto ed = symmetric_eigen<T, 3>(Mat3<T>(Vec3<T>(T(3), T(1), T(3)).asDiagonal()));
+  CHECK(ed.values == Vec3<T>(T(1), T(3), T(3)));
 }

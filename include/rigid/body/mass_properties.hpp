@@ -5,9 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
-
 #include "rigid/error.hpp"
+#include "rigid/math/symmetric_eigen.hpp"
 #include "rigid/math/types.hpp"
 
 namespace rigid {
@@ -116,9 +115,7 @@ class MassProperties {
     if (asymmetry > tolerance() * scale)
       throw InvalidArgument(detail::concat("inertia tensor is not symmetric (max |I - I^T| = ",
                                            asymmetry, "):\n", I));
-    const Eigen::SelfAdjointEigenSolver<Mat3<T>> solver(T(0.5) * (I + I.transpose()),
-                                                        Eigen::EigenvaluesOnly);
-    const Vec3<T> moments = solver.eigenvalues();  // ascending
+    const Vec3<T> moments = symmetric_eigen<T, 3>(T(0.5) * (I + I.transpose())).values;  // ascending
     if (!(moments[0] > T(0)))
       throw InvalidArgument(detail::concat("inertia tensor is not positive definite: principal moments ",
                                            moments.transpose()));

@@ -54,11 +54,10 @@
 #include <array>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-
 #include "rigid/body/mass_properties.hpp"
 #include "rigid/body/state.hpp"
 #include "rigid/math/elliptic.hpp"
+#include "rigid/math/symmetric_eigen.hpp"
 #include "rigid/math/so3.hpp"
 
 namespace rigid {
@@ -83,9 +82,9 @@ template <Scalar T>
     out.moments = I_body.diagonal();
     return out;
   }
-  const Eigen::SelfAdjointEigenSolver<Mat3<T>> solver(I_body);
-  out.moments = solver.eigenvalues();
-  out.V = solver.eigenvectors();
+  const auto eig = symmetric_eigen<T, 3>(I_body);
+  out.moments = eig.values;
+  out.V = eig.vectors;
   if (out.V.determinant() < T(0)) out.V.col(2) = -out.V.col(2);
   out.body_axes_are_principal = false;
   return out;

@@ -19,9 +19,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-
 #include "rigid/error.hpp"
+#include "rigid/math/symmetric_eigen.hpp"
 #include "rigid/math/types.hpp"
 
 namespace rigid {
@@ -59,13 +58,11 @@ template <Scalar T>
 [[nodiscard]] PrincipalAxes<T> principal_axes(const Mat3<T>& inertia) {
   if (!inertia.allFinite())
     throw InvalidArgument(detail::concat("inertia tensor has a non-finite entry:\n", inertia));
-  const Eigen::SelfAdjointEigenSolver<Mat3<T>> solver(T(0.5) * (inertia + inertia.transpose()));
-  if (solver.info() != Eigen::Success)
-    throw NumericalError(detail::concat("eigen-decomposition of the inertia tensor failed:\n", inertia));
+  const auto eig = symmetric_eigen<T, 3>(T(0.5) * (inertia + inertia.transpose()));
 
   PrincipalAxes<T> out;
-  out.moments = solver.eigenvalues();
-  const Mat3<T>& V = solver.eigenvectors();
+  out.moments = eig.values;
+  const Mat3<T>& V = eig.vectors;
   const Vec3<T>& m = out.moments;
   const T gap = std::sqrt(std::numeric_limits<T>::epsilon()) *
                 std::max(std::abs(m[0]), std::abs(m[2]));

@@ -35,10 +35,9 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
 #include "rigid/collision/contact.hpp"
 #include "rigid/math/so3.hpp"
+#include "rigid/math/symmetric_eigen.hpp"
 #include "rigid/response/impulse.hpp"
 
 namespace rigid {
@@ -258,12 +257,11 @@ class ContactSolver {
         K(i, j) = (A.inv_mass + B.inv_mass) * c[i].n.dot(c[j].n) + cai.dot(A.inv_inertia * caj) + cbi.dot(B.inv_inertia * cbj);
       }
     }
-    const Eigen::SelfAdjointEigenSolver<Mat4> eig(K);
-    const Vec4 ev = eig.eigenvalues();
-    const T cut = ev.cwiseAbs().maxCoeff() * T(1e3) * std::numeric_limits<T>::epsilon();
+    const auto eig = symmetric_eigen(K);
+    const T cut = eig.values.cwiseAbs().maxCoeff() * T(1e3) * std::numeric_limits<T>::epsilon();
     Vec4 inv;
-    for (int k = 0; k < 4; ++k) inv[k] = ev[k] > cut ? T(1) / ev[k] : T(0);
-    return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+    for (int k = 0; k < 4; ++k) inv[k] = eig.values[k] > cut ? T(1) / eig.values[k] : T(0);
+    return eig.vectors * inv.asDiagonal() * eig.vectors.transpose();
   }
 
   // One block update of the normal impulses acc(i) of a manifold; false (nothing changed) if

@@ -37,7 +37,6 @@
 
 #include "rigid/collision/contact.hpp"
 #include "rigid/math/so3.hpp"
-#include "rigid/math/symmetric_eigen.hpp"
 #include "rigid/response/impulse.hpp"
 
 namespace rigid {
@@ -48,6 +47,64 @@ struct SolverBody {
   Vec3<T> x = Vec3<T>::Zero();             // centre of mass (moved by the position pass)
   Mat3<T> R = Mat3<T>::Identity();         // orientation (moved by the position pass)
 };
+
+// One velocity row of a contact: the relative velocity along a direction, v_row = J u with
+// u = (vA, wA, vB, wB), J = (d, ra x d, -d, -(rb x d)), and the images M^-1 J^T that an
+// impulse along the row applies. Computed once a step, so an iteration of the solver is a few
+// dot products and axpys, with no cross product or 3x3 product left in it (the layout of
+// Bullet's btSolverConstraint and of Box2D's contact points; Catto, GDC 2009).
+template <Scalar T>
+struct VelocityRow {
+  Vec3<T> lin = Vec3<T>::Zero();              // d (zero for the twist row)
+  Vec3<T> ang_a = Vec3<T>::Zero(), ang_b = Vec3<T>::Zero();          // ra x d, rb x d (n, n for twist)
+  Vec3<T> inv_ang_a = Vec3<T>::Zero(), inv_ang_b = Vec3<T>::Zero();  // IA^-1 (ra x d), IB^-1 (rb x d)
+  T k_a{}, k_b{};                            // each body's share of J M^-1 J^T
+  T mass{};                                  // 1 / (k_a + k_b), 0 if no body can respond
+};
+
+template <Scalar T>
+[[nodiscard]] VelocityRow<T> make_row(const ImpulseBody<T>& A, const Vec3<T>& ra, const ImpulseBody<T>& B,
+                                      const Vec3<T>& rb, const Vec3<T>& d) {
+  VelocityRow<T> r;
+  r.lin = d;
+  r.ang_a = ra.cross(d);
+  r.ang_b = rb.cross(d);
+  r.inv_ang_a.noalias() = A.inv_inertia * r.ang_a;
+  r.inv_ang_b.noalias() = B.inv_inertia * r.ang_b;
+  r.k_a = A.inv_mass + r.ang_a.dot(r.inv_ang_a);
+  r.k_b = B.inv_mass + r.ang_b.dot(r.inv_ang_b);
+  const T k = r.k_a + r.k_b;
+  r.mass = k > T(0) ? T(1) / k : T(0);
+  return r;
+}
+
+// The twist row of a manifold: relative spin about n.
+template <Scalar T>
+[[nodiscard]] VelocityRow<T> make_twist_row(const ImpulseBody<T>& A, const ImpulseBody<T>& B, const Vec3<T>& n) {
+  VelocityRow<T> r;
+  r.ang_a = r.ang_b = n;
+  r.inv_ang_a.noalias() = A.inv_inertia * n;
+  r.inv_ang_b.noalias() = B.inv_inertia * n;
+  r.k_a = n.dot(r.inv_ang_a);
+  r.k_b = n.dot(r.inv_ang_b);
+  const T k = r.k_a + r.k_b;
+  r.mass = k > T(0) ? T(1) / k : T(0);
+  return r;
+}
+
+template <Scalar T>
+[[nodiscard]] inline T row_velocity(const VelocityRow<T>& r, const ImpulseBody<T>& A, const ImpulseBody<T>& B) {
+  return r.lin.dot(A.v - B.v) + r.ang_a.dot(A.w) - r.ang_b.dot(B.w);
+}
+
+// An impulse `lambda` along the row: +lambda d on A, -lambda d on B.
+template <Scalar T>
+inline void apply_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>& B, T lambda) {
+  A.v += (A.inv_mass * lambda) * r.lin;
+  A.w += lambda * r.inv_ang_a;
+  B.v -= (B.inv_mass * lambda) * r.lin;
+  B.w -= lambda * r.inv_ang_b;
+}
 
 template <Scalar T>
 struct ContactConstraint {
@@ -72,6 +129,7 @@ struct ContactConstraint {
   Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  // centroid minus centres of mass
   T mass_twist{}, twist_radius{}, impulse_twist{};
   std::uint32_t manifold_count = 1;
+  VelocityRow<T> row_n, row_t1, row_t2, row_twist;  // set by prepare() / prepare_friction()
 };
 
 template <Scalar T>
@@ -112,10 +170,13 @@ class ContactSolver {
       c.ra = p - A.x;
       c.rb = p - B.x;
       tangent_basis(c.n, c.t1, c.t2);
-      c.mass_n = inverse_mass_of(inverse_effective_mass(A.dyn, c.ra, B.dyn, c.rb, c.n));
-      c.mass_t1 = inverse_mass_of(inverse_effective_mass(A.dyn, c.ra, B.dyn, c.rb, c.t1));
-      c.mass_t2 = inverse_mass_of(inverse_effective_mass(A.dyn, c.ra, B.dyn, c.rb, c.t2));
-      c.approach = c.n.dot(relative_velocity(A.dyn, c.ra, B.dyn, c.rb));
+      c.row_n = make_row(A.dyn, c.ra, B.dyn, c.rb, c.n);
+      c.row_t1 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t1);
+      c.row_t2 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t2);
+      c.mass_n = c.row_n.mass;
+      c.mass_t1 = c.row_t1.mass;
+      c.mass_t2 = c.row_t2.mass;
+      c.approach = row_velocity(c.row_n, A.dyn, B.dyn);
       c.bias = T(0);
     }
     (void)s;
@@ -130,8 +191,7 @@ class ContactSolver {
       for (const auto& c : cs) {
         ImpulseBody<T>& A = bodies[c.a].dyn;
         ImpulseBody<T>& B = bodies[c.b].dyn;
-        const T vn = c.n.dot(relative_velocity(A, c.ra, B, c.rb));
-        if (!(vn < -s.restitution_threshold)) continue;
+        if (!(row_velocity(c.row_n, A, B) < -s.restitution_threshold)) continue;
         resolve_impact(A, c.ra, B, c.rb, c.n, c.restitution, c.friction);
         any = true;
         ++applied;
@@ -145,21 +205,13 @@ class ContactSolver {
     for (const auto& c : cs) {
       ImpulseBody<T>& A = bodies[c.a].dyn;
       ImpulseBody<T>& B = bodies[c.b].dyn;
-      if (c.impulse_n != T(0)) apply_impulse(A, c.ra, B, c.rb, Vec3<T>(c.impulse_n * c.n));
-      const Vec3<T> F = c.impulse_t1 * c.t1 + c.impulse_t2 * c.t2;
-      if (c.central) {
-        apply_impulse(A, c.rca, B, c.rcb, F);
-        apply_twist(A, B, c.n, c.impulse_twist);
-      } else if (c.point_friction) {
-        apply_impulse(A, c.ra, B, c.rb, F);
+      if (c.impulse_n != T(0)) apply_row(c.row_n, A, B, c.impulse_n);
+      if (c.central || c.point_friction) {
+        if (c.impulse_t1 != T(0)) apply_row(c.row_t1, A, B, c.impulse_t1);
+        if (c.impulse_t2 != T(0)) apply_row(c.row_t2, A, B, c.impulse_t2);
       }
+      if (c.central && c.impulse_twist != T(0)) apply_row(c.row_twist, A, B, c.impulse_twist);
     }
-  }
-
-  static void apply_twist(ImpulseBody<T>& A, ImpulseBody<T>& B, const Vec3<T>& n, T tau) {
-    if (tau == T(0)) return;
-    A.w += A.inv_inertia * (tau * n);
-    B.w -= B.inv_inertia * (tau * n);
   }
 
   // Marks manifolds (runs of one pair) and sets up their central friction rows; impulses of
@@ -197,27 +249,46 @@ class ContactSolver {
       c.twist_radius = radius / T(count);
       c.central = true;
       c.point_friction = false;
-      c.mass_t1 = inverse_mass_of(inverse_effective_mass(A, c.rca, B, c.rcb, c.t1));
-      c.mass_t2 = inverse_mass_of(inverse_effective_mass(A, c.rca, B, c.rcb, c.t2));
-      c.mass_twist = inverse_mass_of(c.n.dot(A.inv_inertia * c.n) + c.n.dot(B.inv_inertia * c.n));
+      c.row_t1 = make_row(A, c.rca, B, c.rcb, c.t1);
+      c.row_t2 = make_row(A, c.rca, B, c.rcb, c.t2);
+      c.row_twist = make_twist_row(A, B, c.n);
+      c.mass_t1 = c.row_t1.mass;
+      c.mass_t2 = c.row_t2.mass;
+      c.mass_twist = c.row_twist.mass;
     }
   }
 
-  // The friction rows of one manifold (central) or one point, bounded by mu * normal_sum.
-  // With `fresh_masses` the effective masses are recomputed for the bodies given (the shock
-  // pass freezes one side).
+  // Which bodies an update may move: the shock pass freezes the lower side of a contact.
+  struct Movable {
+    bool a = true, b = true;
+  };
+
+  // 1 / (the row's J M^-1 J^T over the bodies that move), 0 if neither can.
+  static T row_mass(const VelocityRow<T>& r, Movable mv) {
+    if (mv.a && mv.b) return r.mass;
+    return inverse_mass_of((mv.a ? r.k_a : T(0)) + (mv.b ? r.k_b : T(0)));
+  }
+
+  static void push_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>& B, T lambda, Movable mv) {
+    if (mv.a) {
+      A.v += (A.inv_mass * lambda) * r.lin;
+      A.w += lambda * r.inv_ang_a;
+    }
+    if (mv.b) {
+      B.v -= (B.inv_mass * lambda) * r.lin;
+      B.w -= lambda * r.inv_ang_b;
+    }
+  }
+
+  // The friction rows of one manifold (central) or one point, bounded by mu * normal_sum: both
+  // tangents from the same relative velocity, then the 2-vector clamped to the Coulomb disc.
   static void solve_manifold_friction(ContactConstraint<T>& c, ImpulseBody<T>& A, ImpulseBody<T>& B, T normal_sum,
-                                      bool fresh_masses) {
+                                      Movable mv) {
     if (!(c.friction > T(0))) return;
     if (!c.central && !c.point_friction) return;
-    const Vec3<T>& ra = c.central ? c.rca : c.ra;
-    const Vec3<T>& rb = c.central ? c.rcb : c.rb;
-    const T m1 = fresh_masses ? inverse_mass_of(inverse_effective_mass(A, ra, B, rb, c.t1)) : c.mass_t1;
-    const T m2 = fresh_masses ? inverse_mass_of(inverse_effective_mass(A, ra, B, rb, c.t2)) : c.mass_t2;
-    const Vec3<T> dv = relative_velocity(A, ra, B, rb);
     const T old1 = c.impulse_t1, old2 = c.impulse_t2;
-    T new1 = old1 - m1 * dv.dot(c.t1);
-    T new2 = old2 - m2 * dv.dot(c.t2);
+    T new1 = old1 - row_mass(c.row_t1, mv) * row_velocity(c.row_t1, A, B);
+    T new2 = old2 - row_mass(c.row_t2, mv) * row_velocity(c.row_t2, A, B);
     const T max_t = c.friction * normal_sum;
     const T len2 = new1 * new1 + new2 * new2;
     if (len2 > max_t * max_t) {
@@ -227,14 +298,14 @@ class ContactSolver {
     }
     c.impulse_t1 = new1;
     c.impulse_t2 = new2;
-    apply_impulse(A, ra, B, rb, Vec3<T>((new1 - old1) * c.t1 + (new2 - old2) * c.t2));
+    push_row(c.row_t1, A, B, new1 - old1, mv);
+    push_row(c.row_t2, A, B, new2 - old2, mv);
     if (c.central) {
-      const T mt = fresh_masses ? inverse_mass_of(c.n.dot(A.inv_inertia * c.n) + c.n.dot(B.inv_inertia * c.n)) : c.mass_twist;
-      const T spin = c.n.dot(A.w - B.w);
       const T max_twist = max_t * c.twist_radius;
       const T old = c.impulse_twist;
-      c.impulse_twist = std::clamp(old - mt * spin, -max_twist, max_twist);
-      apply_twist(A, B, c.n, c.impulse_twist - old);
+      c.impulse_twist =
+          std::clamp(old - row_mass(c.row_twist, mv) * row_velocity(c.row_twist, A, B), -max_twist, max_twist);
+      push_row(c.row_twist, A, B, c.impulse_twist - old, mv);
     }
   }
 
@@ -242,41 +313,76 @@ class ContactSolver {
   using Vec4 = Eigen::Matrix<T, 4, 1>;
   static constexpr int max_block = 4;
 
-  // The pseudo-inverse of the normal rows' coupling matrix K_ij = n.(dv at i per unit impulse
-  // at j) of one manifold (2 to 4 points of one pair), padded with the identity. Four coplanar
-  // points on a rigid pair constrain only 3 motions, so K is singular: the pseudo-inverse picks
-  // the least-norm impulses, which are symmetric for a symmetric manifold (a box lying flat
-  // gets four equal corner impulses). This is the block solver of Box2D (b2ContactSolver, two
-  // points, by enumeration) carried to up to four points, the all-points-active case only.
-  static Mat4 block_pinv(const ContactConstraint<T>* c, int count, const ImpulseBody<T>& A, const ImpulseBody<T>& B) {
-    Mat4 K = Mat4::Identity();
+  // The normal rows' coupling K_ij = J_i M^-1 J_j^T of one manifold (2 to 4 points of one pair)
+  // over the bodies that move, inverted in regularised form (K + eps_K E)^-1 and padded with
+  // zeros. Four coplanar points on a rigid pair constrain only 3 motions, so K is singular. The
+  // residual v_n = J u the block acts on lies in the range of K (the rows of J span it), where
+  // the regularised inverse is the pseudo-inverse to a relative O(eps_K / lambda_min): the
+  // least-norm impulses, symmetric for a symmetric manifold (a box lying flat gets four equal
+  // corner impulses). eps_K = sqrt(machine eps) times the mean diagonal balances that error
+  // against the round-off the inverse amplifies along the null direction (both ~1e-8 in double),
+  // and the solver's iterations remove what is left. This is Box2D's two-point block solver
+  // (b2ContactSolver, by enumeration) carried to four points, the all-points-active case only;
+  // K + eps_K E is positive definite, so a Cholesky factor does (no eigen-decomposition).
+  static Mat4 block_inverse(const ContactConstraint<T>* c, int count, const ImpulseBody<T>& A,
+                            const ImpulseBody<T>& B, Movable mv) {
+    const T inv_mass = (mv.a ? A.inv_mass : T(0)) + (mv.b ? B.inv_mass : T(0));
+    Mat4 K = Mat4::Zero();
+    T trace = T(0);
     for (int i = 0; i < count; ++i) {
-      const Vec3<T> cai = c[i].ra.cross(c[i].n), cbi = c[i].rb.cross(c[i].n);
-      for (int j = 0; j < count; ++j) {
-        const Vec3<T> caj = c[j].ra.cross(c[j].n), cbj = c[j].rb.cross(c[j].n);
-        K(i, j) = (A.inv_mass + B.inv_mass) * c[i].n.dot(c[j].n) + cai.dot(A.inv_inertia * caj) + cbi.dot(B.inv_inertia * cbj);
+      const VelocityRow<T>& ri = c[i].row_n;
+      for (int j = 0; j <= i; ++j) {
+        const VelocityRow<T>& rj = c[j].row_n;
+        K(i, j) = inv_mass * ri.lin.dot(rj.lin) + (mv.a ? ri.ang_a.dot(rj.inv_ang_a) : T(0)) +
+                  (mv.b ? ri.ang_b.dot(rj.inv_ang_b) : T(0));
+      }
+      trace += K(i, i);
+    }
+    const T reg = std::sqrt(std::numeric_limits<T>::epsilon()) * trace / T(count);
+    if (!(reg > T(0))) return Mat4::Zero();  // neither body can move
+    Mat4 L = Mat4::Zero();  // K + reg E = L L^T, lower triangle of K read
+    for (int j = 0; j < count; ++j) {
+      T d = K(j, j) + reg;
+      for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+      L(j, j) = std::sqrt(d);
+      for (int i = j + 1; i < count; ++i) {
+        T v = K(i, j);
+        for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+        L(i, j) = v / L(j, j);
       }
     }
-    const auto eig = symmetric_eigen(K);
-    const T cut = eig.values.cwiseAbs().maxCoeff() * T(1e3) * std::numeric_limits<T>::epsilon();
-    Vec4 inv;
-    for (int k = 0; k < 4; ++k) inv[k] = eig.values[k] > cut ? T(1) / eig.values[k] : T(0);
-    return eig.vectors * inv.asDiagonal() * eig.vectors.transpose();
+    Mat4 Li = Mat4::Zero();  // L^-1, lower triangular
+    for (int j = 0; j < count; ++j) {
+      Li(j, j) = T(1) / L(j, j);
+      for (int i = j + 1; i < count; ++i) {
+        T v = T(0);
+        for (int k = j; k < i; ++k) v -= L(i, k) * Li(k, j);
+        Li(i, j) = v / L(i, i);
+      }
+    }
+    Mat4 inv = Mat4::Zero();  // (L L^T)^-1 = L^-T L^-1
+    for (int i = 0; i < count; ++i)
+      for (int j = 0; j <= i; ++j) {
+        T v = T(0);
+        for (int k = i; k < count; ++k) v += Li(k, i) * Li(k, j);
+        inv(i, j) = inv(j, i) = v;
+      }
+    return inv;
   }
 
   // One block update of the normal impulses acc(i) of a manifold; false (nothing changed) if
   // the least-norm solution would make an impulse negative (the caller then goes point by point).
   template <typename Acc>
-  static bool block_normal(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& pinv,
-                           Acc&& acc) {
+  static bool block_normal(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& inv,
+                           Movable mv, Acc&& acc) {
     Vec4 vn = Vec4::Zero();
-    for (int i = 0; i < count; ++i) vn[i] = c[i].n.dot(relative_velocity(A, c[i].ra, B, c[i].rb)) - c[i].bias;
-    const Vec4 d = -(pinv * vn);
+    for (int i = 0; i < count; ++i) vn[i] = row_velocity(c[i].row_n, A, B) - c[i].bias;
+    const Vec4 d = -(inv * vn);
     for (int i = 0; i < count; ++i)
       if (acc(i) + d[i] < T(0)) return false;
     for (int i = 0; i < count; ++i) {
       acc(i) += d[i];
-      apply_impulse(A, c[i].ra, B, c[i].rb, Vec3<T>(d[i] * c[i].n));
+      push_row(c[i].row_n, A, B, d[i], mv);
     }
     return true;
   }
@@ -290,17 +396,18 @@ class ContactSolver {
   }
 
   static void prepare_blocks(const std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
-                             const std::vector<std::uint32_t>& starts, std::vector<Mat4>& pinvs) {
-    pinvs.resize(starts.empty() ? 0 : starts.size() - 1);
+                             const std::vector<std::uint32_t>& starts, std::vector<Mat4>& blocks) {
+    blocks.resize(starts.empty() ? 0 : starts.size() - 1);
     for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
       const int count = int(starts[m + 1] - starts[m]);
+      const auto& c = cs[starts[m]];
       if (count >= 2 && count <= max_block)
-        pinvs[m] = block_pinv(&cs[starts[m]], count, bodies[cs[starts[m]].a].dyn, bodies[cs[starts[m]].b].dyn);
+        blocks[m] = block_inverse(&c, count, bodies[c.a].dyn, bodies[c.b].dyn, Movable{});
     }
   }
 
   static void solve_velocities(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
-                               int iterations, const std::vector<std::uint32_t>& starts, const std::vector<Mat4>& pinvs) {
+                               int iterations, const std::vector<std::uint32_t>& starts, const std::vector<Mat4>& blocks) {
     for (int it = 0; it < iterations; ++it) {
       for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
         const std::uint32_t first = starts[m], last = starts[m + 1];
@@ -309,17 +416,16 @@ class ContactSolver {
         ImpulseBody<T>& B = bodies[cs[first].b].dyn;
         T normal_sum = 0;
         for (std::uint32_t k = first; k < last; ++k) normal_sum += cs[k].impulse_n;
-        if (count >= 2) solve_manifold_friction(cs[first], A, B, normal_sum, false);
-        else solve_manifold_friction(cs[first], A, B, cs[first].impulse_n, false);
+        solve_manifold_friction(cs[first], A, B, normal_sum, Movable{});
         if (count >= 2 && count <= max_block &&
-            block_normal(&cs[first], count, A, B, pinvs[m], [&](int i) -> T& { return cs[first + i].impulse_n; }))
+            block_normal(&cs[first], count, A, B, blocks[m], Movable{},
+                         [&](int i) -> T& { return cs[first + i].impulse_n; }))
           continue;
         for (std::uint32_t k = first; k < last; ++k) {
           ContactConstraint<T>& c = cs[k];
-          const T vn = c.n.dot(relative_velocity(A, c.ra, B, c.rb));
           const T old = c.impulse_n;
-          c.impulse_n = std::max(old + c.mass_n * (c.bias - vn), T(0));  // bias = 0: resting
-          apply_impulse(A, c.ra, B, c.rb, Vec3<T>((c.impulse_n - old) * c.n));
+          c.impulse_n = std::max(old + c.row_n.mass * (c.bias - row_velocity(c.row_n, A, B)), T(0));  // bias = 0: resting
+          apply_row(c.row_n, A, B, c.impulse_n - old);
         }
       }
     }
@@ -333,10 +439,10 @@ class ContactSolver {
   // count left over in the stack below, which is what lets a tall stack stand still: plain
   // Gauss-Seidel needs O(levels^2) iterations from a cold start. The pass continues the
   // accumulated impulses (total normal impulse >= 0, friction within mu times it), so the
-  // next step warm-starts from what the stack needed. `order` and `extra` are scratch.
+  // next step warm-starts from what the stack needed. `order` and `blocks` are scratch.
   static void shock_propagation(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                                 const std::vector<int>& level, int iterations, const std::vector<std::uint32_t>& starts,
-                                std::vector<std::uint32_t>& order, std::vector<T>& extra) {
+                                std::vector<std::uint32_t>& order, std::vector<Mat4>& blocks) {
     order.clear();
     auto key = [&](std::uint32_t m) { return std::max(level[cs[starts[m]].a], level[cs[starts[m]].b]); };
     for (std::uint32_t m = 0; m + 1 < starts.size(); ++m) {
@@ -344,40 +450,40 @@ class ContactSolver {
       if (level[c.a] >= 0 && level[c.b] >= 0 && key(m) > 0) order.push_back(m);
     }
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y); });
-    extra.assign(cs.size(), T(0));
+    blocks.resize(order.size());
     std::size_t first = 0;
     while (first < order.size()) {
       const int L = key(order[first]);
       std::size_t last = first;
       while (last < order.size() && key(order[last]) == L) ++last;
+      auto movable = [&](const ContactConstraint<T>& c) { return Movable{level[c.a] >= L, level[c.b] >= L}; };
+      for (std::size_t k = first; k < last; ++k) {
+        const std::uint32_t f = starts[order[k]];
+        const int count = int(starts[order[k] + 1] - f);
+        if (count >= 2 && count <= max_block)
+          blocks[k] = block_inverse(&cs[f], count, bodies[cs[f].a].dyn, bodies[cs[f].b].dyn, movable(cs[f]));
+      }
       for (int it = 0; it < iterations; ++it) {
         for (std::size_t k = first; k < last; ++k) {
-          const std::uint32_t m = order[k], f = starts[m];
-          const int count = int(starts[m + 1] - f);
+          const std::uint32_t f = starts[order[k]];
+          const int count = int(starts[order[k] + 1] - f);
           ContactConstraint<T>* c = &cs[f];
-          ImpulseBody<T> frozen_a, frozen_b;
-          auto freeze = [](ImpulseBody<T>& copy, const ImpulseBody<T>& body) -> ImpulseBody<T>& {
-            copy = body;
-            copy.inv_mass = T(0);
-            copy.inv_inertia.setZero();
-            return copy;
-          };
-          ImpulseBody<T>& A = level[c->a] < L ? freeze(frozen_a, bodies[c->a].dyn) : bodies[c->a].dyn;
-          ImpulseBody<T>& B = level[c->b] < L ? freeze(frozen_b, bodies[c->b].dyn) : bodies[c->b].dyn;
+          const Movable mv = movable(*c);
+          ImpulseBody<T>& A = bodies[c->a].dyn;
+          ImpulseBody<T>& B = bodies[c->b].dyn;
           T normal_sum = 0;
           for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
-          solve_manifold_friction(c[0], A, B, normal_sum, true);
+          solve_manifold_friction(c[0], A, B, normal_sum, mv);
           if (count >= 2 && count <= max_block &&
-              block_normal(c, count, A, B, block_pinv(c, count, A, B), [&](int i) -> T& { return c[i].impulse_n; }))
+              block_normal(c, count, A, B, blocks[k], mv, [&](int i) -> T& { return c[i].impulse_n; }))
             continue;
           for (int i = 0; i < count; ++i) {
-            const T kn = inverse_effective_mass(A, c[i].ra, B, c[i].rb, c[i].n);
-            if (!(kn > T(0))) continue;
-            const T vn = c[i].n.dot(relative_velocity(A, c[i].ra, B, c[i].rb));
+            const T mass = row_mass(c[i].row_n, mv);
+            if (!(mass > T(0))) continue;
             T& acc = c[i].impulse_n;
             const T old = acc;
-            acc = std::max(old - vn / kn, T(0));
-            apply_impulse(A, c[i].ra, B, c[i].rb, Vec3<T>((acc - old) * c[i].n));
+            acc = std::max(old - mass * row_velocity(c[i].row_n, A, B), T(0));
+            push_row(c[i].row_n, A, B, acc - old, mv);
           }
         }
       }
@@ -424,7 +530,6 @@ class ContactSolver {
 
  private:
   static T inverse_mass_of(T k) { return k > T(0) ? T(1) / k : T(0); }
-  static T inverse_or_zero(T k) { return inverse_mass_of(k); }
 };
 
 }  // namespace rigid

@@ -509,13 +509,13 @@ class World {
     // 4. warm start and velocity iterations
     if (settings_.warm_starting) ContactSolver<T>::warm_start(constraints_, solver_bodies_);
     else for (auto& c : constraints_) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
-    ContactSolver<T>::prepare_blocks(constraints_, solver_bodies_, manifold_starts_, block_pinvs_);
+    ContactSolver<T>::prepare_blocks(constraints_, solver_bodies_, manifold_starts_, block_inverses_);
     ContactSolver<T>::solve_velocities(constraints_, solver_bodies_, settings_.solver.velocity_iterations,
-                                       manifold_starts_, block_pinvs_);
+                                       manifold_starts_, block_inverses_);
     if (settings_.solver.shock_iterations > 0 && !constraints_.empty()) {
       compute_levels();
       ContactSolver<T>::shock_propagation(constraints_, solver_bodies_, level_, settings_.solver.shock_iterations,
-                                          manifold_starts_, order_scratch_, extra_scratch_);
+                                          manifold_starts_, order_scratch_, shock_blocks_);
     }
     // 5. positions
     const T t0 = time_;
@@ -751,9 +751,8 @@ class World {
   std::vector<int> level_;
   std::vector<std::uint32_t> adj_start_, adj_fill_, order_scratch_;
   std::vector<BodyId> adj_, queue_;
-  std::vector<T> extra_scratch_;
   std::vector<std::uint32_t> manifold_starts_;
-  std::vector<typename ContactSolver<T>::Mat4> block_pinvs_;
+  std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;
   std::vector<Impact<T>> impacts_, impacts_scratch_;
   StepDiagnostics<T> diagnostics_{};
   T diagnostics_scratch_after_ = 0;

@@ -225,6 +225,7 @@ std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, c
     k.point_world = c.pos.cast<T>();
     k.normal_world = n.cast<T>();
     k.depth = depth > 0.0 ? T(depth) : T(0);
+    k.separation = -k.depth;
     out.push_back(k);
   }
   return out.size() - before;
@@ -291,6 +292,7 @@ bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, co
   k.point_world = (0.5 * (on_a + on_b)).cast<T>();
   k.normal_world = (diff / len).cast<T>();
   k.depth = T(0);
+  k.separation = T((on_a - on_b).dot(diff / len));
   out.push_back(k);
   return true;
 }

@@ -18,6 +18,9 @@ struct Contact {
   Vec3<T> point_world = Vec3<T>::Zero();
   Vec3<T> normal_world = Vec3<T>::UnitZ();  // unit, from B towards A
   T depth{};                                // >= 0
+  // Signed distance of the surfaces along the normal: -depth when they overlap, the gap when a
+  // detector reports surfaces that are apart but within its margin (speculative contacts).
+  T separation{};
 };
 
 }  // namespace rigid

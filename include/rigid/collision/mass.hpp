@@ -114,6 +114,8 @@ template <Scalar T>
 // definition).
 template <Scalar T>
 [[nodiscard]] Shape<T> recentred(const Shape<T>& shape, const Vec3<T>& offset) {
+  if (!offset.allFinite())
+    throw InvalidArgument(detail::concat("recentring offset must be finite, got ", offset.transpose()));
   return std::visit(
       [&](const auto& s) -> Shape<T> {
         using S = std::decay_t<decltype(s)>;

@@ -43,6 +43,16 @@ struct ContactOptions {
   int cylinder_rim_points = 8; // a cylinder cap in contact is this regular polygon (3..32)
 };
 
+// Throws InvalidArgument naming a distance that is negative or not finite. (The rim point
+// count is clamped into 3..32 where it is used.)
+template <Scalar T>
+void require_valid(const ContactOptions<T>& options) {
+  if (!(options.margin >= T(0)) || !std::isfinite(options.margin))
+    throw InvalidArgument(detail::concat("contact margin must be finite and >= 0, got ", options.margin));
+  if (!(options.merge_distance >= T(0)) || !std::isfinite(options.merge_distance))
+    throw InvalidArgument(detail::concat("contact merge distance must be finite and >= 0, got ", options.merge_distance));
+}
+
 namespace detail {
 
 // Collects contacts for one pair; `flip` when a kernel was called with A and B swapped.
@@ -60,6 +70,7 @@ struct Sink {
     c.point_world = point;
     c.normal_world = flip ? Vec3<T>(-n_b_to_a) : n_b_to_a;
     c.depth = std::max(depth, T(0));
+    c.separation = -depth;
     out.push_back(c);
   }
   // p_a: the point of the kernel's A furthest into B (along -n), separation s = -depth.
@@ -488,7 +499,8 @@ bool analytic(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pos
 
 // Appends the contacts of body A (collider a at pose pa) with body B to `out` and returns how
 // many it appended. `out` is the caller's, reused across calls: nothing is allocated once it
-// has grown. Throws InvalidArgument for A == B or a non-finite or non-rotation pose.
+// has grown. Throws InvalidArgument for A == B, a non-finite or non-rotation pose, or a
+// negative or non-finite margin or merge distance, before anything is appended.
 template <Scalar T>
 std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
                             const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
@@ -496,6 +508,7 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
   if (id_a == id_b) throw InvalidArgument(detail::concat("contacts of body ", id_a, " with itself were asked for"));
   require_valid_pose(pa, "pose of body A");
   require_valid_pose(pb, "pose of body B");
+  require_valid(options);
   const std::size_t first = out.size();
   detail::Sink<T> sink{out, id_a, id_b, options.margin};
   bool done = detail::analytic(a.shape(), pa, b.shape(), pb, b.convex(), options.cylinder_rim_points, sink);

@@ -98,6 +98,25 @@ struct ConvexHullData {
 template <Scalar T>
 struct ConvexHull {
   std::shared_ptr<const ConvexHullData<T>> data;
+  // make_convex_hull (convex_hull.hpp) builds valid data; data made by hand is checked here for
+  // what the collision code dereferences: present, a solid (>= 4 vertices and faces), indices
+  // in range, finite vertices. Convexity and orientation are the builder's to guarantee.
+  explicit ConvexHull(std::shared_ptr<const ConvexHullData<T>> hull) : data(std::move(hull)) {
+    if (!data) throw InvalidArgument("convex hull shape needs hull data, got a null pointer");
+    const auto n = data->vertices.size();
+    if (n < 4 || data->triangles.size() < 4)
+      throw InvalidArgument(detail::concat("convex hull shape needs at least 4 vertices and 4 triangles, got ", n,
+                                           " and ", data->triangles.size()));
+    for (std::size_t t = 0; t < data->triangles.size(); ++t)
+      for (auto i : data->triangles[t])
+        if (i >= n)
+          throw InvalidArgument(detail::concat("convex hull triangle ", t, " has vertex index ", i, " but the hull has ",
+                                               n, " vertices"));
+    for (std::size_t i = 0; i < n; ++i)
+      if (!data->vertices[i].allFinite())
+        throw InvalidArgument(detail::concat("convex hull vertex ", i, " is not finite: (",
+                                             data->vertices[i].transpose(), ")"));
+  }
 };
 
 template <Scalar T>

@@ -102,6 +102,20 @@ template <Scalar T>
 }
 
 template <Scalar T>
+void validate_options(const TimeOfImpactOptions<T>& o) {
+  if (!(o.distance_tolerance >= T(0)) || !std::isfinite(o.distance_tolerance))
+    throw InvalidArgument(detail::concat("time of impact: distance tolerance must be finite and >= 0, got ",
+                                         o.distance_tolerance));
+  if (!(o.time_tolerance >= T(0)) || !std::isfinite(o.time_tolerance))
+    throw InvalidArgument(detail::concat("time of impact: time tolerance must be finite and >= 0, got ", o.time_tolerance));
+  if (o.max_iterations < 1)
+    throw InvalidArgument(detail::concat("time of impact: max_iterations must be >= 1, got ", o.max_iterations));
+  if (o.samples < 0 || o.max_samples < 1)
+    throw InvalidArgument(detail::concat("time of impact: samples must be >= 0 and max_samples >= 1, got ", o.samples,
+                                         " and ", o.max_samples));
+}
+
+template <Scalar T>
 void validate_motion(const Pose<T>& a0, const Pose<T>& a1, const Pose<T>& b0, const Pose<T>& b1) {
   require_valid_pose(a0, "start pose of body A");
   require_valid_pose(a1, "end pose of body A");
@@ -116,6 +130,7 @@ template <Scalar T>
                                                        const Collider<T>& b, const Pose<T>& b0, const Pose<T>& b1,
                                                        const TimeOfImpactOptions<T>& options = {}) {
   detail::validate_motion(a0, a1, b0, b1);
+  detail::validate_options(options);
   const T mu = detail::motion_bound(a, a0, a1, b, b0, b1);
   TimeOfImpact<T> r;
   T s = 0;
@@ -145,6 +160,7 @@ template <Scalar T>
                                         const Collider<T>& b, const Pose<T>& b0, const Pose<T>& b1,
                                         const TimeOfImpactOptions<T>& options = {}) {
   detail::validate_motion(a0, a1, b0, b1);
+  detail::validate_options(options);
   auto sep = [&](T s) { return detail::separation(a, interpolate(a0, a1, s), b, interpolate(b0, b1, s)); };
   TimeOfImpact<T> r;
   const T tol = options.distance_tolerance;

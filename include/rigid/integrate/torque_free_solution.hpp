@@ -149,6 +149,13 @@ template <Scalar T>
 // frame, t: any real time (negative runs the flow backwards).
 template <Scalar T>
 [[nodiscard]] TorqueFreeFlow<T> torque_free_flow(const Vec3<T>& J, const Vec3<T>& M0, T t) {
+  // A few comparisons a call: the flow would otherwise return NaN, or throw a misleading
+  // "argument too large" from the elliptic functions for a NaN t.
+  if (!(J.array() > T(0)).all() || !J.allFinite())
+    throw InvalidArgument(detail::concat("torque_free_flow: principal moments must be finite and > 0, got ", J.transpose()));
+  if (!M0.allFinite())
+    throw InvalidArgument(detail::concat("torque_free_flow: body angular momentum must be finite, got ", M0.transpose()));
+  if (!std::isfinite(t)) throw InvalidArgument(detail::concat("torque_free_flow: time must be finite, got ", t));
   const T G = M0.norm();
   if (G == T(0) || t == T(0)) return {Mat3<T>::Identity(), M0};
   std::array<int, 3> ix{0, 1, 2};

@@ -73,6 +73,7 @@ TriangleMesh<T> from_tinyobj(const tinyobj::ObjReader& reader, std::string_view 
 
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> read_obj(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
+  require_valid(options);
   if (!std::filesystem::is_regular_file(path))
     throw ReadError(rigid::detail::concat("cannot open mesh file '", path.string(), "'"));
   tinyobj::ObjReader reader;
@@ -84,6 +85,7 @@ template <Scalar T>
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> parse_obj(const std::string& text, const ReadOptions<T>& options = {},
                                         std::string_view name = "<memory>") {
+  require_valid(options);
   tinyobj::ObjReader reader;
   reader.ParseFromString(text, "", detail::obj_config());
   return detail::from_tinyobj<T>(reader, name, options);

@@ -1,6 +1,8 @@
 #pragma once
 // What the mesh readers share: their error type and their welding option.
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "rigid/error.hpp"
@@ -23,5 +25,15 @@ struct ReadOptions {
   // sensible mesh are much farther apart. 0 welds exact duplicates only; < 0 disables welding.
   T weld_relative_tolerance = T(1e-7);
 };
+
+// Throws ReadError for a weld tolerance that is NaN or +infinity (any finite value, and
+// -infinity, which disables welding like any negative one, are meaningful). The readers check
+// it before reading anything.
+template <Scalar T>
+void require_valid(const ReadOptions<T>& options) {
+  const T w = options.weld_relative_tolerance;
+  if (std::isnan(w) || w == std::numeric_limits<T>::infinity())
+    throw ReadError(rigid::detail::concat("weld_relative_tolerance must be a finite number (< 0 disables welding), got ", w));
+}
 
 }  // namespace rigid::io

@@ -170,6 +170,7 @@ TriangleMesh<T> parse_ascii_stl(std::string_view text, std::string_view name) {
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> parse_stl(std::string_view bytes, const ReadOptions<T>& options = {},
                                         std::string_view name = "<memory>") {
+  require_valid(options);
   if (detail::is_binary_stl(bytes)) return detail::weld(detail::parse_binary_stl<T>(bytes, name), options);
   std::size_t start = 0;
   while (start < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[start]))) ++start;
@@ -187,6 +188,7 @@ template <Scalar T>
 
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> read_stl(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
+  require_valid(options);
   const std::string bytes = detail::read_file_bytes(path);
   return parse_stl<T>(bytes, options, path.string());
 }

@@ -24,6 +24,8 @@ namespace rigid {
 // tolerance = relative * (diagonal of the finite vertices' bounding box).
 template <Scalar T>
 [[nodiscard]] T relative_weld_tolerance(const TriangleMesh<T>& mesh, T relative) {
+  if (!(relative >= T(0)) || !std::isfinite(relative))
+    throw InvalidArgument(detail::concat("relative weld tolerance must be finite and >= 0, got ", relative));
   bool any = false;
   Vec3<T> lo = Vec3<T>::Zero(), hi = Vec3<T>::Zero();
   for (const auto& v : mesh.vertices) {

@@ -185,3 +185,39 @@ TEST_CASE("diagnostics: energy, momentum, contacts, penetration", "[world][diagn
   CHECK(w.diagnostics().contact_count == 1);
   CHECK(w.diagnostics().max_penetration < 1e-5);
 }
+
+TEST_CASE("speculative contacts: a fast plastic sphere stops at the ground instead of inside it", "[world][speculative]") {
+  // A sphere (r = 0.1 m) thrown down at 10 m/s onto a plastic ground at dt = 1/60 s travels
+  // 17 cm a step. Without speculative contacts it is first seen inside the ground, up to one
+  // step's travel deep (v h + g h^2 = 0.17 m); with them the contact appears a step early with
+  // its gap s and limits the approach to s / h, so the sphere arrives exactly at the surface:
+  // the deepest penetration is round-off (1e-9 m allows for it), and before that step the
+  // flight is untouched (the velocity follows v0 + g t exactly in semi-implicit Euler).
+  auto run = [](bool speculative, double& deepest, double& last_free_error) {
+    WorldSettings<double> s;
+    s.speculative_contacts = speculative;
+    CollisionWorld<double> w(s);
+    scenes::ground(w, 0.0, 0.0);
+    const BodyId ball = scenes::sphere(w, 0.1, 1.0, Vec3<double>(0, 0, 1.0), Material<double>{0.0, 0.0},
+                                       Vec3<double>(0, 0, -10.0));
+    deepest = 0;
+    last_free_error = 0;
+    const double h = 1.0 / 60.0;
+    bool touched = false;
+    for (int i = 0; i < 30; ++i) {
+      w.step(h);
+      deepest = std::max(deepest, 0.1 - w.state(ball).x_world.z());
+      touched = touched || !w.contacts().empty();
+      if (!touched) last_free_error = std::max(last_free_error, std::abs(w.velocity(ball).z() - (-10.0 - 9.81 * w.time())));
+    }
+    // At rest on the ground, within the position pass's slop.
+    CHECK(std::abs(w.state(ball).x_world.z() - 0.1) <= s.solver.linear_slop + 1e-9);
+  };
+  double with = 0, without = 0, free_with = 0, free_without = 0;
+  run(true, with, free_with);
+  run(false, without, free_without);
+  CHECK(with <= 1e-9);
+  CHECK(without > 0.05);  // the failure speculative contacts remove: centimetres deep
+  CHECK(free_with <= 1e-12);
+  CHECK(free_without <= 1e-12);
+}

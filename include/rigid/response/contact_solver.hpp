@@ -113,7 +113,8 @@ struct ContactConstraint {
   Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  // contact point minus centres of mass (world)
   Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();  // surface points in each body's frame
   T mass_n{}, mass_t1{}, mass_t2{};        // effective masses 1 / K
-  T bias{};                                // target normal velocity
+  T bias{};                                // target normal velocity (-gap / h for a speculative contact)
+  T separation{};                          // at detection: -depth, or the gap of a speculative contact
   T friction{}, restitution{};
   T depth{};                               // at detection
   T impulse_n{}, impulse_t1{}, impulse_t2{};  // accumulated
@@ -191,6 +192,9 @@ class ContactSolver {
       for (const auto& c : cs) {
         ImpulseBody<T>& A = bodies[c.a].dyn;
         ImpulseBody<T>& B = bodies[c.b].dyn;
+        // A speculative contact (bias < 0: its surfaces are still apart) is left to the contact
+        // solve, which lets it close the gap exactly; the world makes them for plastic pairs only.
+        if (c.bias < T(0)) continue;
         if (!(row_velocity(c.row_n, A, B) < -s.restitution_threshold)) continue;
         resolve_impact(A, c.ra, B, c.rb, c.n, c.restitution, c.friction);
         any = true;
@@ -482,7 +486,7 @@ class ContactSolver {
             if (!(mass > T(0))) continue;
             T& acc = c[i].impulse_n;
             const T old = acc;
-            acc = std::max(old - mass * row_velocity(c[i].row_n, A, B), T(0));
+            acc = std::max(old + mass * (c[i].bias - row_velocity(c[i].row_n, A, B)), T(0));
             push_row(c[i].row_n, A, B, acc - old, mv);
           }
         }

@@ -1,7 +1,7 @@
 #pragma once
 // The world's broad phase: sweep and prune (Baraff 1992, "Dynamic simulation of non-penetrating
 // rigid bodies", §7; Cohen et al. 1995, I-COLLIDE) on the x extent of world bounding boxes,
-// then the y and z extents. Half-spaces (unbounded) are tested against each box by their
+// then the other two extents. Half-spaces (unbounded) are tested against each box by their
 // support point instead. Eigen only, deterministic: the sweep order is sorted by (min x, id),
 // and the pairs come out sorted by (a, b), so the narrow phase and the solver see contacts in
 // an order that depends on the scene alone. All buffers are reused (no allocation per step
@@ -55,38 +55,51 @@ struct CandidatePair {
 template <Scalar T>
 class SweepAndPrune {
  public:
-  void reserve(std::size_t n) {
-    order_.reserve(n);
-    pairs_.reserve(8 * n);
-  }
+  void reserve(std::size_t n) { sweep_.reserve(n); }
 
   // boxes[i] for i in `bounded` (ids); keep(i, j) filters a pair that overlaps. Replaces `out`.
+  // The sweep runs along the axis on which the box centres spread most (Bullet's and
+  // PhysX's choice): along x, a pile's columns would put a tenth of the bodies in every
+  // body's interval. The boxes are copied into one array in sweep order, so the inner loop
+  // reads memory in sequence.
   template <typename Keep>
   void pairs(const std::vector<Aabb<T>>& boxes, const std::vector<BodyId>& bounded, Keep&& keep,
              std::vector<CandidatePair>& out) {
-    order_.assign(bounded.begin(), bounded.end());
-    std::sort(order_.begin(), order_.end(), [&](BodyId x, BodyId y) {
-      const T ax = boxes[x].lo.x(), ay = boxes[y].lo.x();
-      return ax < ay || (ax == ay && x < y);
-    });
     out.clear();
-    for (std::size_t i = 0; i < order_.size(); ++i) {
-      const BodyId p = order_[i];
-      const Aabb<T>& bp = boxes[p];
-      for (std::size_t j = i + 1; j < order_.size(); ++j) {
-        const BodyId q = order_[j];
-        const Aabb<T>& bq = boxes[q];
-        if (bq.lo.x() > bp.hi.x()) break;
-        if (bq.lo.y() > bp.hi.y() || bp.lo.y() > bq.hi.y() || bq.lo.z() > bp.hi.z() || bp.lo.z() > bq.hi.z())
-          continue;
-        if (keep(p, q)) out.push_back(p < q ? CandidatePair{p, q} : CandidatePair{q, p});
+    if (bounded.empty()) return;
+    Vec3<T> mean = Vec3<T>::Zero(), mean2 = Vec3<T>::Zero();
+    for (const BodyId id : bounded) {
+      const Vec3<T> c = boxes[id].lo + boxes[id].hi;
+      mean += c;
+      mean2 += c.cwiseProduct(c);
+    }
+    int axis = 0;
+    (mean2 - mean.cwiseProduct(mean) / T(bounded.size())).maxCoeff(&axis);
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    sweep_.clear();
+    for (const BodyId id : bounded) {
+      const Aabb<T>& b = boxes[id];
+      sweep_.push_back({b.lo[axis], b.hi[axis], b.lo[u], b.hi[u], b.lo[v], b.hi[v], id});
+    }
+    std::sort(sweep_.begin(), sweep_.end(),
+              [](const Entry& x, const Entry& y) { return x.lo < y.lo || (x.lo == y.lo && x.id < y.id); });
+    for (std::size_t i = 0; i < sweep_.size(); ++i) {
+      const Entry& p = sweep_[i];
+      for (std::size_t j = i + 1; j < sweep_.size(); ++j) {
+        const Entry& q = sweep_[j];
+        if (q.lo > p.hi) break;
+        if (q.lo_u > p.hi_u || p.lo_u > q.hi_u || q.lo_v > p.hi_v || p.lo_v > q.hi_v) continue;
+        if (keep(p.id, q.id)) out.push_back(p.id < q.id ? CandidatePair{p.id, q.id} : CandidatePair{q.id, p.id});
       }
     }
   }
 
  private:
-  std::vector<BodyId> order_;
-  std::vector<CandidatePair> pairs_;
+  struct Entry {
+    T lo, hi, lo_u, hi_u, lo_v, hi_v;  // the sweep axis, then the other two
+    BodyId id;
+  };
+  std::vector<Entry> sweep_;
 };
 
 // Whether a box can touch the half-space {n.r <= offset} (world), within the margin already

@@ -27,6 +27,12 @@ class FclDetector {
   std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out) {
     return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, options_);
   }
+  // The same with the pair's own contact margin (the world's speculative distance).
+  std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out, T margin) {
+    ContactOptions<T> o = options_;
+    o.margin = margin;
+    return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, o);
+  }
 
   [[nodiscard]] const ContactOptions<T>& options() const { return options_; }
 

@@ -65,6 +65,16 @@ struct WorldSettings {
   T warm_start_distance = T(0.02);  // m: a new contact inherits the impulses of last step's
                                     // contact of the same pair whose anchor on A was this close
   T broad_phase_margin = T(1e-6);   // m: as the narrow phase's contact margin
+  // Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
+  // distance): a pair with a sphere reports its contact from this gap on, and the contact
+  // lets the bodies approach by at most the gap within the step (target v_n >= -gap / h), so
+  // a fast sphere stops at the surface instead of one step's travel inside it. Only plastic
+  // pairs (combined restitution 0) get them: an elastic pair must meet to bounce. Pairs of two
+  // non-spheres use the touching margin above (the polyhedral path gives one point for
+  // surfaces apart, not a manifold), and with exact_toi a sphere against a static half-space
+  // is left to the exact impact time.
+  bool speculative_contacts = true;
+  T speculative_distance = T(0.02);  // m, at least; a fast sphere's reach in the step if larger
   // Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact): a free sphere meeting
   // a static half-space within the step is advanced to the root of its ballistic quadratic,
   // the impulse of DESIGN.md §2 is applied there, and the rest of the step is integrated.
@@ -286,6 +296,14 @@ class World {
   void step(T h) {
     if (!(h > T(0)) || !std::isfinite(h)) throw InvalidArgument(detail::concat("step size must be finite and > 0, got ", h));
     const std::size_t n = bodies_.size();
+    // Each applied load was finite, but their sum can overflow (two forces of 1e308 N): refused
+    // here, naming the body, before anything changes (the contact solver would otherwise
+    // carry the NaN to a neighbour, which the check at the end of the step names instead).
+    for (std::size_t i = 0; i < n; ++i)
+      if (!bodies_[i].force.allFinite() || !bodies_[i].torque.allFinite())
+        throw NumericalError(detail::concat("body ", i, ": the loads applied for this step sum to a non-finite force (",
+                                            bodies_[i].force.transpose(), ") or torque (", bodies_[i].torque.transpose(),
+                                            "); the world was left as it was"));
     // 0. the copy a failed step restores (also the sleep flags the wake pass may change)
     backup_.assign(states_.begin(), states_.end());
     sleep_backup_.resize(n);
@@ -312,8 +330,10 @@ class World {
     Measurement m;
     if constexpr (D::enabled) {
       detect(true);
-      m.contacts = found_.size();
-      for (const auto& c : found_) m.max_penetration = std::max(m.max_penetration, c.depth);
+      for (const auto& c : found_) {
+        m.max_penetration = std::max(m.max_penetration, c.depth);
+        m.contacts += touching(c);
+      }
       found_.clear();
     }
     return m;
@@ -335,12 +355,37 @@ class World {
   };
 
   static void check_settings(const WorldSettings<T>& s) {
-    if (!s.gravity.allFinite()) throw InvalidArgument("gravity must be finite");
+    if (!s.gravity.allFinite()) throw InvalidArgument(detail::concat("gravity must be finite, got ", s.gravity.transpose()));
     const auto& v = s.solver;
-    if (v.velocity_iterations < 0 || v.position_iterations < 0) throw InvalidArgument("iteration counts must be >= 0");
-    if (!(v.restitution_threshold >= T(0)) || !(v.baumgarte >= T(0) && v.baumgarte <= T(1)) || !(v.linear_slop >= T(0)) ||
-        !(v.max_correction >= T(0)))
-      throw InvalidArgument("solver settings out of range (threshold, slop, correction >= 0; baumgarte in [0, 1])");
+    const auto count = [](int value, const char* what) {
+      if (value < 0) throw InvalidArgument(detail::concat(what, " must be >= 0, got ", value));
+    };
+    const auto length = [](T value, const char* what) {
+      if (!(value >= T(0)) || !std::isfinite(value))
+        throw InvalidArgument(detail::concat(what, " must be finite and >= 0, got ", value));
+    };
+    count(v.velocity_iterations, "velocity_iterations");
+    count(v.position_iterations, "position_iterations");
+    count(v.collision_sweeps, "collision_sweeps");
+    count(v.shock_iterations, "shock_iterations");
+    count(s.max_impacts_per_step, "max_impacts_per_step");
+    length(v.restitution_threshold, "restitution_threshold");
+    length(v.linear_slop, "linear_slop");
+    length(v.max_correction, "max_correction");
+    length(s.warm_start_distance, "warm_start_distance");
+    length(s.broad_phase_margin, "broad_phase_margin");
+    length(s.speculative_distance, "speculative_distance");
+    length(s.sleep_linear_speed, "sleep_linear_speed");
+    length(s.sleep_angular_speed, "sleep_angular_speed");
+    length(s.time_to_sleep, "time_to_sleep");
+    length(s.sleep_max_penetration, "sleep_max_penetration");
+    if (!(v.baumgarte >= T(0) && v.baumgarte <= T(1)))
+      throw InvalidArgument(detail::concat("baumgarte must be in [0, 1], got ", v.baumgarte));
+  }
+
+  // A contact whose surfaces meet (within the touching margin), not a speculative one.
+  [[nodiscard]] bool touching(const Contact<T>& c) const {
+    return c.depth > T(0) || c.separation <= settings_.broad_phase_margin;
   }
 
   BodyId checked(BodyId id) const {
@@ -357,7 +402,7 @@ class World {
   }
 
   // 1. Broad phase then narrow phase into found_ (contacts at the current positions).
-  void detect(bool measure_only) {
+  void detect(bool measure_only, T h = T(0)) {
     const std::size_t n = bodies_.size();
     bounded_.clear();
     half_spaces_.clear();
@@ -371,7 +416,7 @@ class World {
       }
       // Static and sleeping bodies keep the box computed when they last moved.
       if (b.type != BodyType::fixed && (!b.sleeping || measure_only))
-        boxes_[i] = world_aabb(*b.shape, pose_of(id), settings_.broad_phase_margin);
+        boxes_[i] = world_aabb(*b.shape, pose_of(id), margin_of(id, h));
       bounded_.push_back(id);
     }
     auto keep = [&](BodyId p, BodyId q) {
@@ -390,7 +435,35 @@ class World {
     }
     std::sort(pairs_.begin(), pairs_.end());
     found_.clear();
-    for (const auto& pr : pairs_) detector_.append(pr.a, pose_of(pr.a), pr.b, pose_of(pr.b), found_);
+    for (const auto& pr : pairs_)
+      detector_.append(pr.a, pose_of(pr.a), pr.b, pose_of(pr.b), found_, pair_margin(pr.a, pr.b, h));
+  }
+
+  // How far a body can travel towards another within the step: |v| h plus gravity's g h^2.
+  [[nodiscard]] T reach(BodyId i, T h) const {
+    const T speed = bodies_[i].type == BodyType::fixed ? T(0) : states_[i].p_world.norm() * bodies_[i].mass.inverse_mass();
+    return speed * h + settings_.gravity.norm() * h * h;
+  }
+  // The broad phase grows a sphere's box by the speculative distance, or its reach in the
+  // step if larger, so that a fast sphere is caught a step before it would pass into another
+  // body (the other box of the pair may stay tight: one grown box suffices for the overlap
+  // test); every other box grows by the touching margin.
+  [[nodiscard]] T margin_of(BodyId i, T h) const {
+    if (bodies_[i].radius == T(0) || !settings_.speculative_contacts) return settings_.broad_phase_margin;
+    return std::max({settings_.speculative_distance, settings_.broad_phase_margin, T(2) * reach(i, h)});
+  }
+  [[nodiscard]] T pair_margin(BodyId p, BodyId q, T h) const {
+    const Body& a = bodies_[p];
+    const Body& b = bodies_[q];
+    if ((a.radius == T(0) && b.radius == T(0)) || !settings_.speculative_contacts) return settings_.broad_phase_margin;
+    // An elastic pair meets and bounces from the touching state (or at the exact time): a
+    // speculative contact would have to bounce it early, by up to a step.
+    if (combine_restitution(a.material, b.material) > T(0)) return settings_.broad_phase_margin;
+    if (settings_.exact_toi && (a.half_space || b.half_space)) {
+      const Body& other = a.half_space ? a : b;  // the half-space
+      if (other.type == BodyType::fixed) return settings_.broad_phase_margin;
+    }
+    return std::max({settings_.speculative_distance, settings_.broad_phase_margin, reach(p, h) + reach(q, h)});
   }
 
   [[nodiscard]] SolverBody<T> solver_body(std::size_t i) const {
@@ -419,16 +492,20 @@ class World {
     std::size_t old = 0;
     used_.assign(cache_.size(), 0);
     for (const Contact<T>& k : found_) {
-      ContactConstraint<T> c;
+      ContactConstraint<T>& c = constraints_.emplace_back();  // in place: the row is large
       c.a = k.body_a;
       c.b = k.body_b;
       c.n = k.normal_world;
       c.depth = k.depth;
       const BodyState& sa = states_[c.a];
       const BodyState& sb = states_[c.b];
-      // The two surface points: A's deepest point lies d/2 behind the midpoint along -n.
-      const Vec3<T> pa = k.point_world - T(0.5) * k.depth * k.normal_world;
-      const Vec3<T> pb = k.point_world + T(0.5) * k.depth * k.normal_world;
+      // The two surface points, s/2 either side of the midpoint along n (s = -d when they
+      // overlap: A's deepest point lies d/2 behind the midpoint). A detector that fills in only
+      // the depth gets s = -depth.
+      const T sep = k.depth > T(0) ? -k.depth : k.separation;
+      c.separation = sep;
+      const Vec3<T> pa = k.point_world + T(0.5) * sep * k.normal_world;
+      const Vec3<T> pb = k.point_world - T(0.5) * sep * k.normal_world;
       c.local_a = sa.orientation.transpose() * (pa - sa.x_world);
       c.local_b = sb.orientation.transpose() * (pb - sb.x_world);
       c.friction = combine_friction(bodies_[c.a].material, bodies_[c.b].material);
@@ -448,7 +525,6 @@ class World {
           }
         }
       }
-      constraints_.push_back(c);
     }
   }
 
@@ -458,7 +534,7 @@ class World {
     impacts_scratch_.clear();
     // 1. detection at x_n, then wake sleeping bodies that a moving body touches
     if constexpr (D::enabled) {
-      detect(false);
+      detect(false, h);
       for (const auto& c : found_) {
         for (int side = 0; side < 2; ++side) {
           const BodyId s = side ? c.body_b : c.body_a, o = side ? c.body_a : c.body_b;
@@ -487,7 +563,8 @@ class World {
       for (std::size_t i = 0; i < constraints_.size(); ++i) {
         const auto& c = constraints_[i];
         if (solver_bodies_[c.a].dyn.inv_mass > T(0) || solver_bodies_[c.b].dyn.inv_mass > T(0)) {
-          constraints_[kept++] = c;
+          if (kept != i) constraints_[kept] = c;
+          ++kept;
           bodies_[c.a].in_contact = bodies_[c.a].type == BodyType::dynamic || bodies_[c.a].in_contact;
           bodies_[c.b].in_contact = bodies_[c.b].type == BodyType::dynamic || bodies_[c.b].in_contact;
         }
@@ -495,6 +572,9 @@ class World {
       constraints_.resize(kept);
     }
     ContactSolver<T>::prepare(constraints_, solver_bodies_, settings_.solver);
+    // A speculative contact may close its gap within the step, no more; one within the
+    // touching margin is a contact (bias 0, and the collision pass may bounce it).
+    for (auto& c : constraints_) c.bias = c.separation > settings_.broad_phase_margin ? -c.separation / h : T(0);
     ContactSolver<T>::find_manifolds(constraints_, manifold_starts_);
     ContactSolver<T>::prepare_friction(constraints_, solver_bodies_, manifold_starts_);
     ContactSolver<T>::resolve_collisions(constraints_, solver_bodies_, settings_.solver);
@@ -725,8 +805,11 @@ class World {
       d.angular_momentum += s.x_world.cross(s.p_world) + s.L_world;
       if (!b.sleeping) ++d.awake_bodies;
     }
-    d.contact_count = contacts_.size();
-    for (const auto& c : contacts_) d.max_penetration = std::max(d.max_penetration, c.depth);
+    d.contact_count = 0;
+    for (const auto& c : contacts_) {
+      d.max_penetration = std::max(d.max_penetration, c.depth);
+      d.contact_count += touching(c);
+    }
     d.max_penetration_after = diagnostics_scratch_after_;
     d.impacts = impacts_.size();
     diagnostics_ = d;

@@ -1,14 +1,26 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
+# The recording options' glTF writing (common/recording_options.cpp), compiled once for every
+# example rather than in each: tinygltf's header and the writer cost ~10 s of compile a file.
+add_library(rigid_examples_recording STATIC common/recording_options.cpp)
+target_include_directories(rigid_examples_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rigid_examples_recording PUBLIC CLI11::CLI11 PRIVATE rigid_warnings)
+if(TARGET rigid::io)
+  target_link_libraries(rigid_examples_recording PUBLIC rigid::io)
+else()
+  target_link_libraries(rigid_examples_recording PUBLIC rigid::core)
+endif()
+
 # rigid_add_example(NAME <name> LIBRARIES <targets...>): the program <name> from main.cpp in
-# the calling folder, with examples/ on its include path (for examples/common/) and the
-# project's warning flags.
+# the calling folder, with examples/ on its include path (for examples/common/), the recording
+# options (--gltf, --fps) and the project's warning flags.
 function(rigid_add_example)
   cmake_parse_arguments(ARG "" "NAME" "LIBRARIES" ${ARGN})
   add_executable(${ARG_NAME} main.cpp)
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
-  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} CLI11::CLI11 nlohmann_json::nlohmann_json rigid_warnings)
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} rigid_examples_recording CLI11::CLI11
+                        nlohmann_json::nlohmann_json rigid_warnings)
 endfunction()
 
 # Each example program lives in its own folder with its own build rules.

@@ -8,6 +8,7 @@
 // semi-implicit Euler it differs from the sampled maximum by O(g dt^2).
 // Impact times: with --toi exact the world's exact impact times; with --toi none the start of
 // the step whose contact turned the ball around (the contact is detected at step starts).
+// --gltf / --csv record the run (common/world_recorder.hpp); wall_seconds leaves their time out.
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/integrator_names.hpp"
+#include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
 
 namespace {
@@ -30,6 +32,7 @@ struct Options {
   double dt = 1.0 / 240.0, time = 5.0;
   std::string toi = "exact", integrator = "rk4";
   bool json = false;
+  examples::RecordingOptions record;
 };
 
 struct Outcome {
@@ -45,6 +48,7 @@ Outcome run(const Options& opt, I integrator) {
   World<double, I, FclDetector<double>> world(settings, integrator);
   const BodyId ball = scenes::bounce(world, opt.radius, opt.height, opt.restitution);
   const double g = -settings.gravity.z();
+  examples::WorldRecorder recorder(opt.record, world);
   Outcome out;
   const auto steps = static_cast<long long>(std::llround(opt.time / opt.dt));
   double prev_vz = 0, prev_z = opt.height, pending_impact = -1;
@@ -71,9 +75,11 @@ Outcome run(const Options& opt, I integrator) {
     prev_vz = vz;
     prev_z = z;
     ++out.steps;
+    recorder.after_step(world);
     if (world.sleeping(ball)) break;
   }
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - recorder.seconds();
+  recorder.finish(world);
   return out;
 }
 
@@ -93,6 +99,7 @@ int main(int argc, char** argv) {
   const auto names = examples::integrator_names();
   app.add_option("--integrator", opt.integrator, "free-flight integrator (default rk4)")->check(CLI::IsMember(names));
   app.add_flag("--json", opt.json, "print one JSON object");
+  examples::add_recording_options(app, opt.record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
   try {
     Outcome out;

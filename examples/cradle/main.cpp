@@ -1,5 +1,6 @@
 // cradle: Newton's cradle (scenes::cradle): k equal touching spheres, e = 1, no gravity, the
 // first moving at V into the others. Prints the velocities along the row after 1 s.
+// --gltf / --csv record the run (common/world_recorder.hpp).
 
 #include <iostream>
 #include <vector>
@@ -7,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
 
 int main(int argc, char** argv) {
@@ -15,16 +17,23 @@ int main(int argc, char** argv) {
   int balls = 0;
   double speed = 1.0;
   bool json = false;
+  examples::RecordingOptions record;
   app.add_option("--balls", balls, "number of balls (>= 2)")->required()->check(CLI::Range(2, 1000));
   app.add_option("--speed", speed, "speed of the first ball (m/s, default 1)")->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "print one JSON object");
+  examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
   try {
     WorldSettings<double> settings;
     settings.gravity.setZero();
     CollisionWorld<double> world(settings);
     const auto ids = scenes::cradle(world, balls, speed);
-    for (int i = 0; i < 240; ++i) world.step(1.0 / 240.0);
+    examples::WorldRecorder recorder(record, world);
+    for (int i = 0; i < 240; ++i) {
+      world.step(1.0 / 240.0);
+      recorder.after_step(world);
+    }
+    recorder.finish(world);
     std::vector<double> v;
     for (const BodyId id : ids) v.push_back(world.velocity(id).x());
     nlohmann::json j;

@@ -4,14 +4,19 @@
 // uniform surface density on it): volume, mass, centre of mass, inertia tensor about the
 // centre of mass in the file's axes, principal moments (ascending) and principal axes (the
 // columns of a rotation matrix). Units are the file's: metres give m^3, kg, kg m^2.
+//
+// --gltf OUT.glb writes the mesh as a glTF 2.0 binary: one static node, in the file's axes and
+// units, no animation (there is no time here, so there is no --csv time series either).
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/recording_options.hpp"
 #include "rigid/io/mesh_reader.hpp"
 #include "rigid/mesh/mass_properties.hpp"
 #include "rigid/mesh/principal_axes.hpp"
@@ -38,14 +43,23 @@ int main(int argc, char** argv) {
   std::string file;
   T density = 1;
   bool shell = false, json = false;
+  rigid::examples::RecordingOptions record;
   app.add_option("FILE", file, "mesh file, .obj or .stl")->required();
   app.add_option("--density", density, "density: kg/m^3, or kg/m^2 with --shell (default 1)");
   app.add_flag("--shell", shell, "thin shell of uniform surface density instead of a solid");
   app.add_flag("--json", json, "print one JSON object instead of text");
+  app.add_option("--gltf", record.gltf, "write the mesh as a glTF 2.0 binary (.glb): one static node");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    rigid::examples::require_gltf_writable(record.gltf);
     const rigid::TriangleMesh<T> mesh = rigid::io::read_mesh<T>(file);
+    if (!record.gltf.empty()) {
+      rigid::io::Recording rec;
+      rec.add_body("mesh " + std::filesystem::path(file).filename().string(), rigid::BodyType::fixed, mesh,
+                   rigid::Pose<T>{});
+      rigid::examples::write_gltf(rec, record.gltf);
+    }
     rigid::MeshMassOptions<T> options;
     options.density = density;
     options.distribution = shell ? rigid::MassDistribution::shell : rigid::MassDistribution::solid;

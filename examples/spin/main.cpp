@@ -1,6 +1,12 @@
 // spin: a free rigid body from the command line. Torque-free motion (no gravity, no torque)
 // from R(0) = identity and a body-frame angular velocity, with any integrator, orientation
 // representation and scalar the library offers; prints what it measured.
+//
+// --gltf FILE.glb records the measured run (not the timed one) as an animated glTF: the body is
+// drawn as its box (--box), or with --inertia as the solid box of the same mass and principal
+// moments (sides sqrt(6 (I_j + I_k - I_i) / m), the solid-box formula inverted). An orientation
+// that was let drift (--reorthonormalize no) is drawn as the rotation of its normalised
+// quaternion.
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/integrator_names.hpp"
+#include "common/recording_options.hpp"
 
 namespace {
 
@@ -27,6 +34,7 @@ struct Options {
   std::string csv;
   long long every = 1;
   bool json = false;
+  examples::RecordingOptions record;
 };
 
 struct Outcome {
@@ -47,6 +55,24 @@ Schedule schedule(double dt, double time) {
   const auto n = static_cast<long long>(std::floor(time / dt * (1 + 1e-12)));
   const double rest = time - double(n) * dt;
   return {n, rest > 1e-12 * time ? rest : 0.0};
+}
+
+// The box the body is drawn as (see the header comment); a side the triangle inequality
+// makes zero (a thin plate) is drawn 1 % of the largest one thick.
+template <typename T>
+Box<T> drawn_box(const Options& opt) {
+  if (!opt.box.empty()) return Box<T>(T(opt.box[0]), T(opt.box[1]), T(opt.box[2]));
+  const double I1 = opt.inertia[0], I2 = opt.inertia[1], I3 = opt.inertia[2];
+  Vec3<double> sides(std::sqrt(std::max(0.0, 6 * (I2 + I3 - I1) / opt.mass)),
+                     std::sqrt(std::max(0.0, 6 * (I1 + I3 - I2) / opt.mass)),
+                     std::sqrt(std::max(0.0, 6 * (I1 + I2 - I3) / opt.mass)));
+  sides = sides.cwiseMax(0.01 * sides.maxCoeff());
+  return Box<T>(sides.cast<T>());
+}
+
+template <typename T, typename O>
+Pose<T> drawn_pose(const State<O>& s) {
+  return {s.x_world, Quat<T>(s.R_wb()).normalized().toRotationMatrix()};
 }
 
 template <typename T, typename O, typename I>
@@ -84,6 +110,17 @@ Outcome run(const Options& opt, const MassProperties<T>& m, I integrator) {
         << double(kinetic_energy(m, state)) << ',' << double(state.L_world.x()) << ','
         << double(state.L_world.y()) << ',' << double(state.L_world.z()) << '\n';
   };
+  examples::require_gltf_writable(opt.record.gltf);
+  std::optional<io::Recording> rec;
+  if (!opt.record.gltf.empty()) {
+    rec.emplace(opt.record.fps);
+    const Shape<T> box{drawn_box<T>(opt)};
+    rec->add_body(std::string("spin: the body"), BodyType::dynamic, &box, drawn_pose<T>(s0));
+    rec->add_frame(0.0, std::vector{drawn_pose<T>(s0)});
+  }
+  auto record = [&](T time, const State<O>& state) {
+    if (rec && rec->due(double(time))) rec->add_frame(double(time), std::vector{drawn_pose<T>(state)});
+  };
   State<O> d = s0;
   const T E0 = kinetic_energy(m, d);
   const Vec3<T> L0 = d.L_world;
@@ -93,10 +130,15 @@ Outcome run(const Options& opt, const MassProperties<T>& m, I integrator) {
     integrator.step(d, m, T(i) * h, h, NoForces{});
     max_drift = std::max(max_drift, O::drift(d.orientation));
     if ((i + 1) % opt.every == 0) write_row(T(i + 1) * h, d);
+    record(T(i + 1) * h, d);
   }
   if (plan.last_step > 0) {
     integrator.step(d, m, T(plan.full_steps) * h, T(plan.last_step), NoForces{});
     max_drift = std::max(max_drift, O::drift(d.orientation));
+  }
+  if (rec) {
+    rec->add_final_frame(opt.time, std::vector{drawn_pose<T>(d)});
+    examples::write_gltf(*rec, opt.record.gltf);
   }
   if (plan.last_step > 0 || plan.full_steps % opt.every != 0) write_row(T(opt.time), d);
   if (!(d == s)) throw std::logic_error("the measured run differs from the timed run: not deterministic");
@@ -163,6 +205,7 @@ int main(int argc, char** argv) {
   app.add_option("--every", opt.every, "write every N-th step to the CSV (default 1)")
       ->check(CLI::PositiveNumber)->needs(csv);
   app.add_flag("--json", opt.json, "print one JSON object on stdout");
+  examples::add_recording_options(app, opt.record, "");
   CLI11_PARSE(app, argc, argv);
 
   if (opt.inertia.empty() && opt.box.empty()) {

@@ -1,6 +1,7 @@
 // stack: n cubes stacked on the ground, exactly touching, at rest (scenes::stack). Prints
 // whether the stack stood, the top box's drift (final minus initial), the deepest penetration
 // seen and the median wall time per step. Sleeping is off, so the drift is the solver's.
+// --gltf / --csv record the run (common/world_recorder.hpp) outside the timed steps.
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
 
 int main(int argc, char** argv) {
@@ -18,11 +20,13 @@ int main(int argc, char** argv) {
   int boxes = 0;
   double size = 1.0, dt = 1.0 / 60.0, time = 10.0;
   bool json = false;
+  examples::RecordingOptions record;
   app.add_option("--boxes", boxes, "number of cubes")->required()->check(CLI::Range(1, 10000));
   app.add_option("--size", size, "cube side (m, default 1)")->check(CLI::PositiveNumber);
   app.add_option("--dt", dt, "time step (s, default 1/60)")->check(CLI::PositiveNumber);
   app.add_option("--time", time, "simulated time (s, default 10)")->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "print one JSON object");
+  examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
   try {
     WorldSettings<double> settings;
@@ -31,6 +35,7 @@ int main(int argc, char** argv) {
     const auto ids = scenes::stack(world, boxes, size);
     std::vector<Vec3<double>> x0;
     for (const BodyId id : ids) x0.push_back(world.state(id).x_world);
+    examples::WorldRecorder recorder(record, world);
     const auto steps = static_cast<long long>(std::llround(time / dt));
     std::vector<double> ms;
     ms.reserve(std::size_t(steps));
@@ -40,7 +45,9 @@ int main(int argc, char** argv) {
       world.step(dt);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       max_pen = std::max({max_pen, world.diagnostics().max_penetration, world.diagnostics().max_penetration_after});
+      recorder.after_step(world);
     }
+    recorder.finish(world);
     bool stood = true;  // every box within a tenth of its side of where it started
     for (std::size_t k = 0; k < ids.size(); ++k) stood = stood && (world.state(ids[k]).x_world - x0[k]).norm() < 0.1 * size;
     const Vec3<double> d = world.state(ids.back()).x_world - x0.back();

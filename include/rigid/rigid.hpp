@@ -5,6 +5,8 @@
 #include "rigid/core.hpp"
 
 #include "rigid/world/all.hpp"
+#include "rigid/debug/draw_world.hpp"
+#include "rigid/debug/shape_mesh.hpp"
 
 #if defined(RIGID_HAS_COLLISION)
 #include "rigid/collision.hpp"
@@ -13,4 +15,5 @@
 
 #if defined(RIGID_HAS_IO)
 #include "rigid/io/mesh_reader.hpp"
+#include "rigid/io/recording.hpp"
 #endif

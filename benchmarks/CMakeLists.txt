@@ -1,5 +1,13 @@
 find_package(benchmark REQUIRED)
 
+# Bullet, ODE and MuJoCo running the same scenes (benchmarks/peers/): off by default, so that
+# neither the library nor CI ever needs them.
+option(RIGID_BENCH_PEERS "Build the peer programs (Bullet, ODE, MuJoCo) of the benchmarks" OFF)
+# The work-precision sweep (benchmarks/precision/) instantiates every integrator for two
+# scalars, two representations and two force fields: about 95 s of compilation, more than all
+# the other benchmarks together, so CI does not build it; tools/bench/run_all.sh does.
+option(RIGID_BENCH_SWEEPS "Build the work-precision sweep program of the benchmarks" OFF)
+
 # rigid_add_benchmark(NAME <name> SOURCES <files...> LIBRARIES <targets...> [SMOKE_FILTER <regex>])
 # A Google Benchmark program, plus a ctest smoke run labelled "benchmark-smoke" so the
 # benchmarks cannot rot: the benchmarks matching SMOKE_FILTER (default: all; give a regex that

@@ -1,3 +1,8 @@
 if(TARGET rigid_scenes AND TARGET rigid::collision)
-  rigid_add_benchmark(NAME bench_world SOURCES bench_world.cpp LIBRARIES rigid_scenes SMOKE_FILTER "/2$")
+  # The core-only half of the free-flight skip, compiled with rigid::core's include paths and
+  # definitions only (no RIGID_HAS_COLLISION), linked into bench_world.
+  add_library(bench_world_core_only OBJECT free_flight_core.cpp)
+  target_link_libraries(bench_world_core_only PRIVATE rigid::core benchmark::benchmark rigid_warnings)
+  rigid_add_benchmark(NAME bench_world SOURCES bench_world.cpp $<TARGET_OBJECTS:bench_world_core_only>
+                      LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/2(/|$)")
 endif()

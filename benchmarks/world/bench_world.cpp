@@ -1,47 +1,131 @@
-// The world step on the issue's scenes: pile of N^3 spheres or cubes (the 10^3 case is the one
-// compared with Bullet's 2.4 / 3.8 ms), and the stack of 10. Each benchmark first lets the
-// pile fall for `settle` steps (untimed), then times single steps, so the figure is ms per
-// step of a pile in motion / at rest rather than of bodies in free fall.
+// The World's step on contact scenes (ms per step) and the skips of issue 5 (work a scene does
+// not need, measured by running the same bodies with and without it). Scenes come from
+// scenes/scenes.hpp, except the "carpet" below, which only the skips use.
+//
+// Protocol: every benchmark builds its scene, advances it `settle` steps untimed, then times a
+// fixed number of steps (->Iterations), so every repetition times the same window of the same
+// motion and the figure means the same thing at every N:
+//   scene/pile_sphere, scene/pile_box   N^3 bodies; falling = steps 1-120 after release,
+//                                       landed = steps 241-360 (1 s after release, landing)
+//   scene/stack/10                      dt = 1/60, sleeping off, steps 1-120
+//   scene/pyramid/20                    210 boxes, dt = 1/60, sleeping off, steps 61-180
+//   scaling/pile_{sphere,box}/<grid>    grid^3 = 125 ... 10 648 bodies, landed window; the
+//                                       growth exponent is fitted by tools/bench/report.py
+//   skip/...                            see the comments at each
+//
+//   bench_world --benchmark_filter=scene/         the scene table
+//   bench_world --benchmark_filter=skip/          the skips
+
 #include <benchmark/benchmark.h>
 
+#include <string>
+
+#include "free_flight.hpp"
 #include "scenes/scenes.hpp"
 
 namespace {
 
 using namespace rigid;
+using W = CollisionWorld<double>;
 
-void pile(benchmark::State& state, scenes::PileShape shape, int settle) {
-  const int n = int(state.range(0));
-  CollisionWorld<double> w;
-  scenes::pile(w, shape, n);
-  for (int i = 0; i < settle; ++i) w.step(1.0 / 240.0);
-  for (auto _ : state) {
-    w.step(1.0 / 240.0);
-    benchmark::DoNotOptimize(w.diagnostics());
-  }
+constexpr double pile_dt = 1.0 / 240.0, stack_dt = 1.0 / 60.0;
+
+void report(benchmark::State& state, W& w) {
+  state.counters["bodies"] = double(w.body_count() - 1);
   state.counters["contacts"] = double(w.diagnostics().contact_count);
   state.counters["awake"] = double(w.diagnostics().awake_bodies);
-  state.counters["bodies"] = double(n) * n * n;
 }
 
-void BM_PileSpheresFalling(benchmark::State& s) { pile(s, scenes::PileShape::sphere, 0); }
-void BM_PileSpheresLanded(benchmark::State& s) { pile(s, scenes::PileShape::sphere, 240); }
-void BM_PileBoxesFalling(benchmark::State& s) { pile(s, scenes::PileShape::box, 0); }
-void BM_PileBoxesLanded(benchmark::State& s) { pile(s, scenes::PileShape::box, 120); }
+void run_window(benchmark::State& state, W& w, double dt, int settle) {
+  for (int i = 0; i < settle; ++i) w.step(dt);
+  for (auto _ : state) {
+    w.step(dt);
+    benchmark::DoNotOptimize(w.diagnostics());
+  }
+  report(state, w);
+}
 
-void BM_Stack(benchmark::State& state) {
+void pile(benchmark::State& state, scenes::PileShape shape, int settle) {
+  W w;
+  scenes::pile(w, shape, int(state.range(0)));
+  run_window(state, w, pile_dt, settle);
+}
+
+void stack(benchmark::State& state) {
   WorldSettings<double> settings;
   settings.sleeping = false;
-  CollisionWorld<double> w(settings);
+  W w(settings);
   scenes::stack(w, int(state.range(0)));
-  for (auto _ : state) w.step(1.0 / 60.0);
+  run_window(state, w, stack_dt, 0);
 }
 
-}  // namespace
+void pyramid(benchmark::State& state) {
+  WorldSettings<double> settings;
+  settings.sleeping = false;
+  W w(settings);
+  scenes::pyramid(w, int(state.range(0)));
+  run_window(state, w, stack_dt, 60);
+}
 
-BENCHMARK(BM_PileSpheresFalling)->Arg(2)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PileSpheresLanded)->Arg(2)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PileBoxesFalling)->Arg(2)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PileBoxesLanded)->Arg(2)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Stack)->Arg(2)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+// The carpet: `count` bodies on a square grid 0.5 m apart, resting on the ground (sides of
+// 0.2 m, so neighbours never touch): one contact pair per body, all with the ground.
+void carpet(W& w, int count, bool spheres) {
+  w.reserve(std::size_t(count) + 1);
+  scenes::ground(w);
+  const int side = int(std::ceil(std::sqrt(double(count))));
+  const Material<double> m{0, 0.5};
+  for (int k = 0; k < count; ++k) {
+    const Vec3<double> x(0.5 * (k % side), 0.5 * (k / side), 0.1);
+    if (spheres) scenes::sphere(w, 0.1, 1.0, x, m);
+    else scenes::cube(w, 0.2, 1.0, x, m);
+  }
+}
+
+// Skip: sleeping. 1 000 cubes resting on the ground, after 1 s (the bodies fall asleep after
+// 0.5 s below the sleep speeds): with sleeping they are neither integrated nor tested against
+// the ground; without it every step solves 1 000 resting contacts.
+void carpet_rest(benchmark::State& state, bool sleeping, bool spheres) {
+  WorldSettings<double> settings;
+  settings.sleeping = sleeping;
+  W w(settings);
+  carpet(w, int(state.range(0)), spheres);
+  run_window(state, w, pile_dt, 240);
+}
+
+// Skip: the collision module in free flight. The same bodies as free_flight.hpp's core-only
+// world (no ground, 2 m apart, never touching), in a world that runs the broad phase every
+// step and finds no pair.
+void free_flight_collision(benchmark::State& state) {
+  W w;
+  bench::free_flight_bodies(w, int(state.range(0)));
+  for (auto _ : state) {
+    w.step(pile_dt);
+    benchmark::DoNotOptimize(w.diagnostics());
+  }
+  state.counters["bodies"] = double(w.body_count());
+}
+
+constexpr int window = 120;
+
+const bool registered = [] {
+  using benchmark::RegisterBenchmark;
+  const auto ms = benchmark::kMillisecond;
+  RegisterBenchmark("scene/pile_sphere_falling", pile, scenes::PileShape::sphere, 0)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("scene/pile_sphere_landed", pile, scenes::PileShape::sphere, 240)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("scene/pile_box_falling", pile, scenes::PileShape::box, 0)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("scene/pile_box_landed", pile, scenes::PileShape::box, 240)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("scene/stack", stack)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("scene/pyramid", pyramid)->Arg(2)->Arg(20)->Iterations(window)->Unit(ms);
+  for (const int grid : {5, 7, 10, 14, 17, 22}) {
+    RegisterBenchmark("scaling/pile_sphere", pile, scenes::PileShape::sphere, 240)->Arg(grid)->Iterations(window)->Unit(ms);
+    RegisterBenchmark("scaling/pile_box", pile, scenes::PileShape::box, 240)->Arg(grid)->Iterations(window)->Unit(ms);
+  }
+  RegisterBenchmark("skip/carpet_box_sleeping", carpet_rest, true, false)->Arg(2)->Arg(1000)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("skip/carpet_box_awake", carpet_rest, false, false)->Arg(2)->Arg(1000)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("skip/carpet_sphere_awake", carpet_rest, false, true)->Arg(2)->Arg(1000)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("skip/free_flight_collision", free_flight_collision)->Arg(2)->Arg(1000)->Unit(ms);
+  RegisterBenchmark("skip/free_flight_core", bench::free_flight_core)->Arg(2)->Arg(1000)->Unit(ms);
+  return true;
+}();
+
+}  // namespace

@@ -122,12 +122,10 @@ TEST_CASE("mesh readers refuse a NaN or infinite weld tolerance before reading",
   CHECK(io::parse_stl<double>(stl, off).vertices.size() == 3);
 }
 
-// KNOWN FAILURE today (issue 7 report): the rollback holds, but the message names body 1: the
-// contact solver carries the NaN to the box below before the finiteness check, which scans
-// bodies in id order and reports the first non-finite one. Marked [!mayfail]; the lead
-// decides how to mark it.
+// The world checks the summed loads before the step: without that check the contact solver
+// carried the NaN to the box below, and the end-of-step scan named body 1.
 TEST_CASE("a world step with contacts whose loads overflow names the body and restores the world",
-          "[hardening][world][!mayfail]") {
+          "[hardening][world]") {
   // Two unit cubes stacked on the ground, at rest: both are in contact, so the step goes
   // through the contact solver (not the free-flight integrator). The top box (id 2) gets two
   // forces of 1e308 N, which sum to infinity. The step must throw NumericalError naming body

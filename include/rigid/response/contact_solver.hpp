@@ -112,13 +112,10 @@ struct ContactConstraint {
   Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  // world unit vectors
   Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  // contact point minus centres of mass (world)
   Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();  // surface points in each body's frame
-  T mass_n{}, mass_t1{}, mass_t2{};        // effective masses 1 / K
   T bias{};                                // target normal velocity (-gap / h for a speculative contact)
   T separation{};                          // at detection: -depth, or the gap of a speculative contact
   T friction{}, restitution{};
-  T depth{};                               // at detection
   T impulse_n{}, impulse_t1{}, impulse_t2{};  // accumulated
-  T approach{};                            // v_rel- (before this step's forces)
   // Friction of a manifold (2+ points of one pair) acts once, at the centroid of its points,
   // on the first constraint of the run: two tangential rows and a twist row about n, bounded
   // by mu times the manifold's total normal impulse (and mu * that * twist_radius). Per-point
@@ -128,8 +125,7 @@ struct ContactConstraint {
   bool central = false;                    // this row carries its manifold's friction
   bool point_friction = true;              // false for the other rows of a manifold
   Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  // centroid minus centres of mass
-  T mass_twist{}, twist_radius{}, impulse_twist{};
-  std::uint32_t manifold_count = 1;
+  T twist_radius{}, impulse_twist{};
   VelocityRow<T> row_n, row_t1, row_t2, row_twist;  // set by prepare() / prepare_friction()
 };
 
@@ -158,8 +154,8 @@ void tangent_basis(const Vec3<T>& n, Vec3<T>& t1, Vec3<T>& t2) {
 template <Scalar T>
 class ContactSolver {
  public:
-  // Fills in the geometry-dependent parts (ra, rb, effective masses, tangents, restitution
-  // bias) of constraints whose a, b, n, local anchors, friction, restitution, depth and warm
+  // Fills in the geometry-dependent parts (ra, rb, tangents, the velocity rows; bias reset to
+  // 0) of constraints whose a, b, n, local anchors, friction, restitution, separation and warm
   // impulses are set. Velocities must be those before this step's forces.
   static void prepare(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                       const SolverSettings<T>& s) {
@@ -174,10 +170,6 @@ class ContactSolver {
       c.row_n = make_row(A.dyn, c.ra, B.dyn, c.rb, c.n);
       c.row_t1 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t1);
       c.row_t2 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t2);
-      c.mass_n = c.row_n.mass;
-      c.mass_t1 = c.row_t1.mass;
-      c.mass_t2 = c.row_t2.mass;
-      c.approach = row_velocity(c.row_n, A.dyn, B.dyn);
       c.bias = T(0);
     }
     (void)s;
@@ -226,7 +218,6 @@ class ContactSolver {
       const std::uint32_t f = starts[m], l = starts[m + 1];
       const auto count = l - f;
       ContactConstraint<T>& c = cs[f];
-      c.manifold_count = count;
       if (count < 2) {
         c.central = false;
         c.point_friction = true;
@@ -256,9 +247,6 @@ class ContactSolver {
       c.row_t1 = make_row(A, c.rca, B, c.rcb, c.t1);
       c.row_t2 = make_row(A, c.rca, B, c.rcb, c.t2);
       c.row_twist = make_twist_row(A, B, c.n);
-      c.mass_t1 = c.row_t1.mass;
-      c.mass_t2 = c.row_t2.mass;
-      c.mass_twist = c.row_twist.mass;
     }
   }
 

@@ -496,7 +496,6 @@ class World {
       c.a = k.body_a;
       c.b = k.body_b;
       c.n = k.normal_world;
-      c.depth = k.depth;
       const BodyState& sa = states_[c.a];
       const BodyState& sb = states_[c.b];
       // The two surface points, s/2 either side of the midpoint along n (s = -d when they

@@ -50,6 +50,14 @@ template <typename... Parts>
 
 #define RIGID_ASSERT(condition) assert(condition)
 
+// On a function that only runs when something went wrong (it builds a message and throws):
+// kept out of line, so the check that calls it stays small enough to inline into a step.
+#if defined(__GNUC__) || defined(__clang__)
+#define RIGID_COLD __attribute__((cold, noinline))
+#else
+#define RIGID_COLD
+#endif
+
 #define RIGID_CHECK(condition, ...)                                                    \
   do {                                                                                 \
     if (!(condition))                                                                  \

@@ -111,3 +111,27 @@ TEMPLATE_TEST_CASE("symmetric_eigen recovers the spectrum and eigenvectors of Q 
   const auto ed = symmetric_eigen<T, 3>(Mat3<T>(Vec3<T>(T(3), T(1), T(3)).asDiagonal()));
   CHECK(ed.values == Vec3<T>(T(1), T(3), T(3)));
 }
+
+TEMPLATE_TEST_CASE("the Cayley map is the rotation by 2 atan(|a|/2) about a, from either side and as a quaternion",
+                   "[math]", float, double, long double) {
+  using T = TestType;
+  const T eps = std::numeric_limits<T>::epsilon();
+  // Independent answer: Eigen's AngleAxis with the Cayley map's angle (Iserles et al. 2000, §8.3).
+  const Mat3<T> R = so3_exp<T>(Vec3<T>(T(0.3), T(1.1), T(-0.6)));
+  const Quat<T> q(R);
+  const Vec3<T> axis = Vec3<T>(T(1), T(-2), T(0.5)).normalized();
+  for (T size : {T(1e-6), T(1e-3), T(0.5), T(2), T(30)}) {
+    CAPTURE(size);
+    const Vec3<T> a = size * axis;
+    const Eigen::AngleAxis<T> rotation(T(2) * std::atan(size / T(2)), axis);
+    const Mat3<T> C = rotation.toRotationMatrix();
+    CHECK((so3_cayley(a) - C).norm() <= 16 * eps);
+    CHECK((so3_cayley_left(a, R) - C * R).norm() <= 16 * eps);
+    CHECK((so3_cayley_right(R, a) - R * C).norm() <= 16 * eps);
+    CHECK(orthonormality_error(so3_cayley_right(R, a)) <= 16 * eps);
+    CHECK(quat_cayley(a).angularDistance(Quat<T>(rotation)) <= 16 * eps);
+    const Quat<T> moved = quat_times_cayley(q, a);
+    CHECK(std::abs(moved.squaredNorm() - T(1)) <= 8 * eps);
+    CHECK((moved.toRotationMatrix() - R * C).norm() <= 16 * eps);
+  }
+}

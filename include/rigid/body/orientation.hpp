@@ -26,8 +26,12 @@ struct MatrixOrientation {
   static Quat<T> to_quaternion(const Value& R) { return Quat<T>(R); }
   static Value from_quaternion(const Quat<T>& q) { return q.toRotationMatrix(); }
 
-  // R^T a and R a without forming anything else.
-  static Vec3<T> to_body(const Value& R, const Vec3<T>& a_world) { return R.transpose() * a_world; }
+  // R^T a and R a without forming anything else; R^T a as three plain dot products, which
+  // have half the latency of Eigen's packet code at this size.
+  static Vec3<T> to_body(const Value& R, const Vec3<T>& a_world) {
+    auto column_dot = [&](int j) { return R(0, j) * a_world.x() + R(1, j) * a_world.y() + R(2, j) * a_world.z(); };
+    return Vec3<T>(column_dot(0), column_dot(1), column_dot(2));
+  }
   static Vec3<T> to_world(const Value& R, const Vec3<T>& a_body) { return R * a_body; }
 
   // dR/dt = [w]x R (DESIGN.md §1), w in the world frame: the cross product of w with each column.
@@ -40,11 +44,15 @@ struct MatrixOrientation {
   }
   static void add_scaled(Value& R, const Tangent& dR, T h) { R.noalias() += h * dR; }
   static Value exp_update(const Value& R, const Vec3<T>& phi_world) { return so3_exp(phi_world) * R; }
-  static Value cayley_update(const Value& R, const Vec3<T>& phi_world) { return so3_cayley(phi_world) * R; }
+  static Value cayley_update(const Value& R, const Vec3<T>& phi_world) { return so3_cayley_left(phi_world, R); }
+  // The same move given in the body frame: cay(R a) = R cay(a) R^T on SO(3), so
+  // cay(phi_world) R = R cay(R^T phi_world).
+  static Value cayley_update_body(const Value& R, const Vec3<T>& phi_body) { return so3_cayley_right(R, phi_body); }
   static void project(Value& R) { orthonormalize(R); }
   static T drift(const Value& R) { return orthonormality_error(R); }
   static bool all_finite(const Value& R) { return R.allFinite(); }
   static T finite_probe(const Value& R) { return (R - R).sum(); }  // 0 iff all finite
+  static T coefficient_sum(const Value& R) { return R.sum(); }
 };
 
 template <Scalar T>
@@ -65,7 +73,7 @@ struct QuaternionOrientation {
   // A unit q rotates as q v q*; on a drifted q both act through its matrix, so that the
   // dynamics sees the same rotation drift() measures.
   static Vec3<T> to_body(const Value& q, const Vec3<T>& a_world) {
-    return to_matrix(q).transpose() * a_world;
+    return MatrixOrientation<T>::to_body(to_matrix(q), a_world);
   }
   static Vec3<T> to_world(const Value& q, const Vec3<T>& a_body) { return to_matrix(q) * a_body; }
 
@@ -73,15 +81,17 @@ struct QuaternionOrientation {
   static void add_scaled(Value& q, const Tangent& dq, T h) { q.coeffs().noalias() += h * dq; }
   static Value exp_update(const Value& q, const Vec3<T>& phi_world) { return quat_exp(phi_world) * q; }
   static Value cayley_update(const Value& q, const Vec3<T>& phi_world) { return quat_cayley(phi_world) * q; }
+  static Value cayley_update_body(const Value& q, const Vec3<T>& phi_body) { return quat_times_cayley(q, phi_body); }
   // Renormalise only when |q|^2 is off by more than round-off: the square root and division
   // are most of the cost of a cheap step.
   static void project(Value& q) {
-    const T n2 = q.squaredNorm();
+    const T n2 = q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z();
     if (std::abs(n2 - T(1)) > T(8) * std::numeric_limits<T>::epsilon()) q.coeffs() /= std::sqrt(n2);
   }
   static T drift(const Value& q) { return orthonormality_error(to_matrix(q)); }
   static bool all_finite(const Value& q) { return q.coeffs().allFinite(); }
   static T finite_probe(const Value& q) { return (q.coeffs() - q.coeffs()).sum(); }  // 0 iff all finite
+  static T coefficient_sum(const Value& q) { return q.coeffs().sum(); }
 };
 
 template <typename O>

@@ -21,9 +21,13 @@ struct State {
 
   [[nodiscard]] Mat3<T> R_wb() const { return O::to_matrix(orientation); }
   [[nodiscard]] Quat<T> q_wb() const { return O::to_quaternion(orientation); }
-  // v - v is 0 for a finite v and NaN for an infinite or NaN one, so one sum tells all 18
-  // components apart without a branch per component.
+  // A sum of floating-point numbers is finite only if every term is, so one pass of additions
+  // clears all 18 components of a valid state. A non-finite sum is either a non-finite
+  // component or an overflow of large finite ones; v - v (0 for a finite v, NaN otherwise)
+  // then tells the two apart.
   [[nodiscard]] bool all_finite() const {
+    const T sum = x_world.sum() + O::coefficient_sum(orientation) + p_world.sum() + L_world.sum();
+    if (std::isfinite(sum)) [[likely]] return true;
     const T zero = (x_world - x_world).sum() + O::finite_probe(orientation) + (p_world - p_world).sum() +
                    (L_world - L_world).sum();
     return zero == T(0);

@@ -32,8 +32,18 @@ class SemiImplicitEuler {
       next.L_world.noalias() += h * load.torque;
     }
     next.x_world.noalias() += (h * m.inverse_mass()) * next.p_world;
-    const Vec3<T> w1 = angular_velocity(m, next);  // orientation still R0
-    next.orientation = O::cayley_update(s.orientation, h * w1);
+    // w1 = R0 I0^-1 R0^T L1. For an isotropic body it is L1 / I; otherwise the move is taken in
+    // the body frame, cay(h w1) R0 = R0 cay(h I0^-1 R0^T L1), which skips mapping w1 back to
+    // the world (a third of the rotation's arithmetic).
+    if (m.isotropic()) {
+      next.orientation = O::cayley_update(s.orientation, (h * m.I_body_inverse()(0, 0)) * next.L_world);
+    } else {
+      // h folded into I0^-1 before L1 arrives: one product fewer between R0 and R1.
+      const Vec3<T> L1_body = O::to_body(s.orientation, next.L_world);
+      const Vec3<T> phi_body = m.principal() ? Vec3<T>((h * m.I_body_inverse_diagonal()).cwiseProduct(L1_body))
+                                             : Vec3<T>((h * m.I_body_inverse()) * L1_body);
+      next.orientation = O::cayley_update_body(s.orientation, phi_body);
+    }
     if (projection == Projection::after_step) O::project(next.orientation);
     detail::commit(s, next, t);
   }

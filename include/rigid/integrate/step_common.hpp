@@ -46,10 +46,16 @@ namespace detail {
 // bad state (InvalidArgument) from a step that blew up (NumericalError). A valid step thus pays
 // for one finiteness check, not two.
 template <Scalar T>
-void check_step_size(T t, T h) {
+[[noreturn]] RIGID_COLD void throw_bad_step(T t, T h) {
   if (!(h > 0) || !std::isfinite(h))
     throw InvalidArgument(concat("step size h must be finite and > 0, got ", h));
-  if (!std::isfinite(t)) throw InvalidArgument(concat("time t must be finite, got ", t));
+  throw InvalidArgument(concat("time t must be finite, got ", t));
+}
+
+template <Scalar T>
+void check_step_size(T t, T h) {
+  if (!(h > 0) || !std::isfinite(h) || !std::isfinite(t)) [[unlikely]]
+    throw_bad_step(t, h);
 }
 
 // For a scheme that could not survive a non-finite input (an iteration that would never
@@ -63,12 +69,15 @@ void check_step_input(const State<O>& s, typename O::Scalar t, typename O::Scala
 // The state is replaced only by a finite result, so a step that blows up (a NaN force, an
 // overflowing spin) leaves the caller's state as it was.
 template <OrientationRepresentation O>
+[[noreturn]] RIGID_COLD void throw_non_finite_step(const State<O>& s, typename O::Scalar t) {
+  require_finite(s, "state before the step");
+  throw NumericalError(concat("step from t = ", t, " produced a non-finite state; the state was left unchanged"));
+}
+
+template <OrientationRepresentation O>
 void commit(State<O>& s, const State<O>& next, typename O::Scalar t) {
-  if (!next.all_finite()) [[unlikely]] {
-    require_finite(s, "state before the step");
-    throw NumericalError(concat("step from t = ", t,
-                                " produced a non-finite state; the state was left unchanged"));
-  }
+  if (!next.all_finite()) [[unlikely]]
+    throw_non_finite_step(s, t);
   s = next;
 }
 

@@ -32,6 +32,20 @@ template <typename T>
   return Quat<T>(scale, scale * b.x(), scale * b.y(), scale * b.z());
 }
 
+// q * quat_cayley(a) = c (q + q * (0, a/2)), c = 1/sqrt(1 + |a/2|^2), written out: the product
+// with the pure quaternion is formed while c is computed, and plain arithmetic has about half
+// the latency of Eigen's packet code for a quaternion product.
+template <typename T>
+[[nodiscard]] Quat<T> quat_times_cayley(const Quat<T>& q, const Vec3<T>& a) {
+  const T bx = T(0.5) * a.x(), by = T(0.5) * a.y(), bz = T(0.5) * a.z();
+  const T c = T(1) / std::sqrt(T(1) + (bx * bx + by * by + bz * bz));
+  const T w = q.w() - (q.x() * bx + q.y() * by + q.z() * bz);
+  const T x = q.x() + (q.w() * bx + (q.y() * bz - q.z() * by));
+  const T y = q.y() + (q.w() * by + (q.z() * bx - q.x() * bz));
+  const T z = q.z() + (q.w() * bz + (q.x() * by - q.y() * bx));
+  return Quat<T>(c * w, c * x, c * y, c * z);
+}
+
 // dq/dt = 1/2 (0, w) * q, w in the world frame (DESIGN.md §1), as coefficients [x y z w]
 // (Eigen's storage order).
 template <typename T>

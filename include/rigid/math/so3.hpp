@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "rigid/error.hpp"
 #include "rigid/math/skew.hpp"
 
 namespace rigid {
@@ -74,20 +75,61 @@ template <typename T>
   return u - T(0.5) * pxu + c * phi.cross(pxu);
 }
 
-// The Cayley map cay(a) = (E - [a/2]x)^-1 (E + [a/2]x) = E + 2/(1 + |a/2|^2) ([a/2]x + [a/2]x^2):
+// The Cayley map cay(a) = (E - [b]x)^-1 (E + [b]x) = E + 2/(1 + |b|^2) ([b]x + [b]x^2), b = a/2:
 // a rotation by 2 atan(|a|/2) about a, which agrees with exp([a]x) to O(|a|^3) and is
 // orthogonal to round-off without any trigonometric call (Iserles et al. 2000, §8.3).
+// Scaled by 4 to spare the halving, cay(a) = E + s G with G = 4 ([b]x + [b]x^2) =
+// [2a]x + a a^T - |a|^2 E and s = 2 / (4 + |a|^2). G is kept apart from s so that a rotation
+// moves as R + s (R G): the increment keeps its own precision (E + s G rounded first would
+// lose it to the ulp of 1), and R G is formed while s is being divided, which shortens the
+// chain from one step's R to the next (a single body's step is bound by that latency).
+template <typename T>
+struct CayleyFactors {
+  Mat3<T> G;  // 4 ([a/2]x + [a/2]x^2)
+  T s;        // 2 / (4 + |a|^2)
+  explicit CayleyFactors(const Vec3<T>& a) {
+    const T ax = a.x(), ay = a.y(), az = a.z();
+    const T xx = ax * ax, yy = ay * ay, zz = az * az;
+    const T xy = ax * ay, xz = ax * az, yz = ay * az;
+    const T x2 = ax + ax, y2 = ay + ay, z2 = az + az;
+    // Written out: Eigen's comma initialiser and packet reductions cost more than the
+    // arithmetic at this size.
+    G(0, 0) = -(yy + zz), G(0, 1) = xy - z2, G(0, 2) = xz + y2;
+    G(1, 0) = xy + z2, G(1, 1) = -(xx + zz), G(1, 2) = yz - x2;
+    G(2, 0) = xz - y2, G(2, 1) = yz + x2, G(2, 2) = -(xx + yy);
+    s = T(2) / (T(4) + (xx + yy + zz));
+  }
+};
+
 template <typename T>
 [[nodiscard]] Mat3<T> so3_cayley(const Vec3<T>& a) {
-  const Vec3<T> b = T(0.5) * a;
-  const T b2 = b.squaredNorm();
-  const T s = T(2) / (T(1) + b2);
-  // [b]x^2 = b b^T - |b|^2 E, written out: the 3x3 product would cost three times as much.
-  Mat3<T> C;
-  C << T(1) + s * (b.x() * b.x() - b2), s * (b.x() * b.y() - b.z()), s * (b.x() * b.z() + b.y()),
-       s * (b.y() * b.x() + b.z()), T(1) + s * (b.y() * b.y() - b2), s * (b.y() * b.z() - b.x()),
-       s * (b.z() * b.x() - b.y()), s * (b.z() * b.y() + b.x()), T(1) + s * (b.z() * b.z() - b2);
-  return C;
+  const CayleyFactors<T> f(a);
+  return Mat3<T>::Identity() + f.s * f.G;
+}
+
+namespace detail {
+// R + s (A B), entry by entry. At 3x3 Eigen's packet code for the product (shuffles and
+// horizontal adds) has twice the latency of the nine plain dot products, and in a single
+// body's step that latency is the cost.
+template <typename T>
+[[nodiscard]] Mat3<T> plus_scaled_product(const Mat3<T>& R, T s, const Mat3<T>& A, const Mat3<T>& B) {
+  Mat3<T> out;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) out(i, j) = R(i, j) + s * (A(i, 0) * B(0, j) + A(i, 1) * B(1, j) + A(i, 2) * B(2, j));
+  return out;
+}
+}  // namespace detail
+
+// cay(a) R and R cay(a), each as R plus its increment.
+template <typename T>
+[[nodiscard]] Mat3<T> so3_cayley_left(const Vec3<T>& a, const Mat3<T>& R) {
+  const CayleyFactors<T> f(a);
+  return detail::plus_scaled_product(R, f.s, f.G, R);
+}
+template <typename T>
+[[nodiscard]] Mat3<T> so3_cayley_right(const Mat3<T>& R, const Vec3<T>& a) {
+  const CayleyFactors<T> f(a);
+  return detail::plus_scaled_product(R, f.s, R, f.G);
 }
 
 // ||R^T R - E||_F: how far a matrix has drifted off the rotation group.
@@ -102,24 +144,51 @@ template <typename T>
 // Bowie 1971, SIAM J. Numer. Anal. 8; Higham, Functions of Matrices §8.3). An integrator step
 // drifts by |D| ~ 1e-5 at most in practice, so one sweep reaches round-off; the loop guards
 // larger departures and stops as soon as the defect is at the level of round-off.
+namespace detail {
+// The entries of the symmetric D = R^T R - E: column dot products, written out (Eigen's
+// vectorised dot on a 3-vector costs more than the three products it replaces).
 template <typename T>
-void orthonormalize(Mat3<T>& R) {
+struct Gram3 {
+  T d00, d11, d22, d01, d02, d12;
+  explicit Gram3(const Mat3<T>& R) {
+    auto dot = [&R](int i, int j) { return R(0, i) * R(0, j) + R(1, i) * R(1, j) + R(2, i) * R(2, j); };
+    d00 = dot(0, 0) - T(1), d11 = dot(1, 1) - T(1), d22 = dot(2, 2) - T(1);
+    d01 = dot(0, 1), d02 = dot(0, 2), d12 = dot(1, 2);
+  }
+  [[nodiscard]] T frobenius2() const {
+    return d00 * d00 + d11 * d11 + d22 * d22 + T(2) * (d01 * d01 + d02 * d02 + d12 * d12);
+  }
+  [[nodiscard]] Mat3<T> matrix() const {
+    Mat3<T> D;
+    D << d00, d01, d02, d01, d11, d12, d02, d12, d22;
+    return D;
+  }
+};
+
+template <typename T>
+RIGID_COLD void orthonormalize_sweeps(Mat3<T>& R) {
   constexpr int max_sweeps = 6;
   const T tolerance = T(16) * std::numeric_limits<T>::epsilon();
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
-    // D = R^T R - E is symmetric: six column dot products.
-    const auto c0 = R.col(0), c1 = R.col(1), c2 = R.col(2);
-    const T d00 = c0.dot(c0) - T(1), d11 = c1.dot(c1) - T(1), d22 = c2.dot(c2) - T(1);
-    const T d01 = c0.dot(c1), d02 = c0.dot(c2), d12 = c1.dot(c2);
-    const T defect2 = d00 * d00 + d11 * d11 + d22 * d22 + T(2) * (d01 * d01 + d02 * d02 + d12 * d12);
+    const Gram3<T> gram(R);
+    const T defect2 = gram.frobenius2();
     if (defect2 <= tolerance * tolerance) return;
-    Mat3<T> D;
-    D << d00, d01, d02, d01, d11, d12, d02, d12, d22;
+    const Mat3<T> D = gram.matrix();
     // Below |D| ~ sqrt(eps) the D^2 term is under round-off and the first-order sweep suffices.
     Mat3<T> correction = Mat3<T>::Identity() - T(0.5) * D;
     if (defect2 > std::numeric_limits<T>::epsilon()) correction.noalias() += T(0.375) * (D * D);
     R = (R * correction).eval();
   }
+}
+}  // namespace detail
+
+// A step that moves along the group (Cayley, exp) leaves a defect at the level of round-off,
+// so the sweeps run about once in a few hundred steps: the check is inline, the sweeps not.
+template <typename T>
+void orthonormalize(Mat3<T>& R) {
+  const T tolerance = T(16) * std::numeric_limits<T>::epsilon();
+  if (detail::Gram3<T>(R).frobenius2() > tolerance * tolerance) [[unlikely]]
+    detail::orthonormalize_sweeps(R);
 }
 
 }  // namespace rigid

@@ -15,20 +15,26 @@ namespace {
 // Independent answer for a primitive's inertia: I = sum m_i (r.r E - r r^T) over the cells of
 // a uniform grid whose centres fall inside the solid (midpoint rule). For a body with a curved
 // surface the error is O(1/N) from cells cut by the surface; N = 200 puts it near 1%.
+// Every solid tested is symmetric under reflection in the three coordinate planes, and so is
+// the grid (N even, cells centred on the planes' sides): the products of inertia vanish and
+// each moment is eight times that of the positive octant, which is all that is summed.
 Mat3<double> grid_inertia(double mass, const Vec3<double>& half_extent,
                           const std::function<bool(const Vec3<double>&)>& inside, int N) {
-  Mat3<double> sum = Mat3<double>::Zero();
+  REQUIRE(N % 2 == 0);
+  Vec3<double> second_moments = Vec3<double>::Zero();  // sum of x^2, y^2, z^2 over the octant
   long count = 0;
   const Vec3<double> cell = 2.0 * half_extent / N;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j)
-      for (int k = 0; k < N; ++k) {
+  for (int i = N / 2; i < N; ++i)
+    for (int j = N / 2; j < N; ++j)
+      for (int k = N / 2; k < N; ++k) {
         const Vec3<double> r = -half_extent + cell.cwiseProduct(Vec3<double>(i + 0.5, j + 0.5, k + 0.5));
         if (!inside(r)) continue;
-        sum += r.squaredNorm() * Mat3<double>::Identity() - r * r.transpose();
+        second_moments += r.cwiseProduct(r);
         ++count;
       }
-  return mass / double(count) * sum;
+  const double sum = second_moments.sum();
+  const Vec3<double> moments(sum - second_moments.x(), sum - second_moments.y(), sum - second_moments.z());
+  return mass / double(count) * Mat3<double>(moments.asDiagonal());
 }
 
 }  // namespace
@@ -98,6 +104,27 @@ TEMPLATE_TEST_CASE("matrix and quaternion states convert both ways", "[body]", f
   CHECK(back.x_world == s.x_world);
   CHECK(back.p_world == s.p_world);
   CHECK(back.L_world == s.L_world);
+}
+
+TEMPLATE_TEST_CASE("all_finite tells a non-finite component from large finite ones", "[body]", float, double,
+                   long double) {
+  using T = TestType;
+  // The fast path sums the components; a sum of large finite values overflows to inf, which
+  // must not be taken for a non-finite state.
+  const T big = std::numeric_limits<T>::max() / T(2);
+  MatrixState<T> s;
+  s.x_world = Vec3<T>(big, big, big);
+  s.p_world = Vec3<T>(big, big, T(0));
+  CHECK(s.all_finite());
+  for (const T bad : {std::numeric_limits<T>::infinity(), -std::numeric_limits<T>::infinity(),
+                      std::numeric_limits<T>::quiet_NaN()}) {
+    MatrixState<T> a = s;
+    a.orientation(2, 1) = bad;
+    CHECK_FALSE(a.all_finite());
+    QuaternionState<T> q;
+    q.L_world.y() = bad;
+    CHECK_FALSE(q.all_finite());
+  }
 }
 
 using OneSchemeEveryRepresentation =

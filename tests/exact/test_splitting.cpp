@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "rigid/integrate/runge_kutta.hpp"
+#include "run_size.hpp"
 #include "rigid/integrate/splitting.hpp"
 
 using namespace rigid;
@@ -49,10 +50,11 @@ TEMPLATE_TEST_CASE("split2 and split4 conserve world L and |L| and keep energy w
   using T = TestType;
   // The issue: L and |L| to 1e-13 relative over 1e5 steps (double). L_world is never
   // written by the free sub-flows, so it is in fact bit-identical; the other scalars run
-  // 1e4 steps. Energy: each sub-flow is a Poisson map, so the energy error oscillates
+  // 1e4 steps, and so does double in an unoptimised build (run_size.hpp). Energy: each sub-flow is a Poisson map, so the energy error oscillates
   // (bounded by ~ h^p) instead of growing: its worst over the second half of the run is
   // no larger than 1.5 times its worst over the first half (plus round-off).
-  const long long n = std::is_same_v<T, double> ? 100000 : 10000;
+  const long long n = std::is_same_v<T, double> ? testing::scaled(100000LL, 10000LL) : 10000LL;
+  CAPTURE(n);
   const T h = T(1) / T(1000);
   const MassProperties<T> m = racket<T>();
   const auto run = [&](auto integrator, auto orientation) {

@@ -33,6 +33,7 @@ struct Options {
   std::string integrator = "rk4", rotation = "matrix", reorthonormalize = "yes", scalar = "double";
   std::string csv;
   long long every = 1;
+  int newton_iterations = 1;  // gyroscopic-implicit-euler only
   bool json = false;
   examples::RecordingOptions record;
 };
@@ -78,6 +79,7 @@ Pose<T> drawn_pose(const State<O>& s) {
 template <typename T, typename O, typename I>
 Outcome run(const Options& opt, const MassProperties<T>& m, I integrator) {
   integrator.projection = opt.reorthonormalize == "yes" ? Projection::after_step : Projection::none;
+  if constexpr (requires { integrator.newton_iterations; }) integrator.newton_iterations = opt.newton_iterations;
   const Vec3<T> w0(T(opt.omega[0]), T(opt.omega[1]), T(opt.omega[2]));
   const State<O> s0 = make_state<O>(m, Vec3<T>::Zero(), O::identity(), Vec3<T>::Zero(), w0);
   const Schedule plan = schedule(opt.dt, opt.time);
@@ -204,10 +206,19 @@ int main(int argc, char** argv) {
   auto* csv = app.add_option("--csv", opt.csv, "write rows t,qw,qx,qy,qz,w1,w2,w3,energy,Lx,Ly,Lz");
   app.add_option("--every", opt.every, "write every N-th step to the CSV (default 1)")
       ->check(CLI::PositiveNumber)->needs(csv);
+  auto* newton = app.add_option("--newton-iterations", opt.newton_iterations,
+                                "gyroscopic-implicit-euler: at most N Newton steps of the implicit solve "
+                                "(default 1, Catto's; more keep a fast thin body's energy from rising)")
+                     ->check(CLI::Range(1, 100));
   app.add_flag("--json", opt.json, "print one JSON object on stdout");
   examples::add_recording_options(app, opt.record, "");
   CLI11_PARSE(app, argc, argv);
 
+  if (newton->count() > 0 && opt.integrator != "gyroscopic-implicit-euler") {
+    std::cerr << "spin: --newton-iterations goes with --integrator gyroscopic-implicit-euler, not " << opt.integrator
+              << "\n";
+    return 2;
+  }
   if (opt.inertia.empty() && opt.box.empty()) {
     std::cerr << "spin: give the body as --inertia I1,I2,I3 or --box A,B,C\n";
     return 2;
@@ -233,6 +244,7 @@ int main(int argc, char** argv) {
   if (opt.json) {
     nlohmann::json j;
     j["integrator"] = opt.integrator;
+    if (opt.integrator == "gyroscopic-implicit-euler") j["newton_iterations"] = opt.newton_iterations;
     j["rotation"] = opt.rotation;
     j["scalar"] = opt.scalar;
     j["reorthonormalize"] = opt.reorthonormalize == "yes";

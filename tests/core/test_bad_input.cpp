@@ -70,6 +70,19 @@ TEMPLATE_LIST_TEST_CASE("a step with bad input throws and leaves the state untou
   CHECK(s == original);
 }
 
+TEMPLATE_TEST_CASE("gyroscopic-implicit-euler rejects fewer than one Newton iteration, naming the count",
+                   "[integrate][bad-input]", float, double, long double) {
+  using T = TestType;
+  const auto m = MassProperties<T>::solid_box(T(1), Vec3<T>(T(1), T(2), T(3)));
+  const MatrixState<T> original = make_state<MatrixOrientation<T>>(m, Vec3<T>::Zero(), Mat3<T>::Identity(),
+                                                                   Vec3<T>::Zero(), Vec3<T>(T(0), T(1), T(2)));
+  GyroscopicImplicitEuler integrator;
+  integrator.newton_iterations = 0;
+  MatrixState<T> s = original;
+  CHECK_THROWS_WITH(integrator.step(s, m, T(0), T(0.01), NoForces{}), Contains("newton_iterations") && Contains("0"));
+  CHECK(s == original);
+}
+
 TEMPLATE_TEST_CASE("force set rejects non-finite and negative parameters", "[body][bad-input]", float, double,
                    long double) {
   using T = TestType;

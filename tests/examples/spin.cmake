@@ -32,3 +32,14 @@ rigid_add_example_rejects(NAME "example: spin rejects impossible moments"
   COMMAND ${spin} --inertia 1,1,3 --omega 1,2,3 --dt 1e-3 --time 1)
 rigid_add_example_rejects(NAME "example: spin rejects both --box and --inertia"
   COMMAND ${spin} --inertia 1,2,3 --box 1,2,3 --omega 1,2,3 --dt 1e-3 --time 1)
+# The 1:100 thin plate at h |w| = 1.7 (tests/stress/test_rotation_stress.cpp): with the implicit
+# gyroscopic solve iterated the energy only decays (to 0.64 E0 after 10 s, so a drift of 0.36;
+# one Newton step would end above E0: 600 steps gain 2x).
+rigid_add_example_test(NAME "example: spin thin plate, gyroscopic-implicit-euler with Newton iterated"
+  COMMAND ${spin} --inertia 0.01,0.99,1 --omega 57.735026918962575,57.735026918962575,57.735026918962575
+          --dt 0.016666666666666666 --time 10 --integrator gyroscopic-implicit-euler --newton-iterations 8 --json
+  CHECKS steps EQUAL 600 newton_iterations EQUAL 8 energy_rel_drift GREATER 0.3 energy_rel_drift LESS 0.4)
+rigid_add_example_rejects(NAME "example: spin rejects --newton-iterations without the implicit gyroscopic integrator"
+  COMMAND ${spin} --box 1,2,3 --omega 1,2,3 --dt 1e-3 --time 1 --integrator rk4 --newton-iterations 3)
+rigid_add_example_rejects(NAME "example: spin rejects zero Newton iterations"
+  COMMAND ${spin} --box 1,2,3 --omega 1,2,3 --dt 1e-3 --time 1 --integrator gyroscopic-implicit-euler --newton-iterations 0)

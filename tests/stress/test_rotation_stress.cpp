@@ -296,12 +296,11 @@ struct ThinRun {
 const Vec3<double> rod(0.01, 1, 1), plate(0.01, 0.99, 1);
 
 template <typename I>
-ThinRun thin_run(const Vec3<double>& moments) {
+ThinRun thin_run(const Vec3<double>& moments, const I integrator = {}) {
   const auto m = MassProperties<double>::from_principal(1.0, moments);
   State<O> s = make_state<O>(m, Vec3<double>::Zero(), O::identity(), Vec3<double>::Zero(),
                              Vec3<double>(Vec3<double>::Ones().normalized() * 100.0));
   const double E0 = kinetic_energy(m, s), h = 1.0 / 60.0;
-  const I integrator;
   ThinRun out;
   double previous = E0;
   for (int i = 0; i < 600; ++i) {
@@ -345,13 +344,23 @@ TEST_CASE("fast thin rod, 1:100, 100 rad/s, h = 1/60: gyroscopic-implicit-euler 
   check_thin_stable("rod", thin_run<GyroscopicImplicitEuler>(rod));
 }
 
-// KNOWN FAILURE today (issue 7 report): one Newton step is not the implicit solution at
-// h |w| = 1.7 on an asymmetric body; the energy rises to 3x E0 (a single step adds 2.3 E0).
-// Newton iterated to convergence meets the criterion (measured 3 iterations). Marked
-// [!mayfail] so the run reports it without failing; the lead decides how to mark it.
+// The asymmetric plate needs the implicit solution, not one Newton step of it: at h |w| = 1.7
+// Catto's single step (the integrator's default) lets the energy rise threefold, which the
+// second test pins down so the documentation (gyroscopic_implicit_euler.hpp) stays true.
+// Iterated (at most 8 steps; they stop at round-off, 3 here), the scheme meets the bound.
 TEST_CASE("fast thin plate, 1:100, 100 rad/s, h = 1/60: gyroscopic-implicit-euler stable, energy never rises",
-          "[stress][thin-body][!mayfail]") {
-  check_thin_stable("plate", thin_run<GyroscopicImplicitEuler>(plate));
+          "[stress][thin-body]") {
+  GyroscopicImplicitEuler iterated;
+  iterated.newton_iterations = 8;
+  check_thin_stable("plate, Newton iterated", thin_run(plate, iterated));
+}
+
+TEST_CASE("fast thin plate with one Newton step (the default): the energy rise, measured", "[stress][thin-body]") {
+  const ThinRun one = thin_run<GyroscopicImplicitEuler>(plate);
+  summary("thin body plate, gyroscopic-implicit-euler with one Newton step",
+          "max E/E0 = " + fmt(one.energy_max_ratio) + ", worst one-step rise = " + fmt(one.worst_rise) + " E0",
+          "documented failure: max E/E0 > 1.5");
+  CHECK(one.energy_max_ratio > 1.5);
 }
 
 TEST_CASE("fast thin body without the implicit gyroscopic term: the failure, measured", "[stress][thin-body]") {

@@ -1,7 +1,9 @@
 // The torque-free asymmetric body: conservation, observed order and SO(3) drift for every
-// integrator. The reference is a long double Lie-RK4 run at 16 000 steps (4th order: its error
-// is ~1e-16, six orders below the smallest error measured here), itself checked against the
-// two conserved quantities (energy and world L).
+// integrator. The reference is the closed-form motion (Jacobi elliptic functions, Landau and
+// Lifshitz, Mechanics §37; torque_free_solution.hpp) in long double, whose error (~1e-18) is
+// eight orders below the smallest error measured here, itself checked against the two
+// conserved quantities (energy and world L). It used to be a long double Lie-RK4 run of 16 000
+// steps, which every test process of this program recomputed: 5 s each under ASan.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -34,17 +36,18 @@ struct Reference {
 
 const Reference& reference() {
   static const Reference ref = [] {
-    using O = MatrixOrientation<long double>;
-    const auto m = free_body<long double>();
-    State<O> s = free_state<O>(m);
-    const long double E0 = kinetic_energy(m, s);
-    const Vec3<long double> L0 = s.L_world;
-    const int n = 16000;
-    integrate_steps(LieRungeKutta4{}, s, m, 0.0L, (long double)t_end / n, n, NoForces{});
+    using L = long double;
+    using O = MatrixOrientation<L>;
+    const auto m = free_body<L>();
+    const State<O> s0 = free_state<O>(m);
+    const TorqueFreeSolution<L> exact(m.I_body().diagonal(), angular_velocity_body(m, s0), s0.R_wb());
+    const Mat3<L> R = exact.orientation(L(t_end));
+    const Vec3<L> w = exact.angular_velocity_body(L(t_end));
     // The reference must itself be trustworthy: its conserved quantities to ~1e-16 relative.
-    REQUIRE(std::abs(kinetic_energy(m, s) - E0) / E0 <= 1e-15L);
-    REQUIRE((s.L_world - L0).norm() / L0.norm() <= 1e-15L);
-    return Reference{s.R_wb(), angular_velocity_body(m, s)};
+    const L E0 = kinetic_energy(m, s0);
+    REQUIRE(std::abs(L(0.5) * w.dot(m.I_body() * w) - E0) / E0 <= 1e-15L);
+    REQUIRE((R * (m.I_body() * w) - s0.L_world).norm() / s0.L_world.norm() <= 1e-15L);
+    return Reference{R, w};
   }();
   return ref;
 }

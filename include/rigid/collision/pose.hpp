@@ -35,7 +35,8 @@ void require_valid_pose(const Pose<T>& pose, std::string_view what) {
     throw InvalidArgument(detail::concat(what, " is not finite: position ", pose.position.transpose(),
                                          ", rotation\n", pose.rotation));
   const T err = orthonormality_error(pose.rotation);
-  if (!(err <= T(1e-3)) || pose.rotation.determinant() < T(0))
+  const auto& R = pose.rotation;
+  if (!(err <= T(1e-3)) || R.col(0).cross(R.col(1)).dot(R.col(2)) < T(0)) [[unlikely]]
     throw InvalidArgument(detail::concat(what, " has a rotation that is not in SO(3) (||R^T R - E|| = ",
                                          err, ", det = ", pose.rotation.determinant(), "):\n",
                                          pose.rotation));

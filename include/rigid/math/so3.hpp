@@ -132,11 +132,6 @@ template <typename T>
   return detail::plus_scaled_product(R, f.s, R, f.G);
 }
 
-// ||R^T R - E||_F: how far a matrix has drifted off the rotation group.
-template <typename T>
-[[nodiscard]] T orthonormality_error(const Mat3<T>& R) {
-  return (R.transpose() * R - Mat3<T>::Identity()).norm();
-}
 
 // The nearest rotation to a matrix already close to one: the orthogonal polar factor
 // R (R^T R)^(-1/2). With D = R^T R - E, the series (E + D)^(-1/2) = E - D/2 + 3/8 D^2 - ...
@@ -181,6 +176,13 @@ RIGID_COLD void orthonormalize_sweeps(Mat3<T>& R) {
   }
 }
 }  // namespace detail
+
+// ||R^T R - E||_F: how far a matrix has drifted off the rotation group (the six distinct
+// entries of the symmetric R^T R - E, the off-diagonal ones counted twice).
+template <typename T>
+[[nodiscard]] T orthonormality_error(const Mat3<T>& R) {
+  return std::sqrt(detail::Gram3<T>(R).frobenius2());
+}
 
 // A step that moves along the group (Cayley, exp) leaves a defect at the level of round-off,
 // so the sweeps run about once in a few hundred steps: the check is inline, the sweeps not.

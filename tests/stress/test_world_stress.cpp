@@ -165,12 +165,12 @@ TEST_CASE("high speed: the collision module's time of impact catches a 5 cm sphe
   CHECK(std::abs(ca.time - exact) * 100 * h <= 1e-6);  // distance tolerance 1e-6 m (TimeOfImpactOptions)
 }
 
-// KNOWN FAILURE today (issue 7 report): WorldSettings::exact_toi handles a sphere against a
-// static half-space only (world.hpp, free_flight); a thin static box gets no time of impact, so
-// the sphere is tested against it only at the ends of each step and passes through. Marked
-// [!mayfail] so the run reports the figure without failing; the lead decides how to mark it.
+// Until exact_toi covered every static body this failed (issue 7 report): the thin box got no
+// time of impact, the sphere was tested against it only at the ends of each step (both clear of
+// it) and passed through. Now the world advances the sphere to its first contact with the box
+// by conservative advancement (world.hpp, first_impact) and bounces it there.
 TEST_CASE("high speed: a 5 cm sphere at 100 m/s does not pass through a 1 cm static wall with exact_toi on",
-          "[stress][high-speed][!mayfail]") {
+          "[stress][high-speed]") {
   WorldSettings<double> s;
   s.gravity.setZero();
   s.exact_toi = true;

@@ -138,13 +138,13 @@ TEST_CASE("a box 100 and 1000 times heavier resting on a light one does not sink
   for (const double ratio : {100.0, 1000.0}) check_mass_ratio(mass_ratio_run(ratio, 0.0));
 }
 
-// KNOWN FAILURE today (issue 7 report): dropped 10 cm (1.4 m/s), the heavy box is pushed
-// into the light one and the position projection takes seconds to get it out: 100:1 is 1.8 cm
-// deep at 1 s and 1.7 mm at 10 s; 1000:1 is 2.2 cm deep at 1 s and still 1.7 cm at 10 s.
-// Marked [!mayfail] so the run reports the figures without failing; the lead decides how to
-// mark it.
+// Dropped 10 cm (1.4 m/s), the heavy box is seen only once it is up to v h = 2.3 cm inside the
+// light one. Plain Gauss-Seidel position projection then moved the light box, not the heavy
+// one (1.8 cm deep at 1 s for 100:1, still 1.7 cm at 10 s for 1000:1); the position shock
+// pass (contact_solver.hpp, solve_positions) freezes the light box below and lifts the heavy
+// one out at once: 2e-6 m (the slop) at 1 s for both ratios.
 TEST_CASE("a box 100 and 1000 times heavier dropped 10 cm onto a light one does not sink through",
-          "[stress][mass-ratio][!mayfail]") {
+          "[stress][mass-ratio]") {
   for (const double ratio : {100.0, 1000.0}) check_mass_ratio(mass_ratio_run(ratio, 0.1));
 }
 

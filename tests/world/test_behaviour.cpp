@@ -170,6 +170,27 @@ TEST_CASE("a failed step with contacts restores every state", "[world][rollback]
   CHECK(hash_states(w) == h0);
 }
 
+TEST_CASE("world settings out of range are refused, naming the setting", "[world][bad-input]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto refused = [](const WorldSettings<double>& s, const std::string& name) {
+    CHECK_THROWS_WITH(CollisionWorld<double>(s), Catch::Contains(name));
+  };
+  WorldSettings<double> s;
+  s.solver.shock_mass_ratio = -1;
+  refused(s, "shock_mass_ratio");
+  s.solver.shock_mass_ratio = nan;
+  refused(s, "shock_mass_ratio");
+  s = {};
+  s.solver.max_correction = nan;
+  refused(s, "max_correction");
+  s = {};
+  s.solver.baumgarte = 1.5;
+  refused(s, "baumgarte");
+  s = {};
+  s.speculative_distance = -0.1;
+  refused(s, "speculative_distance");
+}
+
 TEST_CASE("diagnostics: energy, momentum, contacts, penetration", "[world][diagnostics]") {
   WorldSettings<double> settings;
   settings.sleeping = false;  // a sleeping body's contact with the ground is not tested

@@ -139,6 +139,7 @@ struct SolverSettings {
   T baumgarte = T(0.2);              // fraction of the penetration removed per position iteration
   T linear_slop = std::max(T(2e-6), T(256) * std::numeric_limits<T>::epsilon());  // m
   T max_correction = T(0.2);         // m per position iteration
+  T shock_mass_ratio = T(4);         // position shock pass where the upper body is this much heavier
 };
 
 // An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone
@@ -484,32 +485,44 @@ class ContactSolver {
   }
 
   // Nonlinear Gauss-Seidel on positions; returns the largest penetration left (>= 0).
+  //
+  // With `level` (compute_levels' ranks), `order` (the level-sorted manifolds shock_propagation
+  // left in its scratch) and `starts`, a last pass does for positions what that pass does for
+  // velocities, where Gauss-Seidel is slow: a contact whose upper body is more than
+  // `shock_mass_ratio` times heavier than its lower one is corrected with the lower body
+  // frozen, level by level, lowest first.
+  // Gauss-Seidel moves the two bodies in inverse proportion to their masses, so a heavy box
+  // pressed into a light one mostly pushes the light one into the ground, which pushes it
+  // back: at 1000:1 the penetration takes ~1000 sweeps to leave; frozen from below, one.
+  // Between comparable masses Gauss-Seidel converges, and freezing the lower body only
+  // biases it (measured: a 10-layer pyramid of equal cubes creeps 0.65 m in 30 s with the
+  // pass on every contact, 2.3 cm without).
   static T solve_positions(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
-                           const SolverSettings<T>& s) {
+                           const SolverSettings<T>& s, const std::vector<int>* level = nullptr,
+                           const std::vector<std::uint32_t>* order = nullptr,
+                           const std::vector<std::uint32_t>* starts = nullptr) {
     for (int it = 0; it < s.position_iterations; ++it) {
       bool done = true;
-      for (const auto& c : cs) {
-        SolverBody<T>& A = bodies[c.a];
-        SolverBody<T>& B = bodies[c.b];
-        const Vec3<T> pa = A.x + A.R * c.local_a, pb = B.x + B.R * c.local_b;
-        const T sep = c.n.dot(pa - pb);
-        const T C = std::clamp(s.baumgarte * (sep + s.linear_slop), -s.max_correction, T(0));
-        if (C == T(0)) continue;
-        done = false;
-        const Vec3<T> ra = pa - A.x, rb = pb - B.x;
-        const T k = inverse_effective_mass(A.dyn, ra, B.dyn, rb, c.n);
-        if (!(k > T(0))) continue;
-        const Vec3<T> P = (-C / k) * c.n;
-        if (A.dyn.inv_mass > T(0)) {
-          A.x += A.dyn.inv_mass * P;
-          A.R = so3_cayley<T>(A.dyn.inv_inertia * ra.cross(P)) * A.R;
-        }
-        if (B.dyn.inv_mass > T(0)) {
-          B.x -= B.dyn.inv_mass * P;
-          B.R = so3_cayley<T>(Vec3<T>(-(B.dyn.inv_inertia * rb.cross(P)))) * B.R;
+      for (const auto& c : cs) done = !project_out(c, bodies[c.a], bodies[c.b], s, Movable{}) && done;
+      if (done) break;
+    }
+    if (level && order && starts && s.position_iterations > 0) {
+      for (const std::uint32_t m : *order) {
+        const std::uint32_t first = (*starts)[m], last = (*starts)[m + 1];
+        const ContactConstraint<T>& head = cs[first];
+        const int L = std::max((*level)[head.a], (*level)[head.b]);
+        const Movable mv{(*level)[head.a] >= L, (*level)[head.b] >= L};
+        if (mv.a == mv.b) continue;  // same level: no body below the other
+        const T inv_upper = bodies[mv.a ? head.a : head.b].dyn.inv_mass;
+        const T inv_lower = bodies[mv.a ? head.b : head.a].dyn.inv_mass;
+        if (!(inv_lower > s.shock_mass_ratio * inv_upper)) continue;
+        for (int it = 0; it < s.position_iterations; ++it) {
+          bool done = true;
+          for (std::uint32_t k = first; k < last; ++k)
+            done = !project_out(cs[k], bodies[cs[k].a], bodies[cs[k].b], s, mv) && done;
+          if (done) break;
         }
       }
-      if (done) break;
     }
     T worst = T(0);
     for (const auto& c : cs) {
@@ -522,6 +535,32 @@ class ContactSolver {
 
  private:
   static T inverse_mass_of(T k) { return k > T(0) ? T(1) / k : T(0); }
+
+  // One position correction of one contact (a fraction baumgarte of its penetration beyond
+  // the slop, at most max_correction) by a pseudo-impulse along n on the bodies that may
+  // move; false if there was nothing to correct.
+  static bool project_out(const ContactConstraint<T>& c, SolverBody<T>& A, SolverBody<T>& B, const SolverSettings<T>& s,
+                          Movable mv) {
+    const Vec3<T> pa = A.x + A.R * c.local_a, pb = B.x + B.R * c.local_b;
+    const T sep = c.n.dot(pa - pb);
+    const T C = std::clamp(s.baumgarte * (sep + s.linear_slop), -s.max_correction, T(0));
+    if (C == T(0)) return false;
+    const bool move_a = mv.a && A.dyn.inv_mass > T(0), move_b = mv.b && B.dyn.inv_mass > T(0);
+    const Vec3<T> ra = pa - A.x, rb = pb - B.x;
+    const ImpulseBody<T> frozen{};
+    const T k = inverse_effective_mass(move_a ? A.dyn : frozen, ra, move_b ? B.dyn : frozen, rb, c.n);
+    if (!(k > T(0))) return true;
+    const Vec3<T> P = (-C / k) * c.n;
+    if (move_a) {
+      A.x += A.dyn.inv_mass * P;
+      A.R = so3_cayley_left<T>(A.dyn.inv_inertia * ra.cross(P), A.R);
+    }
+    if (move_b) {
+      B.x -= B.dyn.inv_mass * P;
+      B.R = so3_cayley_left<T>(Vec3<T>(-(B.dyn.inv_inertia * rb.cross(P))), B.R);
+    }
+    return true;
+  }
 };
 
 }  // namespace rigid

@@ -385,6 +385,7 @@ class World {
     length(v.restitution_threshold, "restitution_threshold");
     length(v.linear_slop, "linear_slop");
     length(v.max_correction, "max_correction");
+    length(v.shock_mass_ratio, "shock_mass_ratio");
     length(s.warm_start_distance, "warm_start_distance");
     length(s.broad_phase_margin, "broad_phase_margin");
     length(s.speculative_distance, "speculative_distance");
@@ -639,7 +640,12 @@ class World {
       }
     }
     // 6. position projection, then the poses back into the states
-    diagnostics_scratch_after_ = ContactSolver<T>::solve_positions(constraints_, solver_bodies_, settings_.solver);
+    // With shock propagation on, the positions get its level-by-level pass too (levels and the
+    // sorted manifolds are still in level_ and order_scratch_).
+    const bool shock = settings_.solver.shock_iterations > 0 && !constraints_.empty();
+    diagnostics_scratch_after_ = ContactSolver<T>::solve_positions(
+        constraints_, solver_bodies_, settings_.solver, shock ? &level_ : nullptr, shock ? &order_scratch_ : nullptr,
+        shock ? &manifold_starts_ : nullptr);
     for (std::size_t i = 0; i < n; ++i) {
       if (!bodies_[i].in_contact || bodies_[i].sleeping) continue;
       states_[i].x_world = solver_bodies_[i].x;

@@ -191,6 +191,40 @@ TEST_CASE("world settings out of range are refused, naming the setting", "[world
   refused(s, "speculative_distance");
 }
 
+TEST_CASE("round bodies rolling at 5 m/s stay on the ground (contacts anchored on their core)", "[world][rolling]") {
+  // A sphere, a capsule and a cylinder (r = 0.1 m, axes along x) rolling without slipping along
+  // y at v = 5 m/s, w = -v / r about x, h = 1/60, starting 1 cm deep (as after a landing): a
+  // step turns them by w h = 0.83 rad. Anchored on a material surface point, the position
+  // pass would see that point lifted by r (1 - cos(w h)) = 3.3 cm, more than the depth, and
+  // leave the body 1 cm deep for good (measured); anchored on the centre or axis it sees the
+  // true separation. Criterion: after 1 s the geometric penetration (the narrow phase's,
+  // measure_contacts) within 1e-4 m, 50 times the slop (2e-6 m).
+  const double r = 0.1, v = 5, h = 1.0 / 60.0;
+  const Mat3<double> axis_x = so3_exp<double>(Vec3<double>(0, M_PI / 2, 0));  // body z to world x
+  for (int kind = 0; kind < 3; ++kind) {
+    WorldSettings<double> settings;
+    settings.sleeping = false;
+    CollisionWorld<double> w(settings);
+    scenes::ground(w);
+    BodyDesc<double> d;
+    d.shape = kind == 0 ? Shape<double>{Sphere<double>(r)}
+              : kind == 1 ? Shape<double>{Capsule<double>(r, 0.3)}
+                          : Shape<double>{Cylinder<double>(r, 0.3)};
+    d.mass = kind == 0 ? MassProperties<double>::solid_sphere(1, r)
+             : kind == 1 ? MassProperties<double>::solid_capsule(1, r, 0.3)
+                         : MassProperties<double>::solid_cylinder(1, r, 0.3);
+    d.position = Vec3<double>(0, 0, r - 0.01);
+    d.orientation = axis_x;
+    d.velocity = Vec3<double>(0, v, 0);
+    d.angular_velocity = Vec3<double>(-v / r, 0, 0);
+    d.material = {0, 0.5};
+    w.add_body(d);
+    for (int i = 0; i < 60; ++i) w.step(h);
+    CAPTURE(kind);
+    CHECK(w.measure_contacts().max_penetration <= 1e-4);
+  }
+}
+
 TEST_CASE("diagnostics: energy, momentum, contacts, penetration", "[world][diagnostics]") {
   WorldSettings<double> settings;
   settings.sleeping = false;  // a sleeping body's contact with the ground is not tested

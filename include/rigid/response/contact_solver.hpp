@@ -111,7 +111,15 @@ struct ContactConstraint {
   BodyId a{}, b{};                         // body indices, n from b towards a
   Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  // world unit vectors
   Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  // contact point minus centres of mass (world)
-  Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();  // surface points in each body's frame
+  // Each side's anchor in its body's frame and how far behind it the surface lies along n:
+  // a material surface point and 0, or, for a round surface (sphere, capsule, the side of a
+  // cylinder), the point of its core (centre, axis) under the contact and the radius. A
+  // rolling body's surface point turns away from the contact within the step, so anchored on
+  // it the position pass would measure r (1 - cos(w h)) of lift that is not there and leave
+  // that much penetration in place (a capsule rolling at 5 m/s at h = 1/60: 2.6 cm); the core
+  // point stays under the contact (Box2D's circle manifolds keep the centre for this reason).
+  Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();
+  T round_a{}, round_b{};
   T bias{};                                // target normal velocity (-gap / h for a speculative contact)
   T separation{};                          // at detection: -depth, or the gap of a speculative contact
   T friction{}, restitution{};
@@ -127,6 +135,10 @@ struct ContactConstraint {
   Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  // centroid minus centres of mass
   T twist_radius{}, impulse_twist{};
   VelocityRow<T> row_n, row_t1, row_t2, row_twist;  // set by prepare() / prepare_friction()
+
+  // Each side's surface point at a pose (x, R) of its body.
+  [[nodiscard]] Vec3<T> surface_a(const Vec3<T>& x, const Mat3<T>& R) const { return x + R * local_a - round_a * n; }
+  [[nodiscard]] Vec3<T> surface_b(const Vec3<T>& x, const Mat3<T>& R) const { return x + R * local_b + round_b * n; }
 };
 
 template <Scalar T>
@@ -163,7 +175,7 @@ class ContactSolver {
     for (auto& c : cs) {
       const SolverBody<T>& A = bodies[c.a];
       const SolverBody<T>& B = bodies[c.b];
-      const Vec3<T> pa = A.x + A.R * c.local_a, pb = B.x + B.R * c.local_b;
+      const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
       const Vec3<T> p = T(0.5) * (pa + pb);  // the contact point, midway
       c.ra = p - A.x;
       c.rb = p - B.x;
@@ -528,7 +540,7 @@ class ContactSolver {
     for (const auto& c : cs) {
       const SolverBody<T>& A = bodies[c.a];
       const SolverBody<T>& B = bodies[c.b];
-      worst = std::max(worst, -c.n.dot(A.x + A.R * c.local_a - B.x - B.R * c.local_b));
+      worst = std::max(worst, -c.n.dot(c.surface_a(A.x, A.R) - c.surface_b(B.x, B.R)));
     }
     return worst;
   }
@@ -541,7 +553,7 @@ class ContactSolver {
   // move; false if there was nothing to correct.
   static bool project_out(const ContactConstraint<T>& c, SolverBody<T>& A, SolverBody<T>& B, const SolverSettings<T>& s,
                           Movable mv) {
-    const Vec3<T> pa = A.x + A.R * c.local_a, pb = B.x + B.R * c.local_b;
+    const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
     const T sep = c.n.dot(pa - pb);
     const T C = std::clamp(s.baumgarte * (sep + s.linear_slop), -s.max_correction, T(0));
     if (C == T(0)) return false;

@@ -510,8 +510,6 @@ class World {
       c.a = k.body_a;
       c.b = k.body_b;
       c.n = k.normal_world;
-      const BodyState& sa = states_[c.a];
-      const BodyState& sb = states_[c.b];
       // The two surface points, s/2 either side of the midpoint along n (s = -d when they
       // overlap: A's deepest point lies d/2 behind the midpoint). A detector that fills in only
       // the depth gets s = -depth.
@@ -519,8 +517,8 @@ class World {
       c.separation = sep;
       const Vec3<T> pa = k.point_world + T(0.5) * sep * k.normal_world;
       const Vec3<T> pb = k.point_world - T(0.5) * sep * k.normal_world;
-      c.local_a = sa.orientation.transpose() * (pa - sa.x_world);
-      c.local_b = sb.orientation.transpose() * (pb - sb.x_world);
+      anchor(c.a, pa, c.n, c.local_a, c.round_a);
+      anchor(c.b, pb, c.n, c.local_b, c.round_b);
       c.friction = combine_friction(bodies_[c.a].material, bodies_[c.b].material);
       c.restitution = combine_restitution(bodies_[c.a].material, bodies_[c.b].material);
       if (settings_.warm_starting) {
@@ -538,6 +536,30 @@ class World {
           }
         }
       }
+    }
+  }
+
+  // A contact's anchor on body i (see ContactConstraint::local_a): the surface point itself,
+  // or for a round surface the point of its core under it and the radius. Every surface point
+  // of a sphere or a capsule is its radius from the core; a cylinder's only on its side, so
+  // there only when n is square to the axis (a rim point of a standing cylinder is not).
+  void anchor(BodyId i, const Vec3<T>& surface_world, const Vec3<T>& n, Vec3<T>& local, T& round) const {
+    const BodyState& s = states_[i];
+    local = s.orientation.transpose() * (surface_world - s.x_world);
+    round = T(0);
+    const auto& shape = bodies_[i].shape;
+    if (!shape) return;
+    auto on_axis = [&](T r, T half_height) {
+      local = Vec3<T>(T(0), T(0), std::clamp(local.z(), -half_height, half_height));
+      round = r;
+    };
+    if (const auto* sphere = std::get_if<Sphere<T>>(&*shape)) {
+      local.setZero();
+      round = sphere->radius;
+    } else if (const auto* capsule = std::get_if<Capsule<T>>(&*shape)) {
+      on_axis(capsule->radius, T(0.5) * capsule->cylinder_height);
+    } else if (const auto* cylinder = std::get_if<Cylinder<T>>(&*shape)) {
+      if (std::abs(n.dot(s.orientation.col(2))) <= T(1e-6)) on_axis(cylinder->radius, T(0.5) * cylinder->height);
     }
   }
 
@@ -1146,7 +1168,7 @@ class World {
       Body& bb = bodies_[c.b];
       const BodyState& sa = states_[c.a];
       const BodyState& sb = states_[c.b];
-      const T sep = c.n.dot(sa.orientation * c.local_a + sa.x_world - sb.orientation * c.local_b - sb.x_world);
+      const T sep = c.n.dot(c.surface_a(sa.x_world, sa.orientation) - c.surface_b(sb.x_world, sb.orientation));
       if (-sep > settings_.sleep_max_penetration) ba.sleep_time = bb.sleep_time = T(0);
       if (ba.type == BodyType::dynamic && bb.type == BodyType::dynamic) {
         const BodyId ra = find(c.a), rb = find(c.b);

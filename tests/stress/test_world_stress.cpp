@@ -346,8 +346,8 @@ TEST_CASE("randomised scenes from fixed seeds: finite, no energy gain, nobody be
 // After 5 s the deepest contact was 8.7 mm (seed 1), 24 mm (seed 2) and 26 mm (seed 3), all on
 // capsules rolling at 2-5 m/s: the position pass anchored contacts on material surface points,
 // which a rolling body turns away from the contact within the step, so it saw r (1 - cos(w h))
-// of lift that was not there. Round surfaces are now anchored on their core (centre, axis;
-// ContactConstraint::local_a): 0.57 mm, 5.4 mm and 2.4 mm. Criterion: <= 1 cm, the same as
+// of lift that was not there. Spheres and capsules are now anchored on their core (centre,
+// axis; ContactConstraint::local_a): 0.69 mm, 1.8 mm and 2.4 mm. Criterion: <= 1 cm, the same as
 // the mass-ratio test.
 TEST_CASE("randomised scenes from fixed seeds: contacts resolved to 1 cm at the end", "[stress][random]") {
   for (const RandomRun& r : random_runs()) CHECK(r.final_depth <= 0.01);

@@ -196,8 +196,9 @@ TEST_CASE("round bodies rolling at 5 m/s stay on the ground (contacts anchored o
   // y at v = 5 m/s, w = -v / r about x, h = 1/60, starting 1 cm deep (as after a landing): a
   // step turns them by w h = 0.83 rad. Anchored on a material surface point, the position
   // pass would see that point lifted by r (1 - cos(w h)) = 3.3 cm, more than the depth, and
-  // leave the body 1 cm deep for good (measured); anchored on the centre or axis it sees the
-  // true separation. Criterion: after 1 s the geometric penetration (the narrow phase's,
+  // leave the sphere and the capsule 1 cm deep for good (measured); anchored on the centre or
+  // axis they see the true separation. The cylinder's side contacts are rim points, which the
+  // detection re-picks every step, so it never had the problem. Criterion: after 1 s the geometric penetration (the narrow phase's,
   // measure_contacts) within 1e-4 m, 50 times the slop (2e-6 m).
   const double r = 0.1, v = 5, h = 1.0 / 60.0;
   const Mat3<double> axis_x = so3_exp<double>(Vec3<double>(0, M_PI / 2, 0));  // body z to world x

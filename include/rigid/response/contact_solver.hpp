@@ -112,8 +112,8 @@ struct ContactConstraint {
   Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  // world unit vectors
   Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  // contact point minus centres of mass (world)
   // Each side's anchor in its body's frame and how far behind it the surface lies along n:
-  // a material surface point and 0, or, for a round surface (sphere, capsule, the side of a
-  // cylinder), the point of its core (centre, axis) under the contact and the radius. A
+  // a material surface point and 0, or, for a round surface (sphere, capsule), the point of
+  // its core (centre, axis) under the contact and the radius. A
   // rolling body's surface point turns away from the contact within the step, so anchored on
   // it the position pass would measure r (1 - cos(w h)) of lift that is not there and leave
   // that much penetration in place (a capsule rolling at 5 m/s at h = 1/60: 2.6 cm); the core

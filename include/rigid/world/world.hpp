@@ -517,8 +517,8 @@ class World {
       c.separation = sep;
       const Vec3<T> pa = k.point_world + T(0.5) * sep * k.normal_world;
       const Vec3<T> pb = k.point_world - T(0.5) * sep * k.normal_world;
-      anchor(c.a, pa, c.n, c.local_a, c.round_a);
-      anchor(c.b, pb, c.n, c.local_b, c.round_b);
+      anchor(c.a, pa, c.local_a, c.round_a);
+      anchor(c.b, pb, c.local_b, c.round_b);
       c.friction = combine_friction(bodies_[c.a].material, bodies_[c.b].material);
       c.restitution = combine_restitution(bodies_[c.a].material, bodies_[c.b].material);
       if (settings_.warm_starting) {
@@ -540,10 +540,11 @@ class World {
   }
 
   // A contact's anchor on body i (see ContactConstraint::local_a): the surface point itself,
-  // or for a round surface the point of its core under it and the radius. Every surface point
-  // of a sphere or a capsule is its radius from the core; a cylinder's only on its side, so
-  // there only when n is square to the axis (a rim point of a standing cylinder is not).
-  void anchor(BodyId i, const Vec3<T>& surface_world, const Vec3<T>& n, Vec3<T>& local, T& round) const {
+  // or for a sphere or a capsule, every surface point of which is its radius from the core,
+  // the core point under it and the radius. A cylinder keeps its surface points: the narrow
+  // phase gives its side contacts as discrete rim points, not the round surface, and anchored
+  // on the axis a rolling cylinder ended 1.1 mm deep where the rim anchors leave it at the slop.
+  void anchor(BodyId i, const Vec3<T>& surface_world, Vec3<T>& local, T& round) const {
     const BodyState& s = states_[i];
     local = s.orientation.transpose() * (surface_world - s.x_world);
     round = T(0);
@@ -558,8 +559,6 @@ class World {
       round = sphere->radius;
     } else if (const auto* capsule = std::get_if<Capsule<T>>(&*shape)) {
       on_axis(capsule->radius, T(0.5) * capsule->cylinder_height);
-    } else if (const auto* cylinder = std::get_if<Cylinder<T>>(&*shape)) {
-      if (std::abs(n.dot(s.orientation.col(2))) <= T(1e-6)) on_axis(cylinder->radius, T(0.5) * cylinder->height);
     }
   }
 

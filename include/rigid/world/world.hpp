@@ -850,6 +850,14 @@ class World {
     return d;
   }
 
+  // The same for the state a step of tau from body id's current one reaches (left in q).
+  T separation_after(BodyId id, T t, T tau, const detail::ConstantLoad<T>& load, BodyId other, T margin, BodyState& q,
+                     Vec3<T>* normal) {
+    q = states_[id];
+    if (tau > T(0)) integrator_.step(q, bodies_[id].mass, t, tau, load);
+    return separation_at(id, q, other, margin, normal);
+  }
+
   // Whether the body, touching `other` now (contacts in toi_contacts_), moves into it at any of
   // the touching points: then the impact is now; otherwise the pair is leaving (e.g. it has just
   // bounced) and is skipped for the rest of the step.
@@ -937,7 +945,6 @@ class World {
   // Conservative advancement of body id towards the static `other` over [t, t + horizon].
   ToiHit advance_to_contact(BodyId id, BodyId other, T t, T horizon, const detail::ConstantLoad<T>& load, T mu,
                             T rho) {
-    const Body& b = bodies_[id];
     const BodyState& s = states_[id];
     const T tol = toi_distance_tolerance;
     BodyState q;
@@ -945,9 +952,7 @@ class World {
     // d(tau), asking the detector about everything the body can reach in the rest of the
     // horizon: with nothing reported within it, the advancement steps past the horizon at once.
     auto d_at = [&](T tau, Vec3<T>* normal) {
-      q = s;
-      if (tau > T(0)) integrator_.step(q, b.mass, t, tau, load);
-      return separation_at(id, q, other, std::max(mu * (horizon - tau), T(0)) + T(2) * tol, normal);
+      return separation_after(id, t, tau, load, other, std::max(mu * (horizon - tau), T(0)) + T(2) * tol, q, normal);
     };
     ToiHit none;
     T tau = 0;
@@ -1009,15 +1014,10 @@ class World {
   // mu 1e-9 horizon). Two meshes (no inner radius) are not covered: no impact time.
   ToiHit sample_to_contact(BodyId id, BodyId other, T t, T horizon, const detail::ConstantLoad<T>& load, T mu) {
     const Body& b = bodies_[id];
-    const BodyState& s = states_[id];
     const T tol = toi_distance_tolerance;
     BodyState q;
     Vec3<T> n = Vec3<T>::UnitZ();
-    auto d_at = [&](T tau, Vec3<T>* normal) {
-      q = s;
-      if (tau > T(0)) integrator_.step(q, b.mass, t, tau, load);
-      return separation_at(id, q, other, T(2) * tol, normal);
-    };
+    auto d_at = [&](T tau, Vec3<T>* normal) { return separation_after(id, t, tau, load, other, T(2) * tol, q, normal); };
     ToiHit none;
     if (d_at(T(0), &n) <= tol) {
       if (!approaching_now(id, q)) return none;

@@ -54,6 +54,19 @@ BodyId cube(W& world, typename W::Scalar side, typename W::Scalar mass, const Ve
 
 // bounce: a sphere whose lowest point is H above the ground, at rest; contact restitution e,
 // no friction. Returns the sphere's id.
+// The high-speed wall: a static box 1 cm thick (along x) and 2 m square, its near face at
+// x = -0.005, centred at (0, 0, 1); restitution 0.5, no friction.
+template <typename W>
+BodyId thin_wall(W& world) {
+  using T = typename W::Scalar;
+  BodyDesc<T> d;
+  d.type = BodyType::fixed;
+  d.shape = Shape<T>{Box<T>{T(0.01), T(2), T(2)}};
+  d.position = Vec3<T>(T(0), T(0), T(1));
+  d.material = {T(0.5), T(0)};
+  return world.add_body(d);
+}
+
 template <typename W>
 BodyId bounce(W& world, typename W::Scalar radius, typename W::Scalar height, typename W::Scalar restitution) {
   using T = typename W::Scalar;

@@ -61,32 +61,31 @@ WorldSettings<double> awake_settings() {
   return s;
 }
 
-TEST_CASE("a stack of 20 unit cubes stands 30 s at h = 1/60", "[stress][stack]") {
-  W w(awake_settings());
-  const std::vector<BodyId> ids = scenes::stack(w, 20);
-  const double seconds = stress::scaled(30.0, 3.0);
+namespace {
+// Runs `stand`, prints its figures against the criterion and checks them.
+void check_stands(const std::string& name, W& w, const std::vector<BodyId>& ids, double seconds) {
   const Standing r = stand(w, ids, seconds);
-  summary("stack 20 for " + fmt(seconds) + " s", "worst horizontal = " + fmt(r.worst_horizontal) +
+  summary(name + " for " + fmt(seconds) + " s", "worst horizontal = " + fmt(r.worst_horizontal) +
           " m, worst vertical = " + fmt(r.worst_vertical) + " m, top box lowest z = " + fmt(r.lowest_top) + " m",
           "both <= 1e-3 m");
   CHECK(r.worst_horizontal <= stand_tolerance);
   CHECK(r.worst_vertical <= stand_tolerance);
 }
+}  // namespace
 
-// KNOWN FAILURE today (issue 7 report): the pyramid creeps. The worst box has moved 6.3 mm
-// after 5 s, 12 mm after 10 s and 13-15 mm after 30 s (with or without sleeping; with sleeping
-// on, no box ever sleeps). Marked [!mayfail] so the run reports the figure without failing;
-// the lead decides how to mark it.
+TEST_CASE("a stack of 20 unit cubes stands 30 s at h = 1/60", "[stress][stack]") {
+  W w(awake_settings());
+  const std::vector<BodyId> ids = scenes::stack(w, 20);
+  check_stands("stack 20", w, ids, stress::scaled(30.0, 3.0));
+}
+
+// KNOWN FAILURE today (issue 7): the pyramid creeps, 30.9 mm sideways and 9.2 mm down after
+// 30 s (docs/stability.md has the figures against solver settings; with sleeping on, no box
+// ever sleeps). Marked [!mayfail] so the run reports the figure without failing.
 TEST_CASE("a 10-layer pyramid of 55 unit cubes stands 30 s at h = 1/60", "[stress][pyramid][!mayfail]") {
   W w(awake_settings());
   const std::vector<BodyId> ids = scenes::pyramid(w, 10);
-  const double seconds = stress::scaled(30.0, 2.0);
-  const Standing r = stand(w, ids, seconds);
-  summary("pyramid 10 for " + fmt(seconds) + " s", "worst horizontal = " + fmt(r.worst_horizontal) +
-          " m, worst vertical = " + fmt(r.worst_vertical) + " m, top box lowest z = " + fmt(r.lowest_top) + " m",
-          "both <= 1e-3 m");
-  CHECK(r.worst_horizontal <= stand_tolerance);
-  CHECK(r.worst_vertical <= stand_tolerance);
+  check_stands("pyramid 10", w, ids, stress::scaled(30.0, 2.0));
 }
 
 namespace {
@@ -175,12 +174,7 @@ TEST_CASE("high speed: a 5 cm sphere at 100 m/s does not pass through a 1 cm sta
   s.gravity.setZero();
   s.exact_toi = true;
   W w(s);
-  BodyDesc<double> d;
-  d.type = BodyType::fixed;
-  d.shape = Shape<double>{Box<double>(0.01, 2, 2)};
-  d.position = Vec3<double>(0, 0, 1);
-  d.material = {0.5, 0};
-  w.add_body(d);
+  scenes::thin_wall(w);
   const BodyId ball = scenes::sphere(w, 0.025, 0.1, Vec3<double>(-1, 0, 1), Material<double>{0.5, 0},
                                      Vec3<double>(100, 0, 0));
   // Criterion: the sphere's centre never gets past the wall's near face less its radius

@@ -215,12 +215,7 @@ Fast fast_at_wall(const Shape<double>& shape, const MassProperties<double>& mass
   s.gravity.setZero();
   s.exact_toi = exact_toi;
   CollisionWorld<double> w(s);
-  BodyDesc<double> wall;
-  wall.type = BodyType::fixed;
-  wall.shape = Shape<double>{Box<double>(0.01, 2, 2)};
-  wall.position = Vec3<double>(0, 0, 1);
-  wall.material = {0.5, 0};
-  w.add_body(wall);
+  scenes::thin_wall(w);
   BodyDesc<double> d;
   d.shape = shape;
   d.mass = mass;

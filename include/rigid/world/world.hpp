@@ -550,15 +550,13 @@ class World {
     round = T(0);
     const auto& shape = bodies_[i].shape;
     if (!shape) return;
-    auto on_axis = [&](T r, T half_height) {
-      local = Vec3<T>(T(0), T(0), std::clamp(local.z(), -half_height, half_height));
-      round = r;
-    };
     if (const auto* sphere = std::get_if<Sphere<T>>(&*shape)) {
       local.setZero();
       round = sphere->radius;
     } else if (const auto* capsule = std::get_if<Capsule<T>>(&*shape)) {
-      on_axis(capsule->radius, T(0.5) * capsule->cylinder_height);
+      const T half = T(0.5) * capsule->cylinder_height;  // the axis segment, body z
+      local = Vec3<T>(T(0), T(0), std::clamp(local.z(), -half, half));
+      round = capsule->radius;
     }
   }
 

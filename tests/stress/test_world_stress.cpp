@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rigid/collision/time_of_impact.hpp"
@@ -164,6 +165,21 @@ TEST_CASE("high speed: the collision module's time of impact catches a 5 cm sphe
   CHECK(std::abs(ca.time - exact) * 100 * h <= 1e-6);  // distance tolerance 1e-6 m (TimeOfImpactOptions)
 }
 
+namespace {
+// The 5 cm, 0.1 kg sphere sent from x = -1 m at +100 m/s (e = 0.5) towards whatever wall w has,
+// 30 steps: its id and the furthest x its centre reached at a step end.
+std::pair<BodyId, double> fly_at_wall(W& w) {
+  const BodyId ball = scenes::sphere(w, 0.025, 0.1, Vec3<double>(-1, 0, 1), Material<double>{0.5, 0},
+                                     Vec3<double>(100, 0, 0));
+  double furthest = -1e300;
+  for (int i = 0; i < 30; ++i) {
+    w.step(h);
+    furthest = std::max(furthest, w.state(ball).x_world.x());
+  }
+  return {ball, furthest};
+}
+}  // namespace
+
 // Until exact_toi covered every static body this failed (issue 7 report): the thin box got no
 // time of impact, the sphere was tested against it only at the ends of each step (both clear of
 // it) and passed through. Now the world advances the sphere to its first contact with the box
@@ -175,15 +191,9 @@ TEST_CASE("high speed: a 5 cm sphere at 100 m/s does not pass through a 1 cm sta
   s.exact_toi = true;
   W w(s);
   scenes::thin_wall(w);
-  const BodyId ball = scenes::sphere(w, 0.025, 0.1, Vec3<double>(-1, 0, 1), Material<double>{0.5, 0},
-                                     Vec3<double>(100, 0, 0));
   // Criterion: the sphere's centre never gets past the wall's near face less its radius
   // (x <= -0.005 - 0.025 + 1e-3 at every step end), and it ends moving back (v_x < 0).
-  double furthest = -1e300;
-  for (int i = 0; i < 30; ++i) {
-    w.step(h);
-    furthest = std::max(furthest, w.state(ball).x_world.x());
-  }
+  const auto [ball, furthest] = fly_at_wall(w);
   summary("high speed, world exact_toi vs a static thin box", "furthest centre x = " + fmt(furthest) +
           " m, final v_x = " + fmt(w.velocity(ball).x()) + " m/s", "x <= -0.029 m, final v_x < 0");
   CHECK(furthest <= -0.03 + 1e-3);
@@ -203,13 +213,7 @@ TEST_CASE("high speed: the same sphere against a static half-space wall with exa
   d.shape = Shape<double>{HalfSpace<double>(Vec3<double>(-1, 0, 0), 0.005)};  // -x <= 0.005
   d.material = {0.5, 0};
   w.add_body(d);
-  const BodyId ball = scenes::sphere(w, 0.025, 0.1, Vec3<double>(-1, 0, 1), Material<double>{0.5, 0},
-                                     Vec3<double>(100, 0, 0));
-  double furthest = -1e300;
-  for (int i = 0; i < 30; ++i) {
-    w.step(h);
-    furthest = std::max(furthest, w.state(ball).x_world.x());
-  }
+  const auto [ball, furthest] = fly_at_wall(w);
   // After the impact v = -e v = -50 m/s (DESIGN.md §2, e = 0.5, B static).
   summary("high speed, world exact_toi vs a half-space wall",
           "furthest centre x = " + fmt(furthest) + " m, final v_x = " + fmt(w.velocity(ball).x()) + " m/s",

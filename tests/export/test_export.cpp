@@ -83,6 +83,20 @@ Mat3<double> matrix_of(const std::array<float, 4>& xyzw) {
   return Quat<double>(double(xyzw[3]), double(xyzw[0]), double(xyzw[1]), double(xyzw[2])).toRotationMatrix();
 }
 
+// Writes the recording as a .glb in the temporary directory and reads it back with TinyGLTF
+// (an independent reader); the file is removed, the loader's error text must be empty.
+tinygltf::Model write_and_read_back(const io::Recording& rec, const std::string& name) {
+  const auto path = temp_file(name);
+  io::write_glb(rec, path);
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, path.string()));
+  std::filesystem::remove(path);
+  CHECK(err.empty());
+  return model;
+}
+
 }  // namespace
 
 TEST_CASE("debug_draw hands over the bodies, contacts and velocities of a stack") {
@@ -342,15 +356,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
     for (BodyId id = 0; id < n; ++id) poses.back().push_back(world.pose(id));
   }
   rec.record_final(world);
-  const auto path = temp_file("readback.glb");
-  io::write_glb(rec, path);
-
-  tinygltf::TinyGLTF loader;
-  tinygltf::Model model;
-  std::string err, warn;
-  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, path.string()));
-  std::filesystem::remove(path);
-  CHECK(err.empty());
+  const tinygltf::Model model = write_and_read_back(rec, "readback.glb");
 
   // The z-up root and one child node per body, in id order.
   REQUIRE(model.nodes.size() == n + 1);
@@ -432,13 +438,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
 TEST_CASE("a recording without frames is a static glTF scene") {
   io::Recording rec;
   rec.add_body(std::string("mesh"), BodyType::fixed, tessellate::box(Vec3<double>(1, 2, 4)), Pose<double>{});
-  const auto path = temp_file("static.glb");
-  io::write_glb(rec, path);
-  tinygltf::TinyGLTF loader;
-  tinygltf::Model model;
-  std::string err, warn;
-  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, path.string()));
-  std::filesystem::remove(path);
+  const tinygltf::Model model = write_and_read_back(rec, "static.glb");
   CHECK(model.nodes.size() == 2);
   CHECK(model.animations.empty());
   CHECK(model.meshes.size() == 1);

@@ -14,8 +14,13 @@ std::atomic<long long> count{0};
 
 long long rigid::testing::heap_allocations() { return count.load(std::memory_order_relaxed); }
 
-#if defined(__SANITIZE_ADDRESS__)
-// Declared here: GCC's runtime provides the function, but Debian ships its header only with
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RIGID_TESTING_ASAN 1  // clang's spelling
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(RIGID_TESTING_ASAN)
+// Declared here: both runtimes provide the function, but Debian ships its header only with
 // clang (sanitizer/allocator_interface.h).
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
                                                          void (*free_hook)(const volatile void*));

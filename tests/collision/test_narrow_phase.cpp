@@ -144,7 +144,7 @@ TEST_CASE("manifold sizes where faces meet", "[collision][narrow]") {
   };
   const std::size_t box = 1, cyl = 3, hull = 4, cmesh = 5, g = ks.size();
   CHECK(count(box, g) == 4);       // box flat on the ground: its 4 corners
-  CHECK(count(box, box) == 4);     // box on box (FCL's own manifold)
+  CHECK(count(box, box) == 4);     // box on box: the clipped face
   CHECK(count(cyl, g) == 8);       // cylinder on its cap: the rim polygon (8 points by default)
   CHECK(count(cyl, box) == 8);     // the cap lies inside the box face
   CHECK(count(hull, g) == 4);
@@ -182,6 +182,60 @@ TEMPLATE_TEST_CASE("box on an edge and on a corner, analytic against the ground"
   REQUIRE(corner.size() == 1);
   CHECK(std::abs(corner[0].depth - d) <= T(4) * tol);
   CHECK((corner[0].point_world - Vec3<T>(T(1), T(2), -d / 2)).norm() <= T(4) * tol);
+}
+
+TEST_CASE("a face tilted by 1 mrad: the touching edge, and with a manifold reach the whole face", "[collision][narrow]") {
+  // A unit cube turned by theta about y, its lowest edge (body x = +0.5) d deep in the top of a
+  // unit cube below (or in the ground). Without a reach the narrow phase reports the touching
+  // edge only (the cube rests on a hinge); with a reach beyond the far edge's gap, the far edge
+  // too, its gap as the separation. On the ground the far edge is the face's: sin(theta) - d
+  // above, exactly. On the cube below, the tilted face overhangs the top face's far edge
+  // (x = -0.5) by 0.5 (cos + sin - 1) = 5e-4 m, so the clipped points are there, where the
+  // face's plane is zA + (sin(theta) / 2 - 1/2) / cos(theta); the normal may be either face's
+  // (FCL's axis of least penetration), which scales the gap by cos(theta) = 1 - 5e-7, hence
+  // 1e-6 relative there.
+  using T = double;
+  const T theta = 1e-3, d = 1e-5;
+  const Mat3<T> R = Eigen::AngleAxisd(theta, Vec3<T>::UnitY()).toRotationMatrix();
+  const Collider<T> cube(Box<T>(1, 1, 1)), ground(HalfSpace<T>{});
+  // The lowest corners (body (0.5, +-0.5, -0.5)) at height top - d.
+  const T z_over = -d + 0.5 * std::sin(theta) + 0.5 * std::cos(theta);
+  const T gap_ground = std::sin(theta) - d;
+  const T gap_cube = z_over + (0.5 * std::sin(theta) - 0.5) / std::cos(theta);
+  struct Below {
+    const Collider<T>& collider;
+    T top, gap, tol;
+  };
+  for (const Below& below : {Below{ground, 0, gap_ground, 1e-12}, Below{cube, 0.5, gap_cube, 1e-6}}) {
+    const T gap = below.gap;
+    const Pose<T> pa = at<T>(0, 0, below.top + z_over, R), pb{};  // the cube below at the origin
+    const auto edge = contacts(cube, pa, below.collider, pb);
+    REQUIRE(edge.size() == 2);
+    for (const auto& k : edge) CHECK(k.depth == Approx(d).epsilon(1e-6));
+    ContactOptions<T> reach;
+    reach.manifold_reach = 0.02;
+    const auto face = contacts(cube, pa, below.collider, pb, 0, 1, reach);
+    REQUIRE(face.size() == 4);
+    int near = 0, far = 0;
+    for (const auto& k : face) {
+      if (k.depth > 0) {
+        ++near;
+        CHECK(k.separation == Approx(-d).epsilon(1e-6));
+      } else {
+        ++far;
+        CHECK(std::abs(k.separation - gap) <= below.tol * gap);
+      }
+    }
+    CHECK(near == 2);
+    CHECK(far == 2);
+    // A reach short of the gap keeps the hinge.
+    reach.manifold_reach = 0.5 * gap;
+    CHECK(contacts(cube, pa, below.collider, pb, 0, 1, reach).size() == 2);
+    // Nothing touching: a reach adds nothing (the cube lifted 1 mm clear).
+    reach.manifold_reach = 0.02;
+    const Pose<T> lifted = at<T>(0, 0, below.top + z_over + 1e-3, R);
+    CHECK(contacts(cube, lifted, below.collider, pb, 0, 1, reach).empty());
+  }
 }
 
 TEST_CASE("box on an edge on another box gives two points", "[collision][narrow]") {

@@ -68,6 +68,9 @@ TEST_CASE("contact options with a negative or non-finite distance are refused be
   bad = {};
   bad.merge_distance = infinity;
   CHECK_THROWS_WITH(append_contacts(a, pa, 0, b, pb, 1, out, bad), Contains("merge distance") && Contains("inf"));
+  bad = {};
+  bad.manifold_reach = -0.02;
+  CHECK_THROWS_WITH(append_contacts(a, pa, 0, b, pb, 1, out, bad), Contains("manifold reach") && Contains("-0.02"));
   CHECK(out.size() == 1);
   // Two unit spheres 0.9 apart overlap by 0.1: the valid call appends that one contact.
   CHECK(append_contacts(a, pa, 0, b, pb, 1, out) == 1);

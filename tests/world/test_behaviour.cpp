@@ -189,6 +189,11 @@ TEST_CASE("world settings out of range are refused, naming the setting", "[world
   s = {};
   s.speculative_distance = -0.1;
   refused(s, "speculative_distance");
+  s = {};
+  s.friction_anchor_distance = -1e-3;
+  refused(s, "friction_anchor_distance");
+  s.friction_anchor_distance = nan;
+  refused(s, "friction_anchor_distance");
 }
 
 TEST_CASE("round bodies rolling at 5 m/s stay on the ground (contacts anchored on their core)", "[world][rolling]") {

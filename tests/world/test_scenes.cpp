@@ -128,9 +128,10 @@ TEST_CASE("incline: static when tan < mu, else a = g (sin - mu cos) within 1 %",
     const double moved = (w.state(box).x_world - x0).dot(down);
     INFO("angle " << c.deg << " mu " << c.mu << " moved " << moved);
     if (std::tan(a) < c.mu) {
-      // Static friction: the first cold step may let it slip by a micrometre (1.2e-6 m
-      // measured at 20 degrees) before the warm-started impulses hold it exactly.
-      CHECK(std::abs(moved) < 1e-5);
+      // Static friction: the first cold step lets it slip by a micrometre (1.2e-6 m measured
+      // at 20 degrees); the friction anchor then pulls it back to where it was put (1e-14 m
+      // measured after 2 s: the offset shrinks by 1 - baumgarte = 0.8 a step).
+      CHECK(std::abs(moved) < 1e-9);
       CHECK(w.velocity(box).norm() < 1e-9);
     } else {
       const double expected = 9.81 * (std::sin(a) - c.mu * std::cos(a));
@@ -138,6 +139,23 @@ TEST_CASE("incline: static when tan < mu, else a = g (sin - mu cos) within 1 %",
       CHECK(std::abs(w.velocity(box).y()) < 1e-9);  // no sideways creep
     }
   }
+}
+
+TEST_CASE("without friction anchors a sticking box keeps the slip of its cold first step", "[world][incline]") {
+  // The control for the anchored case above: the same 20 degree slope, mu = 0.5, anchoring
+  // off. The warm-started friction then holds the box where the first step left it.
+  WorldSettings<double> s;
+  s.sleeping = false;
+  s.friction_anchor_distance = 0;
+  CollisionWorld<double> w(s);
+  const double a = 20 * std::numbers::pi / 180.0;
+  const BodyId box = scenes::incline(w, a, 0.5);
+  const Vec3<double> x0 = w.state(box).x_world;
+  for (int i = 0; i < 120; ++i) w.step(1.0 / 60.0);
+  const double moved = (w.state(box).x_world - x0).dot(scenes::incline_downhill(a));
+  CHECK(moved > 1e-7);
+  CHECK(moved < 1e-5);
+  CHECK(w.velocity(box).norm() < 1e-9);
 }
 
 TEST_CASE("a stack of 10 cubes stands 10 s at dt = 1/60: drift < 1e-6 m sideways, 1e-4 m down", "[world][stack]") {

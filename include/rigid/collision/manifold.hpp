@@ -170,11 +170,12 @@ bool plane_height(const Poly<T>& poly, const Vec3<T>& n, const Vec3<T>& x, T& he
   return true;
 }
 
-// Builds the manifold; emit(point, depth) for each point whose surfaces are within margin.
-// Returns false when the features do not give one (point features, crossing edges): the
-// caller keeps its single contact then.
+// Builds the manifold: if the surfaces are within `margin` at some clipped point, emit(point,
+// depth) for each clipped point where they are within max(margin, reach) (depth < 0: apart).
+// Returns false when the features do not give one (point features, crossing edges, nothing
+// within the margin): the caller keeps its single contact then.
 template <Scalar T, typename Emit>
-bool clip_features(const Feature<T>& fa, const Feature<T>& fb, const Vec3<T>& n, T margin, Emit&& emit) {
+bool clip_features(const Feature<T>& fa, const Feature<T>& fb, const Vec3<T>& n, T margin, T reach, Emit&& emit) {
   if (fa.count < 3 && fb.count < 3) return false;
   // An orthonormal frame (u, v, n).
   const Vec3<T> helper = std::abs(n.x()) < T(0.6) ? Vec3<T>::UnitX() : Vec3<T>::UnitY();
@@ -238,20 +239,25 @@ bool clip_features(const Feature<T>& fa, const Feature<T>& fb, const Vec3<T>& n,
     std::swap(subject, next);
   }
   if (subject.empty()) return false;
-  bool any = false;
-  for (const auto& p : subject) {
+  std::array<T, 2 * Feature<T>::max_points> depths{};
+  std::array<Vec3<T>, 2 * Feature<T>::max_points> mids;
+  bool touching = false;
+  for (std::size_t i = 0; i < subject.size(); ++i) {
+    const auto& p = subject[i];
     T h_other;
     if (!plane_height(clip, n, p.p3, h_other)) return false;
     const T h_self = p.p3.dot(n);
     const T h_a = a_is_subject ? h_self : h_other;
     const T h_b = a_is_subject ? h_other : h_self;
-    const T depth = h_b - h_a;
-    if (!(depth >= -margin)) continue;
-    const Vec3<T> mid = p.p3 + ((h_a + h_b) / T(2) - h_self) * n;
-    emit(mid, depth);
-    any = true;
+    depths[i] = h_b - h_a;
+    mids[i] = p.p3 + ((h_a + h_b) / T(2) - h_self) * n;
+    touching = touching || depths[i] >= -margin;
   }
-  return any;
+  if (!touching) return false;
+  const T keep = std::max(margin, reach);
+  for (std::size_t i = 0; i < subject.size(); ++i)
+    if (depths[i] >= -keep) emit(mids[i], depths[i]);
+  return true;
 }
 
 }  // namespace rigid::detail
@@ -260,7 +266,7 @@ namespace rigid::detail {
 
 template <Scalar T, typename Emit>
 bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pose<T>& pb, const Vec3<T>& n,
-                   T margin, int rim_points, Emit&& emit) {
+                   T margin, T reach, int rim_points, Emit&& emit) {
   Feature<T> fa, fb;
   extreme_feature(a, pa, Vec3<T>(-n), rim_points, fa);
   extreme_feature(b, pb, n, rim_points, fb);
@@ -268,7 +274,7 @@ bool clip_manifold(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, cons
   // against a face is kept: its point and depth then come out exact, where EPA's are only
   // within its tolerance (1e-4 measured for a capsule tip on a box).
   if (fa.count + fb.count < 4) return false;
-  return clip_features(fa, fb, n, margin, emit);
+  return clip_features(fa, fb, n, margin, reach, emit);
 }
 
 }  // namespace rigid::detail

@@ -8,8 +8,10 @@
 //                   gives one point for a box lying flat; here every corner / rim point /
 //                   vertex below the plane is a contact)
 //   FCL, GST_LIBCCD the other convex pairs (collider.hpp converts the convention, once).
-//                   Box-box keeps FCL's own manifold; the rest (box, capsule, cylinder, hull,
-//                   convex mesh) get a manifold clipped around FCL's normal (manifold.hpp).
+//                   Boxes, capsules, cylinders, hulls and convex meshes get a manifold clipped
+//                   around FCL's normal (manifold.hpp); box-box too, because FCL's own box-box
+//                   manifold keeps only the overlapping points: a box tilted by 1e-6 rad on
+//                   another then rests on one edge.
 //                   If FCL reports nothing but GJK puts them within the margin (or exactly
 //                   touching), one depth-0 contact from the nearest points, then clipped too.
 //   non-convex mesh FCL's BVH finds the triangles in contact; the contacts are then computed
@@ -25,7 +27,9 @@
 //
 // Surfaces within `margin` of each other count as touching and give contacts of depth 0, so
 // that a body resting exactly on another is seen (and round-off does not make contacts
-// flicker).
+// flicker). With a `manifold_reach`, a pair that touches also reports the other points of its
+// touching features (a face's corners, a clipped polygon's vertices) up to that far apart,
+// with their gap as the separation: the world's speculative contacts for resting faces.
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +45,7 @@ struct ContactOptions {
   T margin = T(1e-6);          // m: separations up to this are reported, with depth 0
   T merge_distance = T(1e-6);  // m: contacts of one pair closer than this are one contact
   int cylinder_rim_points = 8; // a cylinder cap in contact is this regular polygon (3..32)
+  T manifold_reach = T(0);     // m: points of touching features this far apart are reported too
 };
 
 // Throws InvalidArgument naming a distance that is negative or not finite. (The rim point
@@ -51,6 +56,8 @@ void require_valid(const ContactOptions<T>& options) {
     throw InvalidArgument(detail::concat("contact margin must be finite and >= 0, got ", options.margin));
   if (!(options.merge_distance >= T(0)) || !std::isfinite(options.merge_distance))
     throw InvalidArgument(detail::concat("contact merge distance must be finite and >= 0, got ", options.merge_distance));
+  if (!(options.manifold_reach >= T(0)) || !std::isfinite(options.manifold_reach))
+    throw InvalidArgument(detail::concat("contact manifold reach must be finite and >= 0, got ", options.manifold_reach));
 }
 
 namespace detail {
@@ -61,6 +68,7 @@ struct Sink {
   std::vector<Contact<T>>& out;
   BodyId a, b;
   T margin;
+  T reach = T(0);  // ContactOptions::manifold_reach
   bool flip = false;
 
   void emit(const Vec3<T>& point, const Vec3<T>& n_b_to_a, T depth) {
@@ -214,14 +222,28 @@ void plane_candidates(const Shape<T>& a, const Pose<T>& pa, const Vec3<T>& n, in
 }
 
 // Any bounded shape A against half-space B: each candidate point below the plane (within the
-// margin) is a contact.
+// margin) is a contact; if any is, so is every point of A's feature facing the plane (a face,
+// an edge) within the reach.
 template <Scalar T>
 void against_half_space(const Shape<T>& a, const Pose<T>& pa, const HalfSpace<T>& b, const Pose<T>& pb,
                         int rim_points, Sink<T>& sink) {
   const Vec3<T> n = pb.rotation * b.normal;
   const T plane = n.dot(pb.position) + b.offset;
-  plane_candidates(a, pa, n, rim_points,
-                   [&](const Vec3<T>& p) { sink.from_a_surface(p, n, n.dot(p) - plane); });
+  bool touching = false;
+  plane_candidates(a, pa, n, rim_points, [&](const Vec3<T>& p) {
+    const T s = n.dot(p) - plane;
+    touching = touching || s <= sink.margin;
+    sink.from_a_surface(p, n, s);
+  });
+  if (!touching || !(sink.reach > sink.margin)) return;
+  Feature<T> f;
+  extreme_feature(a, pa, Vec3<T>(-n), rim_points, f);
+  if (f.count < 2) return;
+  for (int i = 0; i < f.count; ++i) {
+    const Vec3<T>& p = f.points[static_cast<std::size_t>(i)];
+    const T s = n.dot(p) - plane;
+    if (s > sink.margin && s <= sink.reach) sink.emit(p - (s / T(2)) * n, n, -s);
+  }
 }
 
 // The closest point of triangle (a, b, c) to p, by its Voronoi regions (Ericson, "Real-Time
@@ -354,7 +376,7 @@ void mesh_contacts(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b
         // Each body's origin in front of the other's triangle: rules out faces that face each
         // other from the far sides of a body (two caps a body-length apart).
         if (!((pa.position - fb.points[0]).dot(nb) > T(0)) || !((pb.position - fa.points[0]).dot(na) > T(0))) continue;
-        clip_features(fa, fb, nb, options.margin, [&](const Vec3<T>& pt, T depth) { sink.emit(pt, nb, depth); });
+        clip_features(fa, fb, nb, options.margin, T(0), [&](const Vec3<T>& pt, T depth) { sink.emit(pt, nb, depth); });
       }
     }
     return;
@@ -381,7 +403,7 @@ void mesh_contacts(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b
     // (1) X's extreme feature along -n clipped against the triangle: a face of X resting on
     // the triangle, also where X's face is larger than the triangle.
     extreme_feature(x.shape(), px, Vec3<T>(-n), options.cylinder_rim_points, fa);
-    clip_features(fa, fb, n, options.margin, [&](const Vec3<T>& pt, T depth) { sink.emit(pt, n, depth); });
+    clip_features(fa, fb, n, options.margin, T(0), [&](const Vec3<T>& pt, T depth) { sink.emit(pt, n, depth); });
     Tri tri{fb.points[0], fb.points[1] - fb.points[0], fb.points[2] - fb.points[0], n, 0, 0, 0, 0};
     tri.d11 = tri.e1.dot(tri.e1), tri.d12 = tri.e1.dot(tri.e2), tri.d22 = tri.e2.dot(tri.e2);
     tri.det = tri.d11 * tri.d22 - tri.d12 * tri.d12;
@@ -510,7 +532,7 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
   require_valid_pose(pb, "pose of body B");
   require_valid(options);
   const std::size_t first = out.size();
-  detail::Sink<T> sink{out, id_a, id_b, options.margin};
+  detail::Sink<T> sink{out, id_a, id_b, options.margin, options.manifold_reach};
   bool done = detail::analytic(a.shape(), pa, b.shape(), pb, b.convex(), options.cylinder_rim_points, sink);
   if (!done) {
     sink.flip = true;
@@ -566,8 +588,7 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
     if (detail::fcl_contacts(a, pa, id_a, b, pb, id_b, out) == 0 && options.margin > T(0) && a.convex() && b.convex())
       detail::fcl_margin_contact(a, pa, id_a, b, pb, id_b, double(options.margin), out);
     const ShapeKind ka = a.kind(), kb = b.kind();
-    if (out.size() > first && a.convex() && b.convex() && ka != ShapeKind::sphere && kb != ShapeKind::sphere &&
-        !(ka == ShapeKind::box && kb == ShapeKind::box)) {
+    if (out.size() > first && a.convex() && b.convex() && ka != ShapeKind::sphere && kb != ShapeKind::sphere) {
       // Replace GJK/EPA's single point by the clipped manifold around its normal.
       const auto deepest = std::max_element(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
                                             [](const Contact<T>& x, const Contact<T>& y) { return x.depth < y.depth; });
@@ -575,7 +596,7 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
       const std::size_t fcl_end = out.size();
       sink.flip = false;
       const bool clipped = detail::clip_manifold(a.shape(), pa, b.shape(), pb, reference.normal_world, options.margin,
-                                                 options.cylinder_rim_points, [&](const Vec3<T>& p, T depth) {
+                                                 options.manifold_reach, options.cylinder_rim_points, [&](const Vec3<T>& p, T depth) {
                                                    sink.emit(p, reference.normal_world, depth);
                                                  });
       if (clipped) out.erase(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(fcl_end));

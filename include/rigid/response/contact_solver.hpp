@@ -135,6 +135,12 @@ struct ContactConstraint {
   Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  // centroid minus centres of mass
   T twist_radius{}, impulse_twist{};
   VelocityRow<T> row_n, row_t1, row_t2, row_twist;  // set by prepare() / prepare_friction()
+  // Static friction anchor: the material points of A and B (body frames) that were together
+  // when the pair began to stick; the friction rows then aim at closing their tangential
+  // offset (bias_t1, bias_t2) instead of at zero relative velocity.
+  bool anchored = false;
+  Vec3<T> anchor_a = Vec3<T>::Zero(), anchor_b = Vec3<T>::Zero();
+  T bias_t1{}, bias_t2{};
 
   // Each side's surface point at a pose (x, R) of its body.
   [[nodiscard]] Vec3<T> surface_a(const Vec3<T>& x, const Mat3<T>& R) const { return x + R * local_a - round_a * n; }
@@ -292,8 +298,8 @@ class ContactSolver {
     if (!(c.friction > T(0))) return;
     if (!c.central && !c.point_friction) return;
     const T old1 = c.impulse_t1, old2 = c.impulse_t2;
-    T new1 = old1 - row_mass(c.row_t1, mv) * row_velocity(c.row_t1, A, B);
-    T new2 = old2 - row_mass(c.row_t2, mv) * row_velocity(c.row_t2, A, B);
+    T new1 = old1 - row_mass(c.row_t1, mv) * (row_velocity(c.row_t1, A, B) - c.bias_t1);
+    T new2 = old2 - row_mass(c.row_t2, mv) * (row_velocity(c.row_t2, A, B) - c.bias_t2);
     const T max_t = c.friction * normal_sum;
     const T len2 = new1 * new1 + new2 * new2;
     if (len2 > max_t * max_t) {

@@ -28,9 +28,11 @@ class FclDetector {
     return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, options_);
   }
   // The same with the pair's own contact margin (the world's speculative distance).
-  std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out, T margin) {
+  std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out, T margin,
+                     T reach = T(0)) {
     ContactOptions<T> o = options_;
     o.margin = margin;
+    o.manifold_reach = reach;
     return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, o);
   }
 

@@ -62,17 +62,32 @@ struct WorldSettings {
   Vec3<T> gravity = Vec3<T>(T(0), T(0), T(-9.81));
   SolverSettings<T> solver{};
   bool warm_starting = true;
-  T warm_start_distance = T(0.02);  // m: a new contact inherits the impulses of last step's
-                                    // contact of the same pair whose anchor on A was this close
+  T warm_start_distance = T(0.02);  // m: a new contact inherits the normal impulse of last
+                                    // step's contact of the same pair whose anchor on A was this
+                                    // close; friction is the pair's and goes to its first contact
+  // Static friction anchors (PhysX's patch friction keeps anchors for the same reason): while
+  // a pair sticks (its friction impulse inside the Coulomb disc), the material points of both
+  // bodies that met when it began to stick are kept, and the friction rows aim to close their
+  // tangential offset d at the rate baumgarte / h instead of aiming at zero relative velocity.
+  // Iterated friction leaves a residual slip every step, and in a pyramid those slips add up
+  // (10 layers: 16 mm in 10 s without anchors, back within 20 um of the start with them). The
+  // anchor is dropped when the pair slides (friction at the disc's edge) or when |d| exceeds
+  // this distance; 0 turns anchoring off. Needs warm_starting (the anchors live in its cache).
+  T friction_anchor_distance = T(1e-3);  // m
   T broad_phase_margin = T(1e-6);   // m: as the narrow phase's contact margin
   // Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
-  // distance): a pair with a sphere reports its contact from this gap on, and the contact
-  // lets the bodies approach by at most the gap within the step (target v_n >= -gap / h), so
-  // a fast sphere stops at the surface instead of one step's travel inside it. Only plastic
-  // pairs (combined restitution 0) get them: an elastic pair must meet to bounce. Pairs of two
-  // non-spheres use the touching margin above (the polyhedral path gives one point for
-  // surfaces apart, not a manifold), and with exact_toi a sphere against a static half-space
-  // is left to the exact impact time.
+  // distance): a plastic pair (combined restitution 0) reports its contacts from this gap on,
+  // and each contact lets the bodies approach by at most its gap within the step (target
+  // v_n >= -gap / h), so a fast body stops at the surface instead of one step's travel inside
+  // it, and a box that a solver iteration lifted off its support is caught where it lands
+  // instead of falling a step (g h^2 = 2.7 mm at 1/60 s) and striking it. A pair in contact
+  // also keeps every point of its touching features (faces, edges) within this gap, so a box
+  // tilted by round-off on another keeps its whole face in the manifold, not the one edge
+  // that touches (with only that edge, a 10-layer pyramid rocked on its edges and crept).
+  // An elastic pair must meet to bounce: it gets none. A pair with a triangle mesh keeps the
+  // touching margin above unless the other is a sphere (the mesh path has no clipped
+  // manifold for surfaces apart), and with exact_toi a sphere against a static half-space is
+  // left to the exact impact time.
   bool speculative_contacts = true;
   T speculative_distance = T(0.02);  // m, at least; a fast sphere's reach in the step if larger
   // Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact). A dynamic body in free
@@ -193,6 +208,7 @@ class World {
     if (d.shape) {
       b.half_space = !is_bounded(*d.shape);
       b.radius = std::holds_alternative<Sphere<T>>(*d.shape) ? std::get<Sphere<T>>(*d.shape).radius : T(0);
+      b.mesh = std::holds_alternative<Mesh<T>>(*d.shape);
     }
     BodyState s;
     s.x_world = d.position;
@@ -361,6 +377,7 @@ class World {
     Material<T> material{};
     bool half_space = false;
     T radius = 0;  // a sphere's radius, 0 for other shapes
+    bool mesh = false;  // a triangle mesh (possibly non-convex)
     Vec3<T> force = Vec3<T>::Zero(), torque = Vec3<T>::Zero();
     bool sleeping = false;
     T sleep_time = 0;
@@ -388,6 +405,7 @@ class World {
     length(v.shock_mass_ratio, "shock_mass_ratio");
     length(s.warm_start_distance, "warm_start_distance");
     length(s.broad_phase_margin, "broad_phase_margin");
+    length(s.friction_anchor_distance, "friction_anchor_distance");
     length(s.speculative_distance, "speculative_distance");
     length(s.sleep_linear_speed, "sleep_linear_speed");
     length(s.sleep_angular_speed, "sleep_angular_speed");
@@ -450,7 +468,8 @@ class World {
     std::sort(pairs_.begin(), pairs_.end());
     found_.clear();
     for (const auto& pr : pairs_)
-      detector_.append(pr.a, pose_of(pr.a), pr.b, pose_of(pr.b), found_, pair_margin(pr.a, pr.b, h));
+      detector_.append(pr.a, pose_of(pr.a), pr.b, pose_of(pr.b), found_, pair_margin(pr.a, pr.b, h),
+                       speculative_pair(pr.a, pr.b) ? settings_.speculative_distance : T(0));
   }
 
   // How far a body can travel towards another within the step: |v| h plus gravity's g h^2.
@@ -458,21 +477,28 @@ class World {
     const T speed = bodies_[i].type == BodyType::fixed ? T(0) : states_[i].p_world.norm() * bodies_[i].mass.inverse_mass();
     return speed * h + settings_.gravity.norm() * h * h;
   }
-  // The broad phase grows a sphere's box by the speculative distance, or its reach in the
-  // step if larger, so that a fast sphere is caught a step before it would pass into another
-  // body (the other box of the pair may stay tight: one grown box suffices for the overlap
-  // test); every other box grows by the touching margin.
+  // The broad phase grows a body's box by the speculative distance, or its reach in the step
+  // if larger, so that a fast body is caught a step before it would pass into another (the
+  // other box of the pair may stay tight: one grown box suffices for the overlap test); a
+  // mesh's box grows by the touching margin (see speculative_contacts).
   [[nodiscard]] T margin_of(BodyId i, T h) const {
-    if (bodies_[i].radius == T(0) || !settings_.speculative_contacts) return settings_.broad_phase_margin;
+    if (!settings_.speculative_contacts || (bodies_[i].mesh && bodies_[i].radius == T(0)))
+      return settings_.broad_phase_margin;
     return std::max({settings_.speculative_distance, settings_.broad_phase_margin, T(2) * reach(i, h)});
+  }
+  // Whether a pair gets speculative contacts (WorldSettings::speculative_contacts). An elastic
+  // pair meets and bounces from the touching state (or at the exact time): a speculative
+  // contact would have to bounce it early, by up to a step.
+  [[nodiscard]] bool speculative_pair(BodyId p, BodyId q) const {
+    const Body& a = bodies_[p];
+    const Body& b = bodies_[q];
+    if (!settings_.speculative_contacts || combine_restitution(a.material, b.material) > T(0)) return false;
+    return a.radius != T(0) || b.radius != T(0) || (!a.mesh && !b.mesh);
   }
   [[nodiscard]] T pair_margin(BodyId p, BodyId q, T h) const {
     const Body& a = bodies_[p];
     const Body& b = bodies_[q];
-    if ((a.radius == T(0) && b.radius == T(0)) || !settings_.speculative_contacts) return settings_.broad_phase_margin;
-    // An elastic pair meets and bounces from the touching state (or at the exact time): a
-    // speculative contact would have to bounce it early, by up to a step.
-    if (combine_restitution(a.material, b.material) > T(0)) return settings_.broad_phase_margin;
+    if (!speculative_pair(p, q)) return settings_.broad_phase_margin;
     if (settings_.exact_toi && (a.half_space || b.half_space)) {
       const Body& other = a.half_space ? a : b;  // the half-space
       if (other.type == BodyType::fixed) return settings_.broad_phase_margin;
@@ -529,13 +555,64 @@ class World {
           if (!used_[j] && (cache_[j].local_a - c.local_a).squaredNorm() <= r2 && cache_[j].n.dot(c.n) > T(0.9)) {
             used_[j] = 1;
             c.impulse_n = cache_[j].impulse_n;
-            c.impulse_t1 = cache_[j].impulse_t1;
-            c.impulse_t2 = cache_[j].impulse_t2;
-            c.impulse_twist = cache_[j].impulse_twist;
             break;
           }
         }
+        // Friction belongs to the pair, not to a point: a manifold carries it on whichever
+        // constraint comes first in its run (prepare_friction), and the narrow phase need not
+        // list the points in last step's order. The first constraint of the run inherits the
+        // pair's whole friction impulse, the others none.
+        const bool first_of_pair = constraints_.size() == 1 || constraints_[constraints_.size() - 2].a != c.a ||
+                                   constraints_[constraints_.size() - 2].b != c.b;
+        if (first_of_pair) {
+          T normal_sum = 0;
+          for (std::size_t j = old; j < cache_.size() && cache_[j].a == c.a && cache_[j].b == c.b; ++j) {
+            normal_sum += cache_[j].impulse_n;
+            if (cache_[j].n.dot(c.n) > T(0.9)) {
+              c.impulse_t1 += cache_[j].impulse_t1;
+              c.impulse_t2 += cache_[j].impulse_t2;
+              c.impulse_twist += cache_[j].impulse_twist;
+            }
+          }
+          // The anchor survives while the pair stuck last step (its friction inside the disc,
+          // with a 5 % band so that round-off at the edge does not count as sticking).
+          if (old < cache_.size() && cache_[old].a == c.a && cache_[old].b == c.b && cache_[old].anchored &&
+              std::hypot(c.impulse_t1, c.impulse_t2) < T(0.95) * c.friction * normal_sum) {
+            c.anchored = true;
+            c.anchor_a = cache_[old].anchor_a;
+            c.anchor_b = cache_[old].anchor_b;
+          }
+        }
       }
+    }
+  }
+
+  // The friction rows' targets from the static friction anchors (WorldSettings::
+  // friction_anchor_distance), on the constraint that carries each pair's friction; a pair
+  // without a live anchor gets one at its friction point (the manifold's centroid), target 0.
+  // Call after prepare_friction.
+  void anchor_friction(T h) {
+    if (!(settings_.friction_anchor_distance > T(0))) return;
+    const T rate = settings_.solver.baumgarte / h;
+    for (std::size_t m = 0; m + 1 < manifold_starts_.size(); ++m) {
+      ContactConstraint<T>& c = constraints_[manifold_starts_[m]];
+      if (!(c.friction > T(0))) continue;
+      const SolverBody<T>& A = solver_bodies_[c.a];
+      const SolverBody<T>& B = solver_bodies_[c.b];
+      if (c.anchored) {
+        const Vec3<T> d = (A.x + A.R * c.anchor_a) - (B.x + B.R * c.anchor_b);
+        const Vec3<T> dt = d - c.n.dot(d) * c.n;
+        if (dt.norm() <= settings_.friction_anchor_distance) {
+          c.bias_t1 = -rate * dt.dot(c.t1);
+          c.bias_t2 = -rate * dt.dot(c.t2);
+          continue;
+        }
+      }
+      const Vec3<T> p = A.x + (c.central ? c.rca : c.ra);
+      c.anchored = true;
+      c.anchor_a = A.R.transpose() * (p - A.x);
+      c.anchor_b = B.R.transpose() * (p - B.x);
+      c.bias_t1 = c.bias_t2 = T(0);
     }
   }
 
@@ -609,6 +686,7 @@ class World {
     for (auto& c : constraints_) c.bias = c.separation > settings_.broad_phase_margin ? -c.separation / h : T(0);
     ContactSolver<T>::find_manifolds(constraints_, manifold_starts_);
     ContactSolver<T>::prepare_friction(constraints_, solver_bodies_, manifold_starts_);
+    anchor_friction(h);
     ContactSolver<T>::resolve_collisions(constraints_, solver_bodies_, settings_.solver);
     // 3. velocity update of the bodies in contact
     for (std::size_t i = 0; i < n; ++i) {

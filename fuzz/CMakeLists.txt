@@ -41,3 +41,9 @@ foreach(target IN LISTS rigid_fuzz_targets)
   target_link_libraries(fuzz_${target} PRIVATE rigid_fuzz_harness)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# Pulled into another build (tests/stress does, with clang): tell it which programs there are.
+get_directory_property(rigid_fuzz_parent PARENT_DIRECTORY)
+if(rigid_fuzz_parent)
+  set(rigid_fuzz_targets ${rigid_fuzz_targets} PARENT_SCOPE)
+endif()

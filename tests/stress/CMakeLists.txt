@@ -26,6 +26,24 @@ add_test(NAME "fuzz: seeded random inputs on the OBJ, STL and mesh targets"
                  --iterations $<IF:$<CONFIG:Debug>,1500,4000> --huge-scale $<IF:$<CONFIG:Debug>,0.25,1>)
 set_tests_properties("fuzz: seeded random inputs on the OBJ, STL and mesh targets" PROPERTIES LABELS fuzz TIMEOUT 300)
 
+# With clang (the sanitizer build), the libFuzzer programs themselves, each fuzzed for a few
+# seconds from the committed corpus as part of ctest; new inputs go to a scratch corpus in
+# the build folder, a crash to fuzz-findings/ there (fuzz/run.sh does the same for longer).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(${rigid_fuzz_dir} fuzz)
+  set(rigid_fuzz_seconds 8 CACHE STRING "seconds of libFuzzer per target in ctest")
+  foreach(target IN LISTS rigid_fuzz_targets)
+    set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus/${target})
+    file(MAKE_DIRECTORY ${scratch} ${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings)
+    add_test(NAME "fuzz: libFuzzer on the ${target} target"
+             COMMAND fuzz_${target} -max_total_time=${rigid_fuzz_seconds} -seed=1 -timeout=10 -rss_limit_mb=2048
+                     -max_len=65536 -print_final_stats=1
+                     -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings/${target}-
+                     ${scratch} ${rigid_fuzz_dir}/corpus/${target})
+    set_tests_properties("fuzz: libFuzzer on the ${target} target" PROPERTIES LABELS fuzz TIMEOUT 120)
+  endforeach()
+endif()
+
 # Bad-input hardening (issue 7): the entry points given checks, with the values named.
 rigid_add_test(NAME hardening_core SOURCES test_hardening_core.cpp LIBRARIES rigid::core LABELS hardening)
 if(TARGET rigid_scenes AND TARGET rigid::collision AND TARGET rigid::io)

@@ -84,9 +84,9 @@ TEST_CASE("a stack of 20 unit cubes stands 30 s at h = 1/60", "[stress][stack]")
 // docs/stability.md): the clipped manifold keeps a tilted face's far edge as a speculative
 // contact (the narrow phase gave the touching edge only, and the boxes rocked on it: 31 mm of
 // creep), and static friction anchors pull back the residual slip of iterated friction. The
-// worst drift, 0.54 mm, is the cold start's first 0.2 s (the solver's 10 iterations do not
-// converge a 10-layer cold start: 20 give 0.30 mm, 40 give 0.14 mm); after that the boxes
-// return to within 20 um of where they started.
+// worst drift, 0.63 mm, is the cold start's first 0.2 s (the solver's 10 iterations do not
+// converge a 10-layer cold start); after that the boxes return to within 42 um of where they
+// started.
 TEST_CASE("a 10-layer pyramid of 55 unit cubes stands 30 s at h = 1/60", "[stress][pyramid]") {
   W w(awake_settings());
   const std::vector<BodyId> ids = scenes::pyramid(w, 10);

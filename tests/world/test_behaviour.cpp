@@ -231,6 +231,43 @@ TEST_CASE("round bodies rolling at 5 m/s stay on the ground (contacts anchored o
   }
 }
 
+TEST_CASE("friction anchors go with a rolling contact and with a body moved by hand", "[world][friction]") {
+  // A sphere (r = 0.1 m) rolling without slipping at 0.3 m/s, h = 1/60: its contact moves 5 mm
+  // over both surfaces a step with no slip. An anchor kept at the first material points would
+  // read that as slip and pull back (the anchor drops when the contact travels beyond
+  // friction_anchor_distance). Rolling on flat ground keeps v and w exactly: measured
+  // 0.3 m/s to 12 digits, x = v t to 1e-9 m.
+  WorldSettings<double> settings;
+  settings.sleeping = false;
+  {
+    CollisionWorld<double> w(settings);
+    scenes::ground(w);
+    const double r = 0.1, v = 0.3;
+    BodyDesc<double> d;
+    d.shape = Shape<double>{Sphere<double>(r)};
+    d.mass = MassProperties<double>::solid_sphere(1, r);
+    d.position = Vec3<double>(0, 0, r);
+    d.velocity = Vec3<double>(v, 0, 0);
+    d.angular_velocity = Vec3<double>(0, v / r, 0);
+    d.material = {0, 0.5};
+    const BodyId ball = w.add_body(d);
+    for (int i = 0; i < 120; ++i) {
+      w.step(1.0 / 60.0);
+      REQUIRE(std::abs(w.velocity(ball).x() - v) <= 1e-9);
+    }
+    CHECK(std::abs(w.state(ball).x_world.x() - 2 * v) <= 1e-9);
+  }
+  // A box at rest, moved 0.5 mm sideways by set_pose (less than the 1 mm anchor distance): it
+  // stays where it was put instead of being pulled back to its old anchor.
+  CollisionWorld<double> w(settings);
+  scenes::ground(w);
+  const BodyId box = scenes::cube(w, 1.0, 1.0, Vec3<double>(0, 0, 0.5), Material<double>{0, 0.5});
+  for (int i = 0; i < 30; ++i) w.step(1.0 / 60.0);
+  w.set_pose(box, Vec3<double>(5e-4, 0, 0.5), Mat3<double>::Identity());
+  for (int i = 0; i < 60; ++i) w.step(1.0 / 60.0);
+  CHECK(std::abs(w.state(box).x_world.x() - 5e-4) <= 1e-9);
+}
+
 TEST_CASE("diagnostics: energy, momentum, contacts, penetration", "[world][diagnostics]") {
   WorldSettings<double> settings;
   settings.sleeping = false;  // a sleeping body's contact with the ground is not tested

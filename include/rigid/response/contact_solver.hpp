@@ -20,7 +20,10 @@
 // Per contact (normal n from B towards A, DESIGN.md §2) in the contact solve:
 //   normal row    target v_rel+ = 0: dlambda = -m_n v_rel; lambda_acc = max(lambda_acc + dlambda, 0).
 //   friction      two tangents t1, t2; the accumulated tangential impulse (2-vector) is
-//                 clamped to the disc |lambda_t| <= mu lambda_n (Coulomb cone).
+//                 clamped to the disc |lambda_t| <= mu lambda_n (Coulomb cone). The target
+//                 tangential velocity is 0, or, for a pair the world has anchored (static
+//                 friction anchors), the velocity that closes a fraction of the anchors'
+//                 offset: the one velocity bias here, micrometres per second where it acts.
 //   warm start    the accumulated impulses of the matching contact of the last step are
 //                 applied first, so a resting stack starts each step already converged.
 //   positions     after the position update: separation s = n.(pA - pB) at the contact's
@@ -230,7 +233,8 @@ class ContactSolver {
   }
 
   // Marks manifolds (runs of one pair) and sets up their central friction rows; impulses of
-  // rows that no longer carry friction are dropped. Call after prepare(), before warm_start().
+  // rows that no longer carry friction are dropped. Call after prepare() and after the biases
+  // are set (speculative points do not count in the friction point), before warm_start().
   static void prepare_friction(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                                const std::vector<std::uint32_t>& starts) {
     for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
@@ -240,27 +244,36 @@ class ContactSolver {
       if (count < 2) {
         c.central = false;
         c.point_friction = true;
+        c.impulse_twist = T(0);  // a single point has no twist row
         continue;
       }
       const ImpulseBody<T>& A = bodies[c.a].dyn;
       const ImpulseBody<T>& B = bodies[c.b].dyn;
+      // The friction point: the centroid of the points that touch (bias 0), or of all if none
+      // does. A speculative point (bias < 0) carries no load, and a tilted face resting on its
+      // near edge must not get its friction at the centre of the face.
+      std::uint32_t touching = 0;
+      for (std::uint32_t k = f; k < l; ++k) touching += !(cs[k].bias < T(0));
+      const bool all = touching == 0;
       Vec3<T> centroid = Vec3<T>::Zero();
-      for (std::uint32_t k = f; k < l; ++k) centroid += cs[k].ra;
-      centroid /= T(count);  // relative to A's centre
+      for (std::uint32_t k = f; k < l; ++k)
+        if (all || !(cs[k].bias < T(0))) centroid += cs[k].ra;
+      const T used = T(all ? count : touching);
+      centroid /= used;  // relative to A's centre
       const Vec3<T> xa_to_xb = c.ra - c.rb;  // xB - xA
       c.rca = centroid;
       c.rcb = centroid - xa_to_xb;
       T radius = 0;
       for (std::uint32_t k = f; k < l; ++k) {
         const Vec3<T> d = cs[k].ra - centroid;
-        radius += (d - c.n.dot(d) * c.n).norm();
+        if (all || !(cs[k].bias < T(0))) radius += (d - c.n.dot(d) * c.n).norm();
         if (k > f) {
           cs[k].central = false;
           cs[k].point_friction = false;
           cs[k].impulse_t1 = cs[k].impulse_t2 = cs[k].impulse_twist = T(0);
         }
       }
-      c.twist_radius = radius / T(count);
+      c.twist_radius = radius / used;
       c.central = true;
       c.point_friction = false;
       c.row_t1 = make_row(A, c.rca, B, c.rcb, c.t1);
@@ -398,6 +411,18 @@ class ContactSolver {
     return true;
   }
 
+  // Whether a manifold's normal targets are those of one rigid motion, as the block solve
+  // assumes: all touching (target 0) or all speculative (-gap / h, affine across a flat face).
+  // A face touching along one edge with its far edge speculative mixes the two; its targets
+  // then leave the range of K, whose regularised inverse would amplify that part by 1 / eps_K,
+  // so such a manifold is solved point by point.
+  static bool one_target_kind(const ContactConstraint<T>* c, int count) {
+    const bool speculative = c[0].bias < T(0);
+    for (int i = 1; i < count; ++i)
+      if ((c[i].bias < T(0)) != speculative) return false;
+    return true;
+  }
+
   // Manifolds: runs of constraints of the same pair (the world keeps them contiguous).
   static void find_manifolds(const std::vector<ContactConstraint<T>>& cs, std::vector<std::uint32_t>& starts) {
     starts.clear();
@@ -428,7 +453,7 @@ class ContactSolver {
         T normal_sum = 0;
         for (std::uint32_t k = first; k < last; ++k) normal_sum += cs[k].impulse_n;
         solve_manifold_friction(cs[first], A, B, normal_sum, Movable{});
-        if (count >= 2 && count <= max_block &&
+        if (count >= 2 && count <= max_block && one_target_kind(&cs[first], count) &&
             block_normal(&cs[first], count, A, B, blocks[m], Movable{},
                          [&](int i) -> T& { return cs[first + i].impulse_n; }))
           continue;
@@ -485,7 +510,7 @@ class ContactSolver {
           T normal_sum = 0;
           for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
           solve_manifold_friction(c[0], A, B, normal_sum, mv);
-          if (count >= 2 && count <= max_block &&
+          if (count >= 2 && count <= max_block && one_target_kind(c, count) &&
               block_normal(c, count, A, B, blocks[k], mv, [&](int i) -> T& { return c[i].impulse_n; }))
             continue;
           for (int i = 0; i < count; ++i) {

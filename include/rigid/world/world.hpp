@@ -70,9 +70,11 @@ struct WorldSettings {
   // bodies that met when it began to stick are kept, and the friction rows aim to close their
   // tangential offset d at the rate baumgarte / h instead of aiming at zero relative velocity.
   // Iterated friction leaves a residual slip every step, and in a pyramid those slips add up
-  // (10 layers: 16 mm in 10 s without anchors, back within 20 um of the start with them). The
-  // anchor is dropped when the pair slides (friction at the disc's edge) or when |d| exceeds
-  // this distance; 0 turns anchoring off. Needs warm_starting (the anchors live in its cache).
+  // (10 layers, 30 s: the boxes end 0.52 mm from where they started without anchors, within
+  // 42 um with them). The anchor is dropped when the pair slides (friction at the disc's edge),
+  // when |d| or the friction point's travel over either surface (rolling, tipping) exceeds
+  // this distance, and when a body is moved by hand; 0 turns anchoring off. Needs
+  // warm_starting (the anchors live in its cache).
   T friction_anchor_distance = T(1e-3);  // m
   T broad_phase_margin = T(1e-6);   // m: as the narrow phase's contact margin
   // Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
@@ -86,8 +88,11 @@ struct WorldSettings {
   // that touches (with only that edge, a 10-layer pyramid rocked on its edges and crept).
   // An elastic pair must meet to bounce: it gets none. A pair with a triangle mesh keeps the
   // touching margin above unless the other is a sphere (the mesh path has no clipped
-  // manifold for surfaces apart), and with exact_toi a sphere against a static half-space is
-  // left to the exact impact time.
+  // manifold for surfaces apart), and with exact_toi a pair of a body and a static half-space
+  // keeps the touching margin (its impact is left to the exact impact time); such a pair still
+  // reports a touching face's far points, through ContactOptions::manifold_reach. With
+  // exact_toi, a plastic body that is within this distance of a static body at the start of
+  // a step is in contact and lands through its speculative contacts, not by an impact time.
   bool speculative_contacts = true;
   T speculative_distance = T(0.02);  // m, at least; a fast sphere's reach in the step if larger
   // Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact). A dynamic body in free
@@ -102,8 +107,8 @@ struct WorldSettings {
   //     (a face landing on a face) share the impact by sequential impulses. A pair with a mesh
   //     is sampled at the thicker body's inner radius and bisected (mesh against mesh: none).
   // Not covered: impacts between two MOVING bodies (dynamic or kinematic) — the contact solver
-  // handles them at the start of the next step (spheres of plastic pairs get speculative
-  // contacts); a second impact of the same pair within the step after a bounce (left to the
+  // handles them at the start of the next step (plastic pairs get speculative contacts); a
+  // second impact of the same pair within the step after a bounce (left to the
   // next step's contacts); and bodies already in contact at the step's start.
   bool exact_toi = false;
   int max_impacts_per_step = 8;
@@ -257,6 +262,7 @@ class World {
     checked(id);
     require_valid(m);
     bodies_[id].material = m;
+    drop_anchors(id);
   }
   // World-frame velocities; wakes the body. For a kinematic body this is its prescribed motion.
   void set_velocity(BodyId id, const Vec3<T>& v, const Vec3<T>& w) {
@@ -266,6 +272,7 @@ class World {
     if (b.type == BodyType::fixed) throw InvalidArgument(detail::concat("body ", id, " is static: it cannot move"));
     states_[id].p_world = b.mass.mass() * v;
     states_[id].L_world = inertia_world(b.mass, states_[id]) * w;
+    drop_anchors(id);
     wake(id);
   }
   void set_pose(BodyId id, const Vec3<T>& x, const Mat3<T>& R) {
@@ -278,6 +285,7 @@ class World {
     states_[id].x_world = x;
     states_[id].orientation = R;
     states_[id].L_world = inertia_world(bodies_[id].mass, states_[id]) * w;
+    drop_anchors(id);
     wake(id);
   }
 
@@ -564,7 +572,7 @@ class World {
         // pair's whole friction impulse, the others none.
         const bool first_of_pair = constraints_.size() == 1 || constraints_[constraints_.size() - 2].a != c.a ||
                                    constraints_[constraints_.size() - 2].b != c.b;
-        if (first_of_pair) {
+        if (first_of_pair && c.friction > T(0)) {
           T normal_sum = 0;
           for (std::size_t j = old; j < cache_.size() && cache_[j].a == c.a && cache_[j].b == c.b; ++j) {
             normal_sum += cache_[j].impulse_n;
@@ -574,10 +582,11 @@ class World {
               c.impulse_twist += cache_[j].impulse_twist;
             }
           }
-          // The anchor survives while the pair stuck last step (its friction inside the disc,
-          // with a 5 % band so that round-off at the edge does not count as sticking).
+          // The anchor survives while the pair stuck last step: the friction of last step's
+          // carrier (the pair's first constraint) inside the disc, with a 5 % band so that
+          // round-off at the edge does not count as sticking.
           if (old < cache_.size() && cache_[old].a == c.a && cache_[old].b == c.b && cache_[old].anchored &&
-              std::hypot(c.impulse_t1, c.impulse_t2) < T(0.95) * c.friction * normal_sum) {
+              std::hypot(cache_[old].impulse_t1, cache_[old].impulse_t2) < T(0.95) * c.friction * normal_sum) {
             c.anchored = true;
             c.anchor_a = cache_[old].anchor_a;
             c.anchor_b = cache_[old].anchor_b;
@@ -589,8 +598,8 @@ class World {
 
   // The friction rows' targets from the static friction anchors (WorldSettings::
   // friction_anchor_distance), on the constraint that carries each pair's friction; a pair
-  // without a live anchor gets one at its friction point (the manifold's centroid), target 0.
-  // Call after prepare_friction.
+  // without a live anchor gets one at its friction point, target 0. Call after
+  // prepare_friction.
   void anchor_friction(T h) {
     if (!(settings_.friction_anchor_distance > T(0))) return;
     const T rate = settings_.solver.baumgarte / h;
@@ -599,21 +608,37 @@ class World {
       if (!(c.friction > T(0))) continue;
       const SolverBody<T>& A = solver_bodies_[c.a];
       const SolverBody<T>& B = solver_bodies_[c.b];
-      if (c.anchored) {
+      const Vec3<T> p = A.x + (c.central ? c.rca : c.ra);
+      const Vec3<T> on_a = A.R.transpose() * (p - A.x), on_b = B.R.transpose() * (p - B.x);
+      // A single contact point (a round body) keeps its anchor while the material points stay
+      // under it: a rolling body moves the contact across both surfaces without slip, and its
+      // anchor must go. A manifold's friction point jumps when its points change (a point
+      // turns speculative, the clipped polygon gains a vertex), so there only the offset
+      // counts; a box that tips moves its anchor sideways and loses it that way.
+      const T limit2 = settings_.friction_anchor_distance * settings_.friction_anchor_distance;
+      const bool rolled = !c.central && ((on_a - c.anchor_a).squaredNorm() > limit2 ||
+                                         (on_b - c.anchor_b).squaredNorm() > limit2);
+      if (c.anchored && !rolled) {
         const Vec3<T> d = (A.x + A.R * c.anchor_a) - (B.x + B.R * c.anchor_b);
         const Vec3<T> dt = d - c.n.dot(d) * c.n;
-        if (dt.norm() <= settings_.friction_anchor_distance) {
+        if (dt.squaredNorm() <= limit2) {
           c.bias_t1 = -rate * dt.dot(c.t1);
           c.bias_t2 = -rate * dt.dot(c.t2);
           continue;
         }
       }
-      const Vec3<T> p = A.x + (c.central ? c.rca : c.ra);
       c.anchored = true;
-      c.anchor_a = A.R.transpose() * (p - A.x);
-      c.anchor_b = B.R.transpose() * (p - B.x);
+      c.anchor_a = on_a;
+      c.anchor_b = on_b;
       c.bias_t1 = c.bias_t2 = T(0);
     }
+  }
+
+  // After a body is moved, its velocity set or its material changed by hand, its pairs start
+  // sticking afresh.
+  void drop_anchors(BodyId id) {
+    for (auto& c : cache_)
+      if (c.a == id || c.b == id) c.anchored = false;
   }
 
   // A contact's anchor on body i (see ContactConstraint::local_a): the surface point itself,

@@ -519,17 +519,16 @@ bool analytic(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pos
 
 }  // namespace detail
 
-// Appends the contacts of body A (collider a at pose pa) with body B to `out` and returns how
-// many it appended. `out` is the caller's, reused across calls: nothing is allocated once it
-// has grown. Throws InvalidArgument for A == B, a non-finite or non-rotation pose, or a
-// negative or non-finite margin or merge distance, before anything is appended.
+// append_contacts for a caller whose poses are valid by construction (the world's: its states
+// are checked when set and after every step): the two pose checks, 5 % of a 1 000-sphere pile's
+// step, become debug asserts. Ids and options are still checked.
 template <Scalar T>
-std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
-                            const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
-                            const ContactOptions<T>& options = {}) {
+std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
+                                           const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
+                                           const ContactOptions<T>& options = {}) {
   if (id_a == id_b) throw InvalidArgument(detail::concat("contacts of body ", id_a, " with itself were asked for"));
-  require_valid_pose(pa, "pose of body A");
-  require_valid_pose(pb, "pose of body B");
+  RIGID_ASSERT(pa.all_finite() && orthonormality_error(pa.rotation) <= T(1e-3));
+  RIGID_ASSERT(pb.all_finite() && orthonormality_error(pb.rotation) <= T(1e-3));
   require_valid(options);
   const std::size_t first = out.size();
   detail::Sink<T> sink{out, id_a, id_b, options.margin, options.manifold_reach};
@@ -611,6 +610,20 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
             out.end());
   detail::merge_close(out, first, options.merge_distance);
   return out.size() - first;
+}
+
+// Appends the contacts of body A (collider a at pose pa) with body B to `out` and returns how
+// many it appended. `out` is the caller's, reused across calls: nothing is allocated once it
+// has grown. Throws InvalidArgument for A == B, a non-finite or non-rotation pose, or a
+// negative or non-finite margin or merge distance, before anything is appended.
+template <Scalar T>
+std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
+                            const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
+                            const ContactOptions<T>& options = {}) {
+  if (id_a == id_b) throw InvalidArgument(detail::concat("contacts of body ", id_a, " with itself were asked for"));
+  require_valid_pose(pa, "pose of body A");
+  require_valid_pose(pb, "pose of body B");
+  return append_contacts_at_valid_poses(a, pa, id_a, b, pb, id_b, out, options);
 }
 
 // Convenience: the contact set as a new vector (allocates; for tests and one-off queries).

@@ -3,7 +3,8 @@
 // spheres, boxes and half-spaces, FCL/libccd for the rest), one Collider per body built once
 // when the body is added. Needs the rigid::collision target. The world does its own broad
 // phase (sweep and prune over bounding boxes, world/broad_phase.hpp), so this is only the
-// pair query.
+// pair query. The poses it is given are the world's, valid by construction (the world checks
+// states when they are set and after every step), so it skips the narrow phase's pose checks.
 
 #include <memory>
 #include <vector>
@@ -25,7 +26,7 @@ class FclDetector {
   }
 
   std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out) {
-    return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, options_);
+    return append_contacts_at_valid_poses(*colliders_[a], pa, a, *colliders_[b], pb, b, out, options_);
   }
   // The same with the pair's own contact margin (the world's speculative distance).
   std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out, T margin,
@@ -33,7 +34,7 @@ class FclDetector {
     ContactOptions<T> o = options_;
     o.margin = margin;
     o.manifold_reach = reach;
-    return append_contacts(*colliders_[a], pa, a, *colliders_[b], pb, b, out, o);
+    return append_contacts_at_valid_poses(*colliders_[a], pa, a, *colliders_[b], pb, b, out, o);
   }
 
   [[nodiscard]] const ContactOptions<T>& options() const { return options_; }

@@ -254,11 +254,11 @@ class ContactSolver {
       // near edge must not get its friction at the centre of the face.
       std::uint32_t touching = 0;
       for (std::uint32_t k = f; k < l; ++k) touching += !(cs[k].bias < T(0));
-      const bool all = touching == 0;
+      const auto counts = [&](std::uint32_t k) { return touching == 0 || !(cs[k].bias < T(0)); };
       Vec3<T> centroid = Vec3<T>::Zero();
       for (std::uint32_t k = f; k < l; ++k)
-        if (all || !(cs[k].bias < T(0))) centroid += cs[k].ra;
-      const T used = T(all ? count : touching);
+        if (counts(k)) centroid += cs[k].ra;
+      const T used = T(touching == 0 ? count : touching);
       centroid /= used;  // relative to A's centre
       const Vec3<T> xa_to_xb = c.ra - c.rb;  // xB - xA
       c.rca = centroid;
@@ -266,7 +266,7 @@ class ContactSolver {
       T radius = 0;
       for (std::uint32_t k = f; k < l; ++k) {
         const Vec3<T> d = cs[k].ra - centroid;
-        if (all || !(cs[k].bias < T(0))) radius += (d - c.n.dot(d) * c.n).norm();
+        if (counts(k)) radius += (d - c.n.dot(d) * c.n).norm();
         if (k > f) {
           cs[k].central = false;
           cs[k].point_friction = false;

@@ -72,9 +72,10 @@ struct WorldSettings {
   // Iterated friction leaves a residual slip every step, and in a pyramid those slips add up
   // (10 layers, 30 s: the boxes end 0.52 mm from where they started without anchors, within
   // 42 um with them). The anchor is dropped when the pair slides (friction at the disc's edge),
-  // when |d| or the friction point's travel over either surface (rolling, tipping) exceeds
-  // this distance, and when a body is moved by hand; 0 turns anchoring off. Needs
-  // warm_starting (the anchors live in its cache).
+  // when |d| exceeds this distance (a box that tips), when a single contact point travels
+  // further than this over either surface (a body that rolls), and when a body is moved, its
+  // velocity set or its material changed by hand; 0 turns anchoring off. Needs warm_starting
+  // (the anchors live in its cache).
   T friction_anchor_distance = T(1e-3);  // m
   T broad_phase_margin = T(1e-6);   // m: as the narrow phase's contact margin
   // Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
@@ -490,8 +491,7 @@ class World {
   // other box of the pair may stay tight: one grown box suffices for the overlap test); a
   // mesh's box grows by the touching margin (see speculative_contacts).
   [[nodiscard]] T margin_of(BodyId i, T h) const {
-    if (!settings_.speculative_contacts || (bodies_[i].mesh && bodies_[i].radius == T(0)))
-      return settings_.broad_phase_margin;
+    if (!settings_.speculative_contacts || bodies_[i].mesh) return settings_.broad_phase_margin;
     return std::max({settings_.speculative_distance, settings_.broad_phase_margin, T(2) * reach(i, h)});
   }
   // Whether a pair gets speculative contacts (WorldSettings::speculative_contacts). An elastic

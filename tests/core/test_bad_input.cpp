@@ -33,6 +33,37 @@ TEMPLATE_TEST_CASE("mass properties reject impossible bodies with the value name
   CHECK_THROWS_AS(MP::solid_sphere(T(0), T(1)), InvalidArgument);
 }
 
+TEMPLATE_TEST_CASE("a lamina's moments pass the triangle inequality in every scalar, a violation does not",
+                   "[body][bad-input]", float, double, long double) {
+  using T = TestType;
+  using MP = MassProperties<T>;
+  // 0.7 + 1.9 = 2.6 in decimal: a lamina (I3 = I1 + I2 for any plane mass distribution). As
+  // doubles the three are each rounded (0.7 -> 0.69999999999999996, 1.9 -> 1.8999999999999999,
+  // 2.6 -> 2.6000000000000001), so in long double I1 + I2 - I3 = -2.2e-16, i.e. -8.5e-17 of I3:
+  // far beyond 64 eps of long double (6.9e-18), within the stated 4 eps of double (8.9e-16).
+  const double I1 = 0.7, I2 = 1.9, I3 = 2.6;
+  CHECK_NOTHROW(MP::from_principal(T(1), Vec3<T>(T(I1), T(I2), T(I3))));
+  // The same lamina computed in T: a 3 x 5 plate of mass 12 has 25, 9 and 34 about its axes.
+  CHECK_NOTHROW(MP::from_principal(T(12), Vec3<T>(T(12) * T(25) / T(12), T(12) * T(9) / T(12), T(34))));
+  // A real violation is rejected and named: 0.7 + 1.9 < 2.7 by 0.1, 3.7 % of I3.
+  CHECK_THROWS_WITH(MP::from_principal(T(1), Vec3<T>(T(0.7), T(1.9), T(2.7))),
+                    Contains("triangle inequality") && Contains("2.7"));
+  // The boundary: the tolerance is 64 eps of T (the eigensolver) + 4 eps of double (the input).
+  // Half of it past the bound is accepted, twice it rejected (each product below rounds by
+  // at most eps_T, a small part of either margin).
+  const T tol = T(64) * std::numeric_limits<T>::epsilon() + T(4) * T(std::numeric_limits<double>::epsilon());
+  const T sum = T(I1) + T(I2);
+  CHECK_NOTHROW(MP::from_principal(T(1), Vec3<T>(T(I1), T(I2), sum * (T(1) + tol / T(2)))));
+  CHECK_THROWS_WITH(MP::from_principal(T(1), Vec3<T>(T(I1), T(I2), sum * (T(1) + T(2) * tol))),
+                    Contains("triangle inequality"));
+  // A general (rotated) lamina tensor goes through the eigensolver: the plate above turned by
+  // 0.3 rad about (1, 2, 2) / 3.
+  const Vec3<T> axis = Vec3<T>(T(1), T(2), T(2)) / T(3);
+  const Mat3<T> R = Eigen::AngleAxis<T>(T(0.3), axis).toRotationMatrix();
+  const Mat3<T> I = R * Vec3<T>(T(25), T(9), T(34)).asDiagonal() * R.transpose();
+  CHECK_NOTHROW(MP(T(12), I));
+}
+
 TEMPLATE_LIST_TEST_CASE("a step with bad input throws and leaves the state untouched", "[integrate][bad-input]",
                         AllSetups) {
   INFO(setup_name<TestType>());

@@ -16,7 +16,8 @@ class MassProperties {
  public:
   // Throws InvalidArgument unless mass is finite and > 0 and I_body is finite, symmetric
   // (to a few ulps of its largest entry) and positive definite with principal moments
-  // obeying the triangle inequality I1 + I2 >= I3 (equality allowed: a thin plate).
+  // obeying the triangle inequality I1 + I2 >= I3 (equality allowed, to within a few ulps of
+  // double however the moments are stored: a thin plate, see triangle_tolerance()).
   // A round-off asymmetry within that tolerance is averaged out.
   MassProperties(T mass, const Mat3<T>& I_body) {
     validate(mass, I_body);
@@ -101,6 +102,16 @@ class MassProperties {
  private:
   static T tolerance() { return T(64) * std::numeric_limits<T>::epsilon(); }
 
+  // Relative slack of I1 + I2 >= I3. A lamina sits exactly on the bound, and its moments
+  // typically arrive through double (a decimal literal, a file, a command line): each carries
+  // up to half an ulp of double, so I1 + I2 - I3 can be off by eps_double I3 whatever T is;
+  // 4 eps_double covers that with room to spare. The eigensolver adds its own round-off in T
+  // (the 64 eps of tolerance()). At long double precision the double part dominates, in
+  // float the float part.
+  static T triangle_tolerance() {
+    return tolerance() + T(4) * T(std::numeric_limits<double>::epsilon());
+  }
+
   static void require_positive(T value, const char* what) {
     if (!(value > T(0)) || !std::isfinite(value))
       throw InvalidArgument(detail::concat(what, " must be finite and > 0, got ", value));
@@ -119,11 +130,12 @@ class MassProperties {
     if (!(moments[0] > T(0)))
       throw InvalidArgument(detail::concat("inertia tensor is not positive definite: principal moments ",
                                            moments.transpose()));
-    if (moments[0] + moments[1] < moments[2] * (T(1) - tolerance()))
+    if (moments[0] + moments[1] < moments[2] * (T(1) - triangle_tolerance()))
       throw InvalidArgument(detail::concat(
           "principal moments violate the triangle inequality I1 + I2 >= I3 (no rigid mass "
           "distribution has them): ",
-          moments.transpose()));
+          moments.transpose(), " (I1 + I2 - I3 = ", moments[0] + moments[1] - moments[2],
+          ", beyond the relative tolerance ", triangle_tolerance(), ")"));
   }
 
   T mass_{};

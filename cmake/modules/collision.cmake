@@ -7,7 +7,8 @@ if(fcl_FOUND AND ccd_FOUND)
   add_library(rigid::collision ALIAS rigid_collision)
   set_target_properties(rigid_collision PROPERTIES EXPORT_NAME collision)
   target_link_libraries(rigid_collision INTERFACE rigid_core fcl ccd)
-  # Lets the umbrella header include collision only where it can be used.
+  # For code that must know whether it was given rigid::collision (the core-only benchmark
+  # checks that it was not); no header of rigid needs it.
   target_compile_definitions(rigid_collision INTERFACE RIGID_HAS_COLLISION=1)
   target_link_libraries(rigid_rigid INTERFACE rigid_collision)
   list(APPEND RIGID_EXPORTED_TARGETS rigid_collision)

@@ -14,3 +14,4 @@
 #include "rigid/math/so3.hpp"
 #include "rigid/math/types.hpp"
 #include "rigid/mesh/all.hpp"
+#include "rigid/version.hpp"

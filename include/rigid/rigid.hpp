@@ -1,19 +1,17 @@
 #pragma once
-// Everything rigid offers. A scene without collision includes rigid/core.hpp instead and
-// never needs FCL or libccd.
+/// @file
+/// Everything rigid simulates with: the core (rigid/core.hpp), collision (rigid/collision.hpp),
+/// the world with contacts (rigid::CollisionWorld) and the debug-draw hook. Needs Eigen and
+/// FCL/libccd (target rigid::collision or rigid::rigid); a scene without collision includes
+/// rigid/core.hpp instead and never needs FCL or libccd. File input and output (rigid/io/:
+/// OBJ/STL readers, glTF export) is not included: it needs compiled libraries of its own
+/// (tinyobjloader, tinygltf) that a simulation does not, so it has its own header,
+/// rigid/io.hpp, and target rigid::io.
 
 #include "rigid/core.hpp"
 
-#include "rigid/world/all.hpp"
+#include "rigid/collision.hpp"
 #include "rigid/debug/draw_world.hpp"
 #include "rigid/debug/shape_mesh.hpp"
-
-#if defined(RIGID_HAS_COLLISION)
-#include "rigid/collision.hpp"
+#include "rigid/world/all.hpp"
 #include "rigid/world/collision_world.hpp"
-#endif
-
-#if defined(RIGID_HAS_IO)
-#include "rigid/io/mesh_reader.hpp"
-#include "rigid/io/recording.hpp"
-#endif

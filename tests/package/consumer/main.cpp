@@ -1,4 +1,4 @@
-// A program that uses rigid the way a user would: one torque-free body, one second of RK4.
+// rigid::core as a user sees it: one torque-free body, one second of RK4.
 #include <cmath>
 #include <cstdio>
 
@@ -14,9 +14,9 @@ int main() {
   const double drift = std::abs(kinetic_energy(m, s) - E0) / E0;
   // RK4 at h = 1 ms conserves this body's energy to ~1e-12; 1e-9 catches a broken build.
   if (!(drift < 1e-9)) {
-    std::printf("consumer: energy drift %g\n", drift);
+    std::printf("consumer_core: energy drift %g\n", drift);
     return 1;
   }
-  std::printf("consumer: ok (energy drift %.2e)\n", drift);
+  std::printf("consumer_core: ok (energy drift %.2e)\n", drift);
   return 0;
 }

@@ -1,4 +1,5 @@
-// The step loop allocates nothing (DESIGN.md §3): counted by replacing the global operator new.
+// An integrator step allocates nothing (docs/conventions.md, "Allocation"): counted by replacing
+// the global operator new.
 #include <catch2/catch.hpp>
 
 #include "allocation_counter.hpp"

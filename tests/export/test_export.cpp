@@ -125,8 +125,8 @@ TEST_CASE("debug_draw hands over the bodies, contacts and velocities of a stack"
   }
 
   // Face on face: the four corners of the 1 x 1 contact square, for each of the two pairs, on
-  // the planes z = 0 (ground) and z = 1; the normal points from B towards A (DESIGN.md §2), so
-  // it is +z when A is the upper body.
+  // the planes z = 0 (ground) and z = 1; the normal points from B towards A
+  // (docs/conventions.md), so it is +z when A is the upper body.
   REQUIRE(d.contacts.size() == world.contacts().size());
   CHECK(d.contacts.size() == 8);
   int on_ground = 0, between = 0;

@@ -218,7 +218,7 @@ TEST_CASE("high speed: the same sphere against a static half-space wall with exa
   d.material = {0.5, 0};
   w.add_body(d);
   const auto [ball, furthest] = fly_at_wall(w);
-  // After the impact v = -e v = -50 m/s (DESIGN.md §2, e = 0.5, B static).
+  // After the impact v = -e v = -50 m/s (the collision impulse, e = 0.5, B static).
   summary("high speed, world exact_toi vs a half-space wall",
           "furthest centre x = " + fmt(furthest) + " m, final v_x = " + fmt(w.velocity(ball).x()) + " m/s",
           "x <= -0.03 + 1e-9 m, v_x = -50 m/s to 1e-9");

@@ -1,4 +1,5 @@
-// The impulse of DESIGN.md §2 and the material combine rule, against their defining
+// The collision impulse (docs/conventions.md, "The collision impulse") and the material
+// combine rule, against their defining
 // properties (not against the code's own formula); then the world's exact-time impacts against
 // static bodies (WorldSettings::exact_toi), against flight times, restitution and energy.
 #include <catch2/catch.hpp>
@@ -241,7 +242,7 @@ TEST_CASE("exact_toi: a 5 cm sphere and a 5 cm cube at 100 m/s stop at a 1 cm st
   // The body's front (2.5 cm from its centre) reaches the near face x = -0.005 at the impact, so
   // the centre never passes x = -0.03; with no gravity the motion is a straight line and the
   // advancement lands on the face to ~1e-13 m: bound 1e-9 m. After the impact v_x = -e 100 =
-  // -50 m/s (DESIGN.md §2, static wall), to round-off of the impulse: bound 1e-9 relative.
+  // -50 m/s (the collision impulse, static wall), to round-off of the impulse: bound 1e-9 relative.
   const Fast ball = fast_at_wall(Shape<double>{Sphere<double>(0.025)}, MassProperties<double>::solid_sphere(0.1, 0.025),
                                  true);
   CHECK(ball.furthest <= -0.03 + 1e-9);
@@ -273,8 +274,8 @@ TEST_CASE("exact_toi: a tilted cube lands on a corner, e = 1 without friction ke
   // 0.4 rad), no spin, that corner 0.3 m above a static ground, e = 1, no friction. RK4 keeps
   // the ballistic flight's energy to round-off (constant force, no spin), and an e = 1 impulse
   // at one point keeps the kinetic energy exactly (the relative normal speed reverses: Baraff
-  // 1997, DESIGN.md §2), so the total energy over the step with the impact must not change but
-  // by round-off: bound 1e-12 relative. The cube must also leave spinning (the impulse is off
+  // 1997; docs/conventions.md), so the total energy over the step with the impact must not
+  // change but by round-off: bound 1e-12 relative. The cube must also leave spinning (the impulse is off
   // the centre) and rising.
   for (const Ground kind : {Ground::half_space, Ground::box}) {
     INFO((kind == Ground::box ? "static box" : "half-space"));

@@ -99,8 +99,8 @@ TEST_CASE("drop in float with exact times", "[world][bounce]") {
 TEMPLATE_TEST_CASE("Newton's cradle with e = 1: the last ball leaves at V, the others rest", "[world][cradle]", float,
                    double) {
   using T = TestType;
-  // The collision pass applies the two-body impulse of DESIGN.md §2 contact by contact along
-  // the row: each equal-mass e = 1 exchange is exact up to round-off.
+  // The collision pass applies the two-body collision impulse (docs/conventions.md) contact by
+  // contact along the row: each equal-mass e = 1 exchange is exact up to round-off.
   WorldSettings<T> s;
   s.gravity.setZero();
   CollisionWorld<T> w(s);

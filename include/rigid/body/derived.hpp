@@ -1,5 +1,6 @@
 #pragma once
-// Quantities derived from a state and the body's mass properties, never stored (DESIGN.md §1):
+// Quantities derived from a state and the body's mass properties, never stored
+// (docs/conventions.md, "The formulation"):
 //   v = p / m,  I^-1 = R I0^-1 R^T,  w = I^-1 L,  point velocity w x (x_i - x) + v.
 // The world inverse inertia is applied as R (I0^-1 (R^T L)): three matrix-vector products
 // instead of forming the 3x3 sandwich.

@@ -1,7 +1,7 @@
 #pragma once
 // External loads on one body: f = sum f_i and tau = sum (x_i - x) x f_i about the centre of
-// mass (DESIGN.md §1). A force field is any callable (t, state, mass properties) -> Wrench;
-// the integrators evaluate it once per stage.
+// mass (docs/conventions.md, "The state derivative"). A force field is any callable
+// (t, state, mass properties) -> Wrench; the integrators evaluate it once per stage.
 
 #include <functional>
 #include <vector>

@@ -34,7 +34,8 @@ struct MatrixOrientation {
   }
   static Vec3<T> to_world(const Value& R, const Vec3<T>& a_body) { return R * a_body; }
 
-  // dR/dt = [w]x R (DESIGN.md §1), w in the world frame: the cross product of w with each column.
+  // dR/dt = [w]x R (docs/conventions.md, "The state derivative"), w in the world frame: the
+  // cross product of w with each column.
   static Tangent rate(const Value& R, const Vec3<T>& w_world) {
     Tangent dR;
     dR.col(0) = w_world.cross(R.col(0));

@@ -1,5 +1,6 @@
 #pragma once
-// The state vector s = (x, R, p, L) of DESIGN.md §1, every quantity in the world frame.
+// The state vector s = (x, R, p, L) of docs/conventions.md ("The formulation"), every quantity
+// in the world frame.
 
 #include <cmath>
 

@@ -6,7 +6,8 @@
 // fcl_contacts() is the ONE place where FCL's contact convention is turned into ours:
 // FCL's normal points from contact.o1 into contact.o2, and for shape-vs-mesh pairs FCL swaps
 // the objects (o1 is then the mesh), so the orientation is decided by comparing contact.o1
-// with our body A's geometry, never by argument order. Ours (DESIGN.md §2): from B to A.
+// with our body A's geometry, never by argument order. Ours: from B to A (docs/conventions.md,
+// "The contact convention").
 //
 // Measured on Debian's FCL 0.7 / libccd 2.1: only the GJK solver GST_LIBCCD gives usable
 // depths and normals (GST_INDEP returned negative depths and normals in the wrong frame), and

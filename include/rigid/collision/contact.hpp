@@ -1,5 +1,6 @@
 #pragma once
-// One contact point between two bodies, in the convention of DESIGN.md §2: the normal is a
+// One contact point between two bodies, in the convention of docs/conventions.md ("The contact
+// convention"): the normal is a
 // unit vector pointing from body B towards body A, and depth >= 0 is the penetration along it.
 // This header needs only Eigen, so the response code can use contacts without FCL.
 

@@ -30,7 +30,7 @@ template <Scalar T>
 struct ShapeMassProperties {
   MassProperties<T> properties;  // about centre_of_mass, in body axes
   Vec3<T> centre_of_mass;        // body frame; zero for the primitives. A body's frame must sit at
-                                 // its centre of mass (DESIGN.md §1): shift the vertices by
+                                 // its centre of mass (docs/conventions.md): shift the vertices by
                                  // -centre_of_mass (recentred() below) before using the shape.
   T volume;
 };

@@ -1,6 +1,6 @@
 #pragma once
 // The narrow phase: the full contact set of two shapes at two poses, in the convention of
-// DESIGN.md §2 — unit normal from B towards A, depth >= 0.
+// docs/conventions.md ("The contact convention"): unit normal from B towards A, depth >= 0.
 //
 // Where each pair goes:
 //   analytic here   sphere-sphere, sphere-box, sphere-capsule, capsule-capsule, sphere against

@@ -1,6 +1,7 @@
 #pragma once
 // Where a shape is in the world: the body frame's origin (the centre of mass) and the rotation
-// body -> world, as in the state of DESIGN.md §1. A point r of the shape is at R r + x.
+// body -> world, as in the state (docs/conventions.md, "The formulation"). A point r of the
+// shape is at R r + x.
 
 #include <cmath>
 #include <string_view>

@@ -6,7 +6,8 @@
 //
 //   draw_body(const DrawnBody<T>&)       every body, with its shape (if any) and its pose
 //   draw_contact(const Contact<T>&)      every contact of the last step: point, normal from
-//                                        body B towards body A (DESIGN.md §2), depth
+//                                        body B towards body A (docs/conventions.md, "The
+//                                        contact convention"), depth
 //   draw_velocity(const DrawnVelocity<T>&)  linear and angular velocity at the centre of mass
 //
 // rigid::debug_draw (draw_world.hpp) walks a World and calls them. Shapes arrive as the

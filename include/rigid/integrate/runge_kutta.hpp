@@ -4,7 +4,8 @@
 // Projection::after_step it is projected back once per step (not per stage: the stages
 // are part of the scheme's consistency and must see the unprojected combination).
 //
-// ExplicitRungeKutta<tableau::Euler> is explicit Euler exactly as DESIGN.md writes it:
+// ExplicitRungeKutta<tableau::Euler> is explicit Euler exactly as the formulation writes it
+// (docs/conventions.md, "The state derivative"):
 // x += h p/m, R += h [w]x R, p += h f, L += h tau, all rates taken at the old state.
 
 #include <array>

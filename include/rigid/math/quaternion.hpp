@@ -46,7 +46,8 @@ template <typename T>
   return Quat<T>(c * w, c * x, c * y, c * z);
 }
 
-// dq/dt = 1/2 (0, w) * q, w in the world frame (DESIGN.md §1), as coefficients [x y z w]
+// dq/dt = 1/2 (0, w) * q, w in the world frame (docs/conventions.md, "The state derivative"),
+// as coefficients [x y z w]
 // (Eigen's storage order).
 template <typename T>
 [[nodiscard]] Vec4<T> quat_rate(const Quat<T>& q, const Vec3<T>& w_world) {

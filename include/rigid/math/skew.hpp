@@ -4,7 +4,8 @@
 //   [a]x = [  0   -a3   a2 ]
 //          [  a3   0   -a1 ]
 //          [ -a2   a1   0  ]
-// (DESIGN.md §1; the lecture slides this project grew from had the first row wrong.)
+// (docs/conventions.md, "The cross-product matrix"; the lecture slides this project grew from
+// had the first row wrong.)
 
 #include "rigid/math/types.hpp"
 

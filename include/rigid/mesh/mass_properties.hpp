@@ -51,7 +51,8 @@ namespace detail {
 
 // From integrals of 1, r - o, (r - o)(r - o)^T to (mass, com, inertia about com):
 // C_com = C_o - M c c^T with c = first / measure (parallel axes for the second moment), and
-// I = tr(C) E - C (the definition of DESIGN.md §1 written with the second moment).
+// I = tr(C) E - C (the inertia tensor written with the second moment: docs/conventions.md,
+// "The body frame and the inertia tensor").
 template <Scalar T>
 void fill_from_integrals(MeshMassProperties<T>& out, const MeshIntegrals<T>& in, T sign, T density) {
   const T measure = sign * in.measure;

@@ -1,5 +1,5 @@
 #pragma once
-// A mesh body in its principal frame: the body frame of DESIGN.md §1 has its origin at the
+// A mesh body in its principal frame: the body frame (docs/conventions.md) has its origin at the
 // centre of mass, and choosing its axes along the principal axes makes I0 diagonal. The mesh
 // is re-expressed in that frame, so collision geometry and inertia describe the same body.
 // The pose that puts the body back where the file had it is kept alongside.

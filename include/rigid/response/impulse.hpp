@@ -1,6 +1,7 @@
 #pragma once
-// The single collision impulse of DESIGN.md §2 (Baraff, "An Introduction to Physically Based
-// Modeling: Rigid Body Simulation II", 1997; Mirtich 1996, impulse-based simulation):
+// The single collision impulse, derived in docs/conventions.md ("The collision impulse"; Baraff,
+// "An Introduction to Physically Based Modeling: Rigid Body Simulation II", 1997; Mirtich 1996,
+// impulse-based simulation):
 //
 //   j = -(1 + e) v_rel- / ( 1/m_a + 1/m_b + n.((Ia^-1 (ra x n)) x ra) + n.((Ib^-1 (rb x n)) x rb) )
 //
@@ -49,7 +50,7 @@ void apply_impulse(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, cons
   b.w -= b.inv_inertia * rb.cross(P);
 }
 
-// The impulse magnitude j of DESIGN.md §2 for a colliding contact (v_rel- < 0); 0 when the
+// The impulse magnitude j (the formula above) for a colliding contact (v_rel- < 0); 0 when the
 // contact is separating or resting (v_rel- >= 0) or both bodies are immovable.
 template <Scalar T>
 [[nodiscard]] T collision_impulse(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
@@ -61,7 +62,7 @@ template <Scalar T>
   return -(T(1) + restitution) * v_rel / k;
 }
 
-// The impact of DESIGN.md §2 plus Coulomb friction in the same impulse: the normal impulse j
+// The impact (the formula above) plus Coulomb friction in the same impulse: the normal impulse j
 // makes v_rel+ = -e v_rel-, then a tangential impulse opposes the tangential slip, at most
 // mu j (sticking if that suffices, sliding otherwise). Returns j.
 template <Scalar T>

@@ -6,3 +6,4 @@ rigid_add_test(NAME collision_shapes SOURCES test_shapes.cpp LIBRARIES rigid::co
 rigid_add_test(NAME collision_narrow_phase SOURCES test_narrow_phase.cpp LIBRARIES rigid::collision)
 rigid_add_test(NAME collision_broad_phase SOURCES test_broad_phase.cpp LIBRARIES rigid::collision)
 rigid_add_test(NAME collision_time_of_impact SOURCES test_time_of_impact.cpp LIBRARIES rigid::collision)
+rigid_add_test(NAME collision_convex_hull SOURCES test_convex_hull.cpp LIBRARIES rigid::collision)

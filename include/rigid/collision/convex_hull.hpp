@@ -1,129 +1,606 @@
 #pragma once
-// The convex hull of a point set, by the incremental (beneath-beyond) algorithm: start from
-// a tetrahedron of extreme points, then add each point outside the current hull by deleting
-// the faces it sees and coning the horizon to it (de Berg et al., "Computational Geometry",
-// ch. 11; Barber, Dobkin, Huhdanpaa 1996 for the coplanarity tolerance). O(n h) for n points
-// and h hull faces: meant for the tens to thousands of points of a collision hull.
+// The convex hull of a point set, by Qhull (the reentrant C library, libqhull_r: Quickhull
+// with facet merging, Barber, Dobkin, Huhdanpaa 1996; O(n log n) expected). Near-coplanar
+// input is where a hull with one fixed tolerance goes wrong (faces found twice, or a face
+// list that never stops growing); Qhull's merging is what keeps the answer a convex polytope
+// at any precision, so the library relies on it rather than on a hull of its own.
 //
-// Points within a relative tolerance of a face count as inside, so coplanar points do not make
-// slivers; the result's faces are triangles (a planar face is triangulated).
+// The result, for float, double and long double alike:
+//   - is a closed, consistently outward-wound triangle mesh of a convex polytope: every edge
+//     in exactly two triangles, once each way, V - E + F = 2;
+//   - has input points as vertices, copied bit for bit, and no unused vertex;
+//   - leaves no input point more than convex_hull_tolerance(points) in front of any face
+//     plane (twice convex_hull_width, below).
+// Qhull computes in double, on the points moved to their bounding-box centre first, so a
+// cloud 1e6 m from the origin loses nothing to its offset. Points closer to the hull being
+// built than the width are not made vertices (Qhull's 'W' option): a cluster of nearly
+// coincident points gives one vertex rather than a micro-hull of slivers whose planes
+// round-off would tilt. Facets coplanar to Qhull's round-off are merged (its default 'C-0'),
+// so faces stay flat to ~1e-14 of the diagonal, and each merged polygon is triangulated by
+// cutting off its best-shaped ear first, which never makes a triangle of three collinear
+// vertices. Input flat within the width (coincident, collinear or coplanar points) has no
+// solid hull and is refused, saying which.
+//
+// Qhull's headers are included inside namespace rigid::detail::qhull_c and every macro they
+// define is #undef'd at the end of this file, so a translation unit that includes rigid sees
+// none of Qhull's names (True, False, boolT, realT, qh, FORALLfacets, facetT, ...). Only its
+// include guards (qhDEFlibqhull, qhDEFuser, qhDEFmem, qhDEFset, qhDEFstat, DEFsetT, DEFqhT,
+// DEFqhstatT, DEFcountT) stay defined, so that Qhull cannot be declared twice. To use Qhull
+// directly as well, include <libqhull_r/libqhull_r.h> before any rigid header: this file then
+// uses those global declarations and leaves the macros alone (included after rigid, the
+// guards make it declare nothing).
+// Qhull writes diagnostics to a FILE*: it gets an in-memory stream, whose text goes into the
+// exception, so nothing reaches stderr.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
+#include <new>
+#include <queue>
+#include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
+
+// The C headers Qhull's headers include, at global scope first: their guards then keep them
+// out of the namespace Qhull is included into.
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
 
 #include "rigid/collision/shapes.hpp"
 
+#if defined(qhDEFlibqhull)
+#define RIGID_QHULL_INCLUDED_FIRST 1
+namespace rigid::detail::qhull_c {
+using ::facetT;
+using ::qh_freeqhull;
+using ::qh_memfreeshort;
+using ::qh_new_qhull;
+using ::qh_zero;
+using ::qhT;
+using ::ridgeT;
+using ::setelemT;
+using ::setT;
+using ::vertexT;
+}  // namespace rigid::detail::qhull_c
+#else
+namespace rigid::detail::qhull_c {
+#include <libqhull_r/libqhull_r.h>
+}  // namespace rigid::detail::qhull_c
+#endif
+
 namespace rigid {
+
+// Points closer than convex_hull_width to the hull being built are not made vertices
+// (Qhull's 'W' option), and input thinner than it in every direction but two is refused as
+// flat. It is 1e-9 of the bounding-box diagonal D, which keeps near-coincident points
+// (1e-12 D apart) to one vertex while staying far above double round-off on centred
+// coordinates (~1e-16 D), or two units in the last place of T at the largest coordinate if
+// that is more: below it, the input's own rounding (6e-8 relative in float) would pass for
+// shape.
+template <Scalar T>
+[[nodiscard]] T convex_hull_width(const std::vector<Vec3<T>>& points);
+
+// How far an input point may lie in front of a face plane of make_convex_hull's result:
+// points left out by the width above sit at most that far outside, Qhull's facets are flat
+// to a few 1e-15 D, and a triangle cut from a merged face inherits that flatness tilted by
+// its shape. The measured worst cases are in tests/collision/test_convex_hull.cpp.
+template <Scalar T>
+[[nodiscard]] T convex_hull_tolerance(const std::vector<Vec3<T>>& points) {
+  return T(2) * convex_hull_width(points);
+}
+
+namespace detail::hull {
+
+// The bounding box's centre and diagonal, and the largest coordinate, in a type at least
+// as wide as double.
+template <Scalar T>
+struct Bounds {
+  using Wide = std::conditional_t<(sizeof(T) > sizeof(double)), T, double>;
+  Vec3<Wide> centre;
+  double diagonal;
+  double width;
+};
+
+template <Scalar T>
+[[nodiscard]] Bounds<T> bounds(const std::vector<Vec3<T>>& points) {
+  using Wide = typename Bounds<T>::Wide;
+  Vec3<Wide> lo = points.at(0).template cast<Wide>(), hi = lo;
+  for (const auto& p : points) lo = lo.cwiseMin(p.template cast<Wide>()), hi = hi.cwiseMax(p.template cast<Wide>());
+  const double diagonal = double((hi - lo).norm());
+  const double largest = double(std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
+  const double width = std::max(1e-9 * diagonal, 2 * double(std::numeric_limits<T>::epsilon()) * largest);
+  return {(lo + hi) / Wide(2), diagonal, width};
+}
+
+// Qhull's exit codes (libqhull_r.h), kept as constants because its macros are removed below.
+inline constexpr int qhull_ok = 0;
+inline constexpr int qhull_error_singular = 2;  // flat input: no initial simplex
+inline constexpr int qhull_error_memory = 4;
+
+// A FILE* that collects text in memory (POSIX open_memstream), or a temporary file where
+// that is missing; read back once, closed on every path.
+class CapturedStream {
+ public:
+  CapturedStream() {
+#if defined(__unix__) || defined(__APPLE__)
+    file_ = ::open_memstream(&buffer_, &size_);
+#endif
+    if (!file_) file_ = std::tmpfile();
+    if (!file_) throw Error("convex hull: could not open a stream for Qhull's messages");
+  }
+  CapturedStream(const CapturedStream&) = delete;
+  CapturedStream& operator=(const CapturedStream&) = delete;
+  ~CapturedStream() {
+    if (file_) std::fclose(file_);
+    std::free(buffer_);
+  }
+  [[nodiscard]] std::FILE* get() const { return file_; }
+
+  // Everything written so far, trimmed and cut to a length that suits an exception message.
+  [[nodiscard]] std::string text() {
+    std::string s;
+    std::fflush(file_);
+    if (buffer_) {
+      s.assign(buffer_, size_);
+    } else {
+      const long end = std::ftell(file_);
+      if (end > 0 && std::fseek(file_, 0, SEEK_SET) == 0) {
+        s.resize(static_cast<std::size_t>(end));
+        s.resize(std::fread(s.data(), 1, s.size(), file_));
+      }
+    }
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    constexpr std::size_t max_length = 2000;
+    if (s.size() > max_length) s = s.substr(0, max_length) + " ...";
+    return s.empty() ? std::string("(no message)") : s;
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  char* buffer_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// One Qhull computation: its state is freed on every path out (Qhull allocates from its own
+// pools; qh_freeqhull and qh_memfreeshort hand everything back).
+class QhullRun {
+ public:
+  explicit QhullRun(std::FILE* err) : qh_(std::make_unique<qhull_c::qhT>()) { qhull_c::qh_zero(qh_.get(), err); }
+  QhullRun(const QhullRun&) = delete;
+  QhullRun& operator=(const QhullRun&) = delete;
+  ~QhullRun() {
+    qhull_c::qh_freeqhull(qh_.get(), 0u);  // 0: free the long memory; the short pools next
+    int still_long = 0, total_long = 0;
+    qhull_c::qh_memfreeshort(qh_.get(), &still_long, &total_long);
+  }
+  [[nodiscard]] qhull_c::qhT* get() const { return qh_.get(); }
+
+ private:
+  std::unique_ptr<qhull_c::qhT> qh_;
+};
+
+// The elements of a Qhull set (a NULL-terminated array of pointers; an empty set may be NULL).
+template <typename E, typename F>
+void for_each_in(qhull_c::setT* set, F&& f) {
+  if (!set) return;
+  for (qhull_c::setelemT* e = set->e; e->p; ++e) f(static_cast<E*>(e->p));
+}
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+// Triangulates a convex polygon (point indices in winding order, coordinates xyz of point i
+// at xyz[3 i]) whose vertices are coplanar to round-off, with plane normal n: repeatedly cuts
+// off the ear that is highest over its chord relative to the chord's length. A convex polygon
+// always has such an ear of positive height, so no triangle runs along three collinear
+// vertices, and cutting keeps the winding.
+inline void triangulate_polygon(const std::vector<std::uint32_t>& polygon, const double* xyz, const double* n,
+                                std::vector<Triangle>& out) {
+  const std::size_t k = polygon.size();
+  if (k == 3) {
+    out.push_back({polygon[0], polygon[1], polygon[2]});
+    return;
+  }
+  std::vector<std::size_t> prev(k), next(k);
+  std::vector<std::uint32_t> version(k, 0);
+  for (std::size_t i = 0; i < k; ++i) prev[i] = (i + k - 1) % k, next[i] = (i + 1) % k;
+  auto quality = [&](std::size_t i) {
+    const double* a = xyz + 3 * std::size_t(polygon[prev[i]]);
+    const double* v = xyz + 3 * std::size_t(polygon[i]);
+    const double* b = xyz + 3 * std::size_t(polygon[next[i]]);
+    const double va[3] = {v[0] - a[0], v[1] - a[1], v[2] - a[2]};
+    const double bv[3] = {b[0] - v[0], b[1] - v[1], b[2] - v[2]};
+    const double ba[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    // (v - a) x (b - v) . n: twice the ear's area, positive for a convex corner.
+    const double twice_area = (va[1] * bv[2] - va[2] * bv[1]) * n[0] + (va[2] * bv[0] - va[0] * bv[2]) * n[1] +
+                              (va[0] * bv[1] - va[1] * bv[0]) * n[2];
+    const double chord2 = ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];
+    return chord2 > 0 ? twice_area / chord2 : -std::numeric_limits<double>::infinity();
+  };
+  struct Ear {
+    double quality;
+    std::size_t corner;
+    std::uint32_t version;
+    bool operator<(const Ear& o) const { return quality < o.quality; }
+  };
+  std::priority_queue<Ear> ears;
+  for (std::size_t i = 0; i < k; ++i) ears.push({quality(i), i, 0});
+  std::size_t left = k;
+  while (left > 3) {
+    const Ear ear = ears.top();
+    ears.pop();
+    if (ear.version != version[ear.corner]) continue;  // superseded by a neighbour's cut
+    const std::size_t i = ear.corner, a = prev[i], b = next[i];
+    out.push_back({polygon[a], polygon[i], polygon[b]});
+    version[i] = std::numeric_limits<std::uint32_t>::max();  // gone
+    next[a] = b, prev[b] = a;
+    --left;
+    ears.push({quality(a), a, ++version[a]});
+    ears.push({quality(b), b, ++version[b]});
+  }
+  std::size_t i = 0;
+  while (version[i] == std::numeric_limits<std::uint32_t>::max()) ++i;
+  out.push_back({polygon[prev[i]], polygon[i], polygon[next[i]]});
+}
+
+// Throws unless the triangles form a closed surface with every edge used once in each
+// direction; returns twice... six times the enclosed signed volume, for the winding's sign.
+inline double check_closed_and_volume(const std::vector<Triangle>& tris, const double* xyz) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * tris.size());
+  double six_volume = 0;
+  for (const auto& t : tris) {
+    for (int k = 0; k < 3; ++k)
+      edges.push_back(std::uint64_t(t[std::size_t(k)]) << 32 | t[std::size_t((k + 1) % 3)]);
+    const double* a = xyz + 3 * std::size_t(t[0]);
+    const double* b = xyz + 3 * std::size_t(t[1]);
+    const double* c = xyz + 3 * std::size_t(t[2]);
+    six_volume += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+                  a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::uint64_t e = edges[i], twin = (e << 32) | (e >> 32);
+    RIGID_CHECK(i + 1 == edges.size() || edges[i + 1] != e, "convex hull edge (", e >> 32, ", ",
+                e & 0xffffffffu, ") is used twice in the same direction");
+    RIGID_CHECK(std::binary_search(edges.begin(), edges.end(), twin), "convex hull edge (", e >> 32, ", ",
+                e & 0xffffffffu, ") has no opposite edge: the surface is not closed");
+  }
+  return six_volume;
+}
+
+// Input too flat for a solid hull, named by what it is: coincident, collinear or coplanar
+// within `width`. xyz are the centred coordinates; empty if the points span a solid.
+inline std::string flatness(const std::vector<double>& xyz, double width) {
+  const std::size_t n = xyz.size() / 3;
+  auto p = [&](std::size_t i) { return Eigen::Map<const Eigen::Vector3d>(xyz.data() + 3 * i); };
+  auto argmax = [&](auto&& f) {
+    std::size_t best = 0;
+    double best_v = -1;
+    for (std::size_t i = 0; i < n; ++i)
+      if (const double v = f(p(i)); v > best_v) best_v = v, best = i;
+    return std::pair{best, best_v};
+  };
+  // Farthest from the centre, farthest from that, then from their line, then from that plane.
+  const auto [i0, r0] = argmax([](const Eigen::Vector3d& q) { return q.norm(); });
+  const auto [i1, d1] = argmax([&](const Eigen::Vector3d& q) { return (q - p(i0)).norm(); });
+  if (!(d1 > width)) return detail::concat("coincide (all within ", d1, " m of each other)");
+  const Eigen::Vector3d axis = (p(i1) - p(i0)) / d1;
+  const auto [i2, d2] = argmax([&](const Eigen::Vector3d& q) { return (q - p(i0)).cross(axis).norm(); });
+  if (!(d2 > width)) return detail::concat("are collinear (all within ", d2, " m of one line)");
+  const Eigen::Vector3d normal = axis.cross(p(i2) - p(i0)).normalized();
+  const auto [i3, d3] = argmax([&](const Eigen::Vector3d& q) { return std::abs((q - p(i0)).dot(normal)); });
+  if (!(d3 > width)) return detail::concat("are coplanar (all within ", d3, " m of one plane)");
+  (void)r0, (void)i3;
+  return {};
+}
+
+}  // namespace detail::hull
+
+template <Scalar T>
+[[nodiscard]] T convex_hull_width(const std::vector<Vec3<T>>& points) {
+  if (points.empty()) throw InvalidArgument("the convex hull width needs points, got none");
+  return T(detail::hull::bounds(points).width);
+}
 
 template <Scalar T>
 [[nodiscard]] ConvexHull<T> make_convex_hull(const std::vector<Vec3<T>>& points) {
+  namespace q = detail::qhull_c;
   const std::size_t n = points.size();
   if (n < 4) throw InvalidArgument(detail::concat("a convex hull needs at least 4 points, got ", n));
+  if (n > std::size_t(std::numeric_limits<int>::max() / 3))
+    throw InvalidArgument(detail::concat("a convex hull takes at most ", std::numeric_limits<int>::max() / 3,
+                                         " points, got ", n));
   for (std::size_t i = 0; i < n; ++i)
-    if (!points[i].allFinite()) throw InvalidArgument(detail::concat("convex hull point ", i, " is not finite"));
+    if (!points[i].allFinite())
+      throw InvalidArgument(detail::concat("convex hull point ", i, " is not finite: (", points[i].transpose(), ")"));
 
-  Vec3<T> lo = points[0], hi = points[0];
-  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const T scale = (hi - lo).norm();
-  const T eps = T(1e3) * std::numeric_limits<T>::epsilon() * scale;
-  if (!(scale > T(0))) throw InvalidArgument("convex hull points all coincide");
+  // Centred on the bounding box, in double (long double is centred before it is rounded).
+  const detail::hull::Bounds<T> box = detail::hull::bounds(points);
+  using Wide = typename detail::hull::Bounds<T>::Wide;
+  std::vector<double> xyz(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) xyz[3 * i + std::size_t(k)] = double(Wide(points[i][k]) - box.centre[k]);
+  const double width = box.width;
+  if (const std::string flat = detail::hull::flatness(xyz, width); !flat.empty())
+    throw InvalidArgument(detail::concat("convex hull points ", flat, ": the hull of ", n,
+                                         " points has no volume"));
 
-  // Initial tetrahedron: extreme in x, farthest from it, farthest from that line, farthest
-  // from that plane.
-  std::size_t i0 = 0;
-  for (std::size_t i = 1; i < n; ++i)
-    if (points[i].x() < points[i0].x()) i0 = i;
-  auto argmax = [&](auto&& f) {
-    std::size_t best = 0;
-    T best_v = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-      const T v = f(points[i]);
-      if (v > best_v) best_v = v, best = i;
+  detail::hull::CapturedStream messages;
+  detail::hull::QhullRun run(messages.get());
+  q::qhT* qh = run.get();
+  char options[64];
+  std::snprintf(options, sizeof options, "qhull W%.6g", width);
+  const int code = q::qh_new_qhull(qh, 3, int(n), xyz.data(), 0u, options, messages.get(), messages.get());
+  if (code == detail::hull::qhull_error_singular)
+    throw InvalidArgument(detail::concat("convex hull points are coplanar or collinear: Qhull finds the input flat (",
+                                         messages.text(), ")"));
+  if (code == detail::hull::qhull_error_memory) throw std::bad_alloc();
+  if (code != detail::hull::qhull_ok)
+    throw NumericalError(detail::concat("convex hull of ", n, " points: Qhull failed with code ", code, " (",
+                                        messages.text(), ")"));
+
+  const double* first = qh->first_point;
+  auto id = [&](q::vertexT* v) {
+    const std::ptrdiff_t offset = v->point - first;
+    RIGID_CHECK(offset >= 0 && offset % 3 == 0 && std::size_t(offset / 3) < n, "Qhull vertex ", offset,
+                " is not an input point");
+    return std::uint32_t(offset / 3);
+  };
+  std::vector<detail::hull::Triangle> tris;
+  std::vector<std::uint32_t> polygon;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (q::facetT* f = qh->facet_list; f && f->next; f = f->next) {
+    if (f->simplicial) {
+      // Qhull's orientation of a simplicial facet: its vertex set in order when toporient.
+      std::array<std::uint32_t, 3> v{};
+      std::size_t k = 0;
+      detail::hull::for_each_in<q::vertexT>(f->vertices, [&](q::vertexT* vx) {
+        RIGID_CHECK(k < 3, "Qhull simplicial facet ", f->id, " has more than 3 vertices");
+        v[k++] = id(vx);
+      });
+      RIGID_CHECK(k == 3, "Qhull simplicial facet ", f->id, " has ", k, " vertices");
+      if (f->toporient) tris.push_back({v[0], v[1], v[2]});
+      else tris.push_back({v[1], v[0], v[2]});
+      continue;
     }
-    return std::pair{best, best_v};
-  };
-  const auto [i1, d1] = argmax([&](const Vec3<T>& p) { return (p - points[i0]).norm(); });
-  const Vec3<T> axis = (points[i1] - points[i0]) / d1;
-  const auto [i2, d2] = argmax([&](const Vec3<T>& p) { return (p - points[i0]).cross(axis).norm(); });
-  const Vec3<T> pn = axis.cross(points[i2] - points[i0]).normalized();
-  const auto [i3, d3] = argmax([&](const Vec3<T>& p) { return std::abs((p - points[i0]).dot(pn)); });
-  if (!(d2 > eps) || !(d3 > eps))
-    throw InvalidArgument("convex hull points are collinear or coplanar (the hull has no volume)");
-
-  struct Face {
-    std::array<std::uint32_t, 3> v;
-    Vec3<T> normal;
-    T offset;
-    bool alive;
-  };
-  std::vector<Face> faces;
-  const Vec3<T> inside = (points[i0] + points[i1] + points[i2] + points[i3]) / T(4);
-  auto add_face = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-    Vec3<T> nrm = (points[b] - points[a]).cross(points[c] - points[a]);
-    if (nrm.dot(points[a] - inside) < T(0)) std::swap(b, c), nrm = -nrm;
-    const T len = nrm.norm();
-    nrm = len > T(0) ? Vec3<T>(nrm / len) : Vec3<T>::Zero();
-    faces.push_back({{a, b, c}, nrm, nrm.dot(points[a]), true});
-  };
-  const auto u0 = static_cast<std::uint32_t>(i0), u1 = static_cast<std::uint32_t>(i1),
-             u2 = static_cast<std::uint32_t>(i2), u3 = static_cast<std::uint32_t>(i3);
-  add_face(u0, u1, u2);
-  add_face(u0, u1, u3);
-  add_face(u0, u2, u3);
-  add_face(u1, u2, u3);
-
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges, horizon;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i == i0 || i == i1 || i == i2 || i == i3) continue;
-    const Vec3<T>& p = points[i];
+    // A merged facet: its ridges are its edges, each run bottom-to-top or the reverse, and
+    // chain into the boundary polygon in the same winding as a simplicial facet's.
     edges.clear();
-    for (auto& f : faces) {
-      if (!f.alive || f.normal.dot(p) - f.offset <= eps) continue;
-      f.alive = false;
-      edges.push_back({f.v[0], f.v[1]});
-      edges.push_back({f.v[1], f.v[2]});
-      edges.push_back({f.v[2], f.v[0]});
-    }
-    if (edges.empty()) continue;  // inside (or on) the hull
-    // The horizon: edges of the visible region whose twin is not visible.
-    horizon.clear();
-    for (const auto& e : edges)
-      if (std::find(edges.begin(), edges.end(), std::pair{e.second, e.first}) == edges.end())
-        horizon.push_back(e);
-    const auto up = static_cast<std::uint32_t>(i);
-    for (const auto& [a, b] : horizon) {
-      // Keep the visible face's orientation: (a, b) was counter-clockwise seen from outside.
-      Vec3<T> nrm = (points[b] - points[a]).cross(p - points[a]);
-      const T len = nrm.norm();
-      nrm = len > T(0) ? Vec3<T>(nrm / len) : Vec3<T>::Zero();
-      faces.push_back({{a, b, up}, nrm, nrm.dot(points[a]), true});
-    }
-    // Dead faces pile up; compact once they dominate so the scan stays O(h).
-    if (faces.size() > 64 && std::count_if(faces.begin(), faces.end(), [](const Face& f) { return f.alive; }) * 2 <
-                                 static_cast<std::ptrdiff_t>(faces.size()))
-      faces.erase(std::remove_if(faces.begin(), faces.end(), [](const Face& f) { return !f.alive; }), faces.end());
+    detail::hull::for_each_in<q::ridgeT>(f->ridges, [&](q::ridgeT* r) {
+      std::array<std::uint32_t, 2> e{};
+      std::size_t k = 0;
+      detail::hull::for_each_in<q::vertexT>(r->vertices, [&](q::vertexT* vx) {
+        RIGID_CHECK(k < 2, "Qhull ridge ", r->id, " has more than 2 vertices");
+        e[k++] = id(vx);
+      });
+      RIGID_CHECK(k == 2, "Qhull ridge ", r->id, " has ", k, " vertices");
+      edges.push_back(r->top == f ? std::pair{e[0], e[1]} : std::pair{e[1], e[0]});
+    });
+    RIGID_CHECK(edges.size() >= 3, "Qhull facet ", f->id, " has ", edges.size(), " ridges");
+    std::sort(edges.begin(), edges.end());
+    polygon.clear();
+    std::uint32_t at = edges.front().first;
+    do {
+      polygon.push_back(at);
+      const auto it = std::lower_bound(edges.begin(), edges.end(), std::pair{at, std::uint32_t(0)});
+      RIGID_CHECK(it != edges.end() && it->first == at && polygon.size() <= edges.size(), "Qhull facet ", f->id,
+                  "'s ridges do not chain into one polygon");
+      at = it->second;
+    } while (at != polygon.front());
+    RIGID_CHECK(polygon.size() == edges.size(), "Qhull facet ", f->id, "'s ridges form more than one loop");
+    detail::hull::triangulate_polygon(polygon, xyz.data(), f->normal, tris);
   }
 
-  // Keep only the vertices the faces use, renumbered.
+  const double six_volume = detail::hull::check_closed_and_volume(tris, xyz.data());
+  RIGID_CHECK(six_volume != 0, "Qhull's hull of ", n, " points encloses no volume");
+  if (six_volume < 0)
+    for (auto& t : tris) std::swap(t[1], t[2]);
+
+  // The vertices the triangles use, in input order.
+  constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> index(n, unused);
+  for (const auto& t : tris)
+    for (auto i : t) index[i] = 0;
   auto data = std::make_shared<ConvexHullData<T>>();
-  std::vector<std::uint32_t> index(n, std::numeric_limits<std::uint32_t>::max());
-  for (const auto& f : faces) {
-    if (!f.alive) continue;
-    std::array<std::uint32_t, 3> tri{};
-    for (int k = 0; k < 3; ++k) {
-      auto& slot = index[f.v[k]];
-      if (slot == std::numeric_limits<std::uint32_t>::max()) {
-        slot = static_cast<std::uint32_t>(data->vertices.size());
-        data->vertices.push_back(points[f.v[k]]);
-      }
-      tri[k] = slot;
-    }
-    data->triangles.push_back(tri);
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (index[i] != unused) index[i] = std::uint32_t(data->vertices.size()), data->vertices.push_back(points[i]);
+  data->triangles.reserve(tris.size());
+  for (const auto& t : tris) data->triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
   return ConvexHull<T>{std::move(data)};
 }
 
 }  // namespace rigid
+
+// Every macro libqhull_r.h defines (listed with g++ -dM), except its include guards
+// (qhDEF*, DEF*T), which stay so that a later #include of it cannot declare Qhull twice.
+#if !defined(RIGID_QHULL_INCLUDED_FIRST)
+#undef COUNTmax
+#undef FORALLfacets
+#undef FORALLpoint_
+#undef FORALLpoints
+#undef FORALLvertices
+#undef FOREACHelem_
+#undef FOREACHfacet_
+#undef FOREACHfacet_i_
+#undef FOREACHneighbor_
+#undef FOREACHneighbor_i_
+#undef FOREACHpoint_
+#undef FOREACHpoint_i_
+#undef FOREACHridge_
+#undef FOREACHridge_i_
+#undef FOREACHset_
+#undef FOREACHsetelement_
+#undef FOREACHsetelement_i_
+#undef FOREACHsetelementreverse12_
+#undef FOREACHsetelementreverse_
+#undef FOREACHvertex_
+#undef FOREACHvertex_i_
+#undef False
+#undef MAYdebugx
+#undef MSG_ERROR
+#undef MSG_FIX
+#undef MSG_MAXLEN
+#undef MSG_OUTPUT
+#undef MSG_QHULL_ERROR
+#undef MSG_STDERR
+#undef MSG_TRACE0
+#undef MSG_TRACE1
+#undef MSG_TRACE2
+#undef MSG_TRACE3
+#undef MSG_TRACE4
+#undef MSG_TRACE5
+#undef MSG_WARNING
+#undef QHULL_LIB_CHECK
+#undef QHULL_LIB_CHECK_RBOX
+#undef QHULL_LIB_TYPE
+#undef QHULL_NON_REENTRANT
+#undef QHULL_QH_POINTER
+#undef QHULL_REENTRANT
+#undef REALepsilon
+#undef REALfloat
+#undef REALmax
+#undef REALmin
+#undef SETaddr_
+#undef SETelem_
+#undef SETelemaddr_
+#undef SETelemsize
+#undef SETelemt_
+#undef SETempty_
+#undef SETfirst_
+#undef SETfirstt_
+#undef SETindex_
+#undef SETref_
+#undef SETreturnsize_
+#undef SETsecond_
+#undef SETsecondt_
+#undef SETsizeaddr_
+#undef SETtruncate_
+#undef True
+#undef boolT
+#undef coordT
+#undef flagT
+#undef getid_
+#undef otherfacet_
+#undef pointT
+#undef qh_ALL
+#undef qh_BESTcentrum
+#undef qh_BESTcentrum2
+#undef qh_BESTnonconvex
+#undef qh_CLOCKtype
+#undef qh_COMPUTEfurthest
+#undef qh_COPLANARratio
+#undef qh_CPUclock
+#undef qh_DEFAULTbox
+#undef qh_DEFAULTzbox
+#undef qh_DIMmergeVertex
+#undef qh_DIMreduceBuild
+#undef qh_DISToutside
+#undef qh_ERRdebug
+#undef qh_ERRinput
+#undef qh_ERRmem
+#undef qh_ERRnone
+#undef qh_ERRother
+#undef qh_ERRprec
+#undef qh_ERRqhull
+#undef qh_ERRsingular
+#undef qh_ERRtopology
+#undef qh_ERRwide
+#undef qh_FILENAMElen
+#undef qh_FILEstderr
+#undef qh_False
+#undef qh_HASHfactor
+#undef qh_INFINITE
+#undef qh_INITIALmax
+#undef qh_INITIALsearch
+#undef qh_IScheckmax
+#undef qh_ISnewfacets
+#undef qh_JOGGLEagain
+#undef qh_JOGGLEdefault
+#undef qh_JOGGLEincrease
+#undef qh_JOGGLEmaxincrease
+#undef qh_JOGGLEmaxretry
+#undef qh_JOGGLEretry
+#undef qh_KEEPstatistics
+#undef qh_MAXcheckpoint
+#undef qh_MAXcoplanarcentrum
+#undef qh_MAXnarrow
+#undef qh_MAXnewcentrum
+#undef qh_MAXnewmerges
+#undef qh_MAXnummerge
+#undef qh_MAXoutside
+#undef qh_MEMalign
+#undef qh_MEMbufsize
+#undef qh_MEMinitbuf
+#undef qh_NOupper
+#undef qh_OPTIONline
+#undef qh_ORIENTclock
+#undef qh_POINTSmax
+#undef qh_QUICKhelp
+#undef qh_RANDOMint
+#undef qh_RANDOMmax
+#undef qh_RANDOMseed_
+#undef qh_RANDOMtype
+#undef qh_RATIOconcavehorizon
+#undef qh_RATIOconvexmerge
+#undef qh_RATIOcoplanarapex
+#undef qh_RATIOcoplanaroutside
+#undef qh_RATIOmaxsimplex
+#undef qh_RATIOnearinside
+#undef qh_RATIOpinchedsubridge
+#undef qh_RATIOtrypinched
+#undef qh_RATIOtwisted
+#undef qh_REAL_1
+#undef qh_REAL_2n
+#undef qh_REAL_3n
+#undef qh_REALdigits
+#undef qh_RESETvisible
+#undef qh_SEARCHdist
+#undef qh_SECticks
+#undef qh_TRACEshort
+#undef qh_True
+#undef qh_USEfindbestnew
+#undef qh_VERIFYdirect
+#undef qh_WARNnarrow
+#undef qh_WIDEcoplanar
+#undef qh_WIDEduplicate
+#undef qh_WIDEdupridge
+#undef qh_WIDEmaxoutside
+#undef qh_WIDEmaxoutside2
+#undef qh_WIDEpinched
+#undef qh_ZEROdelaunay
+#undef qh_memalloc_
+#undef qh_memfree_
+#undef qhmem_ERRmem
+#undef qhmem_ERRqhull
+#undef realT
+#undef wadd_
+#undef wmax_
+#undef wmin_
+#undef wval_
+#undef wwadd_
+#undef wwmax_
+#undef wwval_
+#undef zadd_
+#undef zdef_
+#undef zinc_
+#undef zmax_
+#undef zmin_
+#undef zval_
+#undef zzadd_
+#undef zzdef_
+#undef zzinc_
+#undef zzval_
+#endif
+#undef RIGID_QHULL_INCLUDED_FIRST

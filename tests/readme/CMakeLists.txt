@@ -1,0 +1,29 @@
+# README.md's C++ blocks, compiled and run, so that the README cannot go stale: each block is a
+# program (extract_blocks.cmake states the convention), rebuilt when README.md changes.
+include(${CMAKE_CURRENT_SOURCE_DIR}/extract_blocks.cmake)
+set(readme ${PROJECT_SOURCE_DIR}/README.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${readme})
+set(blocks_dir ${CMAKE_CURRENT_BINARY_DIR}/blocks)
+rigid_readme_blocks(${readme} ${blocks_dir})
+
+foreach(block IN LISTS RIGID_README_BLOCKS)
+  string(REPLACE ":" ";" fields "${block}")
+  list(GET fields 0 n)
+  list(GET fields 1 line)
+  list(GET fields 2 needs)
+  set(test "readme: C++ block ${n} (README.md line ${line}) compiles and runs")
+  if(needs STREQUAL "rigid" AND NOT TARGET rigid::collision)
+    add_test(NAME "${test}" COMMAND ${CMAKE_COMMAND} -E echo "needs rigid::collision (FCL, libccd): skipped")
+    set_tests_properties("${test}" PROPERTIES LABELS readme SKIP_REGULAR_EXPRESSION "skipped")
+    continue()
+  endif()
+  add_executable(readme_block_${n} ${blocks_dir}/block_${n}.cpp)
+  target_link_libraries(readme_block_${n} PRIVATE rigid::${needs} rigid_warnings)
+  add_test(NAME "${test}" COMMAND readme_block_${n})
+  set_tests_properties("${test}" PROPERTIES LABELS readme)
+endforeach()
+
+add_test(NAME "readme: the blocks built are README.md's as it is now"
+         COMMAND ${CMAKE_COMMAND} -DREADME=${readme} -DBUILT=${blocks_dir}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/blocks-now -P ${CMAKE_CURRENT_SOURCE_DIR}/extract_blocks.cmake)
+set_tests_properties("readme: the blocks built are README.md's as it is now" PROPERTIES LABELS readme)

@@ -131,3 +131,7 @@ endif()
 if(RIGID_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+# The API reference (target docs, when doxygen is found), for rigid's own build only.
+if(RIGID_IS_TOP_LEVEL)
+  add_subdirectory(docs)
+endif()

@@ -1,6 +1,7 @@
 #pragma once
-// Collision detection (target rigid::collision, needs FCL and libccd): shapes and their mass
-// properties, the narrow phase, the broad phase, time of impact.
+/// @file
+/// Collision detection (target rigid::collision, needs FCL, libccd and Qhull): shapes and their
+/// mass properties, the narrow phase, the broad phase, time of impact.
 
 #include "rigid/collision/broad_phase.hpp"
 #include "rigid/collision/collider.hpp"

@@ -1,5 +1,6 @@
 #pragma once
-// Everything that needs only Eigen: math, bodies, forces, integrators, mesh mass properties.
+/// @file
+/// Everything that needs only Eigen: math, bodies, forces, integrators, mesh mass properties.
 
 #include "rigid/body/derived.hpp"
 #include "rigid/body/forces.hpp"

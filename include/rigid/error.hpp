@@ -1,9 +1,10 @@
 #pragma once
-// The library's exceptions and its three tiers of checks:
-//   RIGID_ASSERT  internal invariants, debug builds only;
-//   RIGID_CHECK   cheap checks of states that cannot happen, always on (throws LogicError);
-//   throw InvalidArgument / NumericalError  for bad user input and blown-up states.
-// Every message names the value that was wrong.
+/// @file
+/// The library's exceptions and its three tiers of checks:
+///   RIGID_ASSERT  internal invariants, debug builds only;
+///   RIGID_CHECK   cheap checks of states that cannot happen, always on (throws LogicError);
+///   throw InvalidArgument / NumericalError  for bad user input and blown-up states.
+/// Every message names the value that was wrong.
 
 #include <cassert>
 #include <sstream>
@@ -12,25 +13,25 @@
 
 namespace rigid {
 
-// The base of everything rigid throws, so a caller can catch the library's errors alone.
+/// The base of everything rigid throws, so a caller can catch the library's errors alone.
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-// A caller passed something unusable: a non-positive mass, a step h <= 0, a mesh with a hole.
+/// A caller passed something unusable: a non-positive mass, a step h <= 0, a mesh with a hole.
 class InvalidArgument : public Error {
  public:
   using Error::Error;
 };
 
-// A computation produced a non-finite value; the state it would have changed is untouched.
+/// A computation produced a non-finite value; the state it would have changed is untouched.
 class NumericalError : public Error {
  public:
   using Error::Error;
 };
 
-// An internal invariant failed: a bug in rigid, not in the caller's input.
+/// An internal invariant failed: a bug in rigid, not in the caller's input.
 class LogicError : public Error {
  public:
   using Error::Error;
@@ -48,16 +49,20 @@ template <typename... Parts>
 
 }  // namespace rigid
 
+/// An internal invariant, checked in debug builds only (assert).
 #define RIGID_ASSERT(condition) assert(condition)
 
-// On a function that only runs when something went wrong (it builds a message and throws):
-// kept out of line, so the check that calls it stays small enough to inline into a step.
+/// @def RIGID_COLD
+/// On a function that only runs when something went wrong (it builds a message and throws):
+/// kept out of line, so the check that calls it stays small enough to inline into a step.
 #if defined(__GNUC__) || defined(__clang__)
 #define RIGID_COLD __attribute__((cold, noinline))
 #else
 #define RIGID_COLD
 #endif
 
+/// A cheap check of a state that cannot happen, always on: throws LogicError naming the
+/// condition and the values given after it.
 #define RIGID_CHECK(condition, ...)                                                    \
   do {                                                                                 \
     if (!(condition))                                                                  \

@@ -1,6 +1,7 @@
 #pragma once
-// Mass and inertia about the centre of mass in the body frame, validated on construction,
-// and the closed forms for the primitive solids.
+/// @file
+/// Mass and inertia about the centre of mass in the body frame, validated on construction,
+/// and the closed forms for the primitive solids.
 
 #include <cmath>
 #include <numbers>
@@ -11,14 +12,16 @@
 
 namespace rigid {
 
+/// The mass (kg) and the inertia tensor I0 = I_body about the centre of mass in body axes
+/// (kg m^2) of one rigid body, validated on construction.
 template <Scalar T>
 class MassProperties {
  public:
-  // Throws InvalidArgument unless mass is finite and > 0 and I_body is finite, symmetric
-  // (to a few ulps of its largest entry) and positive definite with principal moments
-  // obeying the triangle inequality I1 + I2 >= I3 (equality allowed, to within a few ulps of
-  // double however the moments are stored: a thin plate, see triangle_tolerance()).
-  // A round-off asymmetry within that tolerance is averaged out.
+  /// Throws InvalidArgument unless mass is finite and > 0 and I_body is finite, symmetric
+  /// (to a few ulps of its largest entry) and positive definite with principal moments
+  /// obeying the triangle inequality I1 + I2 >= I3 (equality allowed, to within a few ulps of
+  /// double however the moments are stored: a thin plate, see triangle_tolerance()).
+  /// A round-off asymmetry within that tolerance is averaged out.
   MassProperties(T mass, const Mat3<T>& I_body) {
     validate(mass, I_body);
     mass_ = mass;
@@ -33,25 +36,26 @@ class MassProperties {
     I_body_inv_diagonal_ = I_body_inv_.diagonal();
   }
 
+  /// A body whose axes are principal: I_body = diag(moments) (kg m^2).
   static MassProperties from_principal(T mass, const Vec3<T>& moments) {
     return MassProperties(mass, Mat3<T>(moments.asDiagonal()));
   }
 
-  // Solid primitives, centred on the centre of mass, axes along the body axes.
+  /// Solid primitives, centred on the centre of mass, axes along the body axes.
   static MassProperties solid_sphere(T mass, T radius) {
     require_positive(radius, "sphere radius");
     const T I = T(2) / T(5) * mass * radius * radius;
     return from_principal(mass, Vec3<T>::Constant(I));
   }
 
-  // sides: full edge lengths along body x, y, z.
+  /// sides: full edge lengths along body x, y, z.
   static MassProperties solid_box(T mass, const Vec3<T>& sides) {
     for (int k = 0; k < 3; ++k) require_positive(sides[k], "box side length");
     const Vec3<T> s2 = sides.cwiseProduct(sides);
     return from_principal(mass, mass / T(12) * Vec3<T>(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y()));
   }
 
-  // Axis along body z; height is the full length.
+  /// Axis along body z; height is the full length.
   static MassProperties solid_cylinder(T mass, T radius, T height) {
     require_positive(radius, "cylinder radius");
     require_positive(height, "cylinder height");
@@ -60,9 +64,9 @@ class MassProperties {
     return from_principal(mass, Vec3<T>(transverse, transverse, axial));
   }
 
-  // Axis along body z: a cylinder of the given height capped by two hemispheres. Each
-  // hemisphere's centre of mass sits 3r/8 from its flat face; the parallel-axis theorem puts
-  // the pair at I = m_h (2/5 r^2 + h^2/4 + 3 h r / 8) about a transverse axis through the middle.
+  /// Axis along body z: a cylinder of the given height capped by two hemispheres. Each
+  /// hemisphere's centre of mass sits 3r/8 from its flat face; the parallel-axis theorem puts
+  /// the pair at I = m_h (2/5 r^2 + h^2/4 + 3 h r / 8) about a transverse axis through the middle.
   static MassProperties solid_capsule(T mass, T radius, T cylinder_height) {
     require_positive(radius, "capsule radius");
     if (!(cylinder_height >= T(0)) || !std::isfinite(cylinder_height))
@@ -78,22 +82,28 @@ class MassProperties {
     return from_principal(mass, Vec3<T>(transverse, transverse, axial));
   }
 
+  /// m (kg).
   [[nodiscard]] T mass() const { return mass_; }
+  /// 1/m (1/kg).
   [[nodiscard]] T inverse_mass() const { return inv_mass_; }
+  /// I0, the inertia tensor about the centre of mass in body axes (kg m^2).
   [[nodiscard]] const Mat3<T>& I_body() const { return I_body_; }
+  /// I0^-1 (1/(kg m^2)).
   [[nodiscard]] const Mat3<T>& I_body_inverse() const { return I_body_inv_; }
-  // The body axes are principal axes: I_body is diagonal (exactly), so I0^-1 a is three products.
+  /// The body axes are principal axes: I_body is diagonal (exactly), so I0^-1 a is three products.
   [[nodiscard]] bool principal() const { return principal_; }
+  /// The diagonal of I0^-1 (1/(kg m^2)); all of it when principal().
   [[nodiscard]] const Vec3<T>& I_body_inverse_diagonal() const { return I_body_inv_diagonal_; }
-  // I0^-1 a in the body frame, with the diagonal fast path.
+  /// I0^-1 a in the body frame, with the diagonal fast path.
   [[nodiscard]] Vec3<T> apply_inverse_inertia(const Vec3<T>& a_body) const {
     if (principal_) return I_body_inv_diagonal_.cwiseProduct(a_body);
     return I_body_inv_ * a_body;
   }
-  // I_body is a multiple of the identity: the world inertia is then R-independent, and the
-  // gyroscopic term w x I w vanishes.
+  /// I_body is a multiple of the identity: the world inertia is then R-independent, and the
+  /// gyroscopic term w x I w vanishes.
   [[nodiscard]] bool isotropic() const { return isotropic_; }
 
+  /// The same body in the scalar U (validated again in U).
   template <Scalar U>
   [[nodiscard]] MassProperties<U> cast() const {
     return MassProperties<U>(U(mass_), I_body_.template cast<U>());
@@ -102,12 +112,12 @@ class MassProperties {
  private:
   static T tolerance() { return T(64) * std::numeric_limits<T>::epsilon(); }
 
-  // Relative slack of I1 + I2 >= I3. A lamina sits exactly on the bound, and its moments
-  // typically arrive through double (a decimal literal, a file, a command line): each carries
-  // up to half an ulp of double, so I1 + I2 - I3 can be off by eps_double I3 whatever T is;
-  // 4 eps_double covers that with room to spare. The eigensolver adds its own round-off in T
-  // (the 64 eps of tolerance()). At long double precision the double part dominates, in
-  // float the float part.
+  /// Relative slack of I1 + I2 >= I3. A lamina sits exactly on the bound, and its moments
+  /// typically arrive through double (a decimal literal, a file, a command line): each carries
+  /// up to half an ulp of double, so I1 + I2 - I3 can be off by eps_double I3 whatever T is;
+  /// 4 eps_double covers that with room to spare. The eigensolver adds its own round-off in T
+  /// (the 64 eps of tolerance()). At long double precision the double part dominates, in
+  /// float the float part.
   static T triangle_tolerance() {
     return tolerance() + T(4) * T(std::numeric_limits<double>::epsilon());
   }

@@ -1,18 +1,19 @@
 #pragma once
-// Jacobi elliptic functions sn, cn, dn, the complete integral K, the incomplete integral F,
-// and Carlson's symmetric integrals R_F, R_J, R_C, for real parameter 0 <= m <= 1.
-//
-// Near the separatrix of a free rigid body the parameter m approaches 1, where 1 - m formed
-// in floating point has lost every digit it had. So every entry point takes both m and its
-// complement mc = 1 - m, computed by the caller from quantities that do not cancel, and the
-// algorithms below only ever use mc where 1 - m would appear.
-//
-// Jacobi functions: the descending Landen (Gauss) transformation, i.e. the arithmetic-
-// geometric mean of 1 and sqrt(mc) (DLMF 22.7(i), 22.20(ii); Abramowitz and Stegun 16.4,
-// 16.12), with the back substitution written as ratios of sums of positive terms so that
-// nothing cancels as m -> 1 (see sncndn_reduced). Carlson's integrals by the duplication
-// theorem (Carlson 1995, "Numerical computation of real or complex elliptic integrals",
-// Numer. Algorithms 10; DLMF 19.36(i)).
+/// @file
+/// Jacobi elliptic functions sn, cn, dn, the complete integral K, the incomplete integral F,
+/// and Carlson's symmetric integrals R_F, R_J, R_C, for real parameter 0 <= m <= 1.
+///
+/// Near the separatrix of a free rigid body the parameter m approaches 1, where 1 - m formed
+/// in floating point has lost every digit it had. So every entry point takes both m and its
+/// complement mc = 1 - m, computed by the caller from quantities that do not cancel, and the
+/// algorithms below only ever use mc where 1 - m would appear.
+///
+/// Jacobi functions: the descending Landen (Gauss) transformation, i.e. the arithmetic-
+/// geometric mean of 1 and sqrt(mc) (DLMF 22.7(i), 22.20(ii); Abramowitz and Stegun 16.4,
+/// 16.12), with the back substitution written as ratios of sums of positive terms so that
+/// nothing cancels as m -> 1 (see sncndn_reduced). Carlson's integrals by the duplication
+/// theorem (Carlson 1995, "Numerical computation of real or complex elliptic integrals",
+/// Numer. Algorithms 10; DLMF 19.36(i)).
 
 #include <array>
 #include <cmath>
@@ -24,11 +25,12 @@
 
 namespace rigid {
 
+/// The three Jacobi elliptic functions at one argument u, for one parameter m.
 template <Scalar T>
 struct JacobiElliptic {
-  T sn{};
-  T cn{};
-  T dn{};
+  T sn{};  ///< sn(u | m)
+  T cn{};  ///< cn(u | m)
+  T dn{};  ///< dn(u | m)
 };
 
 namespace detail {
@@ -44,12 +46,12 @@ void require_parameter(T m, T mc) {
 
 }  // namespace detail
 
-// The parameter m (= k^2) with its complement, and the AGM ladder of the descending Landen
-// transformation computed once, so that many evaluations at the same m (a trajectory) share it.
+/// The parameter m (= k^2) with its complement, and the AGM ladder of the descending Landen
+/// transformation computed once, so that many evaluations at the same m (a trajectory) share it.
 template <Scalar T>
 class EllipticParameter {
  public:
-  // Throws InvalidArgument unless m, mc are finite, in [0, 1], and m + mc == 1 to 8 ulps.
+  /// Throws InvalidArgument unless m, mc are finite, in [0, 1], and m + mc == 1 to 8 ulps.
   EllipticParameter(T m, T mc) : m_(m), mc_(mc) {
     detail::require_parameter(m, mc);
     if (mc == T(0)) {  // K = infinity: sn = tanh, cn = dn = sech (DLMF 22.5.5)
@@ -80,13 +82,15 @@ class EllipticParameter {
     K_ = std::numbers::pi_v<T> / (T(2) * a);
   }
 
+  /// The parameter m in [0, 1].
   [[nodiscard]] T m() const { return m_; }
+  /// The complementary parameter 1 - m, kept separately for its precision near m = 1.
   [[nodiscard]] T mc() const { return mc_; }
-  // The complete elliptic integral of the first kind, K(m); infinity for m = 1.
+  /// The complete elliptic integral of the first kind, K(m); infinity for m = 1.
   [[nodiscard]] T K() const { return K_; }
 
-  // sn, cn, dn at any real u. The functions have period 4K (sn, cn) and 2K (dn), and
-  // sn(u + 2K) = -sn(u), cn(u + 2K) = -cn(u) (DLMF 22.4.3), so u is reduced to r in [-K, K].
+  /// sn, cn, dn at any real u. The functions have period 4K (sn, cn) and 2K (dn), and
+  /// sn(u + 2K) = -sn(u), cn(u + 2K) = -cn(u) (DLMF 22.4.3), so u is reduced to r in [-K, K].
   [[nodiscard]] JacobiElliptic<T> operator()(T u) const {
     if (mc_ == T(0)) return separatrix(u);
     const long long j = half_periods(u);
@@ -98,7 +102,7 @@ class EllipticParameter {
     return e;
   }
 
-  // The number j of whole half periods 2K nearest to u, so that u - 2 K j lies in [-K, K].
+  /// The number j of whole half periods 2K nearest to u, so that u - 2 K j lies in [-K, K].
   [[nodiscard]] long long half_periods(T u) const {
     if (mc_ == T(0)) return 0;
     const T j = std::round(u / (T(2) * K_));
@@ -109,7 +113,7 @@ class EllipticParameter {
     return static_cast<long long>(j);
   }
 
-  // sn, cn, dn for |r| <= K (r slightly beyond K by round-off is fine).
+  /// sn, cn, dn for |r| <= K (r slightly beyond K by round-off is fine).
   [[nodiscard]] JacobiElliptic<T> reduced(T r) const {
     if (mc_ == T(0)) return separatrix(r);
     // Bottom of the ladder: k_N is negligible, sn = sin w, cn = cos w with w = r a_N
@@ -164,22 +168,22 @@ class EllipticParameter {
   std::array<T, max_levels> one_minus_k_{};
 };
 
-// sn(u|m), cn(u|m), dn(u|m) with mc = 1 - m supplied by the caller.
+/// sn(u|m), cn(u|m), dn(u|m) with mc = 1 - m supplied by the caller.
 template <Scalar T>
 [[nodiscard]] JacobiElliptic<T> jacobi_sn_cn_dn(T u, T m, T mc) {
   if (!std::isfinite(u)) throw InvalidArgument(detail::concat("jacobi_sn_cn_dn: u must be finite, got ", u));
   return EllipticParameter<T>(m, mc)(u);
 }
 
-// K(m) = integral_0^{pi/2} (1 - m sin^2 t)^{-1/2} dt, by the AGM.
+/// K(m) = integral_0^{pi/2} (1 - m sin^2 t)^{-1/2} dt, by the AGM.
 template <Scalar T>
 [[nodiscard]] T elliptic_K(T m, T mc) {
   return EllipticParameter<T>(m, mc).K();
 }
 
-// Carlson's R_C(x, y) = 1/2 integral_0^inf (t + x)^{-1/2} (t + y)^{-1} dt, x >= 0, y > 0,
-// in closed form (DLMF 19.2.17-19.2.19), and by its Taylor series in (y - x)/x where the
-// closed forms divide two small numbers.
+/// Carlson's R_C(x, y) = 1/2 integral_0^inf (t + x)^{-1/2} (t + y)^{-1} dt, x >= 0, y > 0,
+/// in closed form (DLMF 19.2.17-19.2.19), and by its Taylor series in (y - x)/x where the
+/// closed forms divide two small numbers.
 template <Scalar T>
 [[nodiscard]] T carlson_rc(T x, T y) {
   if (!(x >= T(0)) || !(y > T(0)) || !std::isfinite(x) || !std::isfinite(y))
@@ -205,10 +209,10 @@ template <Scalar T>
   return f / std::sqrt(x);
 }
 
-// Carlson's R_F(x, y, z) = 1/2 integral_0^inf ((t + x)(t + y)(t + z))^{-1/2} dt; x, y, z >= 0,
-// at most one of them zero. Duplication (DLMF 19.26.18) until the arguments agree to
-// eps^(1/8), then the Taylor series about their mean through seventh order (DLMF 19.36.1),
-// whose first omitted term is of order (spread)^8 < eps.
+/// Carlson's R_F(x, y, z) = 1/2 integral_0^inf ((t + x)(t + y)(t + z))^{-1/2} dt; x, y, z >= 0,
+/// at most one of them zero. Duplication (DLMF 19.26.18) until the arguments agree to
+/// eps^(1/8), then the Taylor series about their mean through seventh order (DLMF 19.36.1),
+/// whose first omitted term is of order (spread)^8 < eps.
 template <Scalar T>
 [[nodiscard]] T carlson_rf(T x, T y, T z) {
   if (!(x >= T(0)) || !(y >= T(0)) || !(z >= T(0)) || !std::isfinite(x + y + z) ||
@@ -237,15 +241,15 @@ template <Scalar T>
   return series / std::sqrt(A);
 }
 
-// Carlson's R_J(x, y, z, p) = 3/2 integral_0^inf ((t+x)(t+y)(t+z))^{-1/2} (t + p)^{-1} dt,
-// x, y, z >= 0 (at most one zero), p > 0. Carlson 1995 (Numer. Algorithms 10), §2, and
-// DLMF 19.36.2: with A the mean (x + y + z + 2p)/5, delta = (p-x)(p-y)(p-z),
-//   d_n = (sp + sx)(sp + sy)(sp + sz),  e_n = 4^{-3n} delta / d_n^2  (square roots of the
-//   n-th duplicated arguments),
-//   R_J = 4^{-N} A_N^{-3/2} (1 - 3E2/14 + E3/6 + 9E2^2/88 - 3E4/22 - 9E2E3/52 + 3E5/26)
-//         + 6 sum_{n<N} 4^{-n} R_C(1, 1 + e_n) / d_n,
-// iterated until the spread of the arguments is below (eps/4)^(1/6) of their mean, where the
-// fifth-order series is exact to round-off.
+/// Carlson's R_J(x, y, z, p) = 3/2 integral_0^inf ((t+x)(t+y)(t+z))^{-1/2} (t + p)^{-1} dt,
+/// x, y, z >= 0 (at most one zero), p > 0. Carlson 1995 (Numer. Algorithms 10), §2, and
+/// DLMF 19.36.2: with A the mean (x + y + z + 2p)/5, delta = (p-x)(p-y)(p-z),
+///   d_n = (sp + sx)(sp + sy)(sp + sz),  e_n = 4^{-3n} delta / d_n^2  (square roots of the
+///   n-th duplicated arguments),
+///   R_J = 4^{-N} A_N^{-3/2} (1 - 3E2/14 + E3/6 + 9E2^2/88 - 3E4/22 - 9E2E3/52 + 3E5/26)
+///         + 6 sum_{n<N} 4^{-n} R_C(1, 1 + e_n) / d_n,
+/// iterated until the spread of the arguments is below (eps/4)^(1/6) of their mean, where the
+/// fifth-order series is exact to round-off.
 template <Scalar T>
 [[nodiscard]] T carlson_rj(T x, T y, T z, T p) {
   if (!(x >= T(0)) || !(y >= T(0)) || !(z >= T(0)) || !(p > T(0)) || !std::isfinite(x + y + z + p) ||
@@ -284,10 +288,10 @@ template <Scalar T>
   return scale * series / (A * std::sqrt(A)) + T(6) * sum;
 }
 
-// The incomplete integral of the first kind F(phi|m) = integral_0^phi (1 - m sin^2 t)^{-1/2} dt
-// for any real phi: F(phi) = sin(phi) R_F(cos^2 phi, 1 - m sin^2 phi, 1) on |phi| <= pi/2
-// (DLMF 19.25.5), where 1 - m sin^2 = cos^2 + mc sin^2 does not cancel, and
-// F(phi + j pi) = F(phi) + 2 j K (DLMF 19.2.10).
+/// The incomplete integral of the first kind F(phi|m) = integral_0^phi (1 - m sin^2 t)^{-1/2} dt
+/// for any real phi: F(phi) = sin(phi) R_F(cos^2 phi, 1 - m sin^2 phi, 1) on |phi| <= pi/2
+/// (DLMF 19.25.5), where 1 - m sin^2 = cos^2 + mc sin^2 does not cancel, and
+/// F(phi + j pi) = F(phi) + 2 j K (DLMF 19.2.10).
 template <Scalar T>
 [[nodiscard]] T elliptic_F(T phi, T m, T mc) {
   detail::require_parameter(m, mc);

@@ -1,6 +1,7 @@
 #pragma once
-// The rotation group SO(3): exponential and logarithm, the inverse of the exponential's
-// differential (for Runge-Kutta-Munthe-Kaas), and projection back onto the group.
+/// @file
+/// The rotation group SO(3): exponential and logarithm, the inverse of the exponential's
+/// differential (for Runge-Kutta-Munthe-Kaas), and projection back onto the group.
 
 #include <cmath>
 
@@ -10,15 +11,15 @@
 namespace rigid {
 
 namespace detail {
-// Taylor thresholds: below these the closed forms lose digits to cancellation, and the
-// truncated series (error of order theta^6) is exact to round-off in the scalar type.
+/// Taylor thresholds: below these the closed forms lose digits to cancellation, and the
+/// truncated series (error of order theta^6) is exact to round-off in the scalar type.
 template <typename T>
 T small_angle_squared() {
   return std::sqrt(std::numeric_limits<T>::epsilon());
 }
 }  // namespace detail
 
-// Rodrigues: exp([phi]x) = E + sin(t)/t [phi]x + (1 - cos t)/t^2 [phi]x^2, t = |phi|.
+/// Rodrigues: exp([phi]x) = E + sin(t)/t [phi]x + (1 - cos t)/t^2 [phi]x^2, t = |phi|.
 template <typename T>
 [[nodiscard]] Mat3<T> so3_exp(const Vec3<T>& phi) {
   const T t2 = phi.squaredNorm();
@@ -36,11 +37,11 @@ template <typename T>
   return Mat3<T>::Identity() + a * K + b * (K * K);
 }
 
-// The rotation vector phi with so3_exp(phi) == R, |phi| in [0, pi].
+/// The rotation vector phi with so3_exp(phi) == R, |phi| in [0, pi].
 template <typename T>
 [[nodiscard]] Vec3<T> so3_log(const Mat3<T>& R) {
-  // Through the quaternion: it is well conditioned at every angle, including near pi where
-  // the trace formula loses all digits.
+  /// Through the quaternion: it is well conditioned at every angle, including near pi where
+  /// the trace formula loses all digits.
   Quat<T> q(R);
   if (q.w() < T(0)) q.coeffs() = -q.coeffs();
   const Vec3<T> v = q.vec();
@@ -50,16 +51,16 @@ template <typename T>
   return (angle / s) * v;
 }
 
-// The geodesic distance between two rotations, in radians: |log(A^T B)|.
+/// The geodesic distance between two rotations, in radians: |log(A^T B)|.
 template <typename T>
 [[nodiscard]] T so3_angle_between(const Mat3<T>& A, const Mat3<T>& B) {
   return so3_log<T>(A.transpose() * B).norm();
 }
 
-// dexp^{-1}_phi(u): if R(t) = exp([phi(t)]x) R0 then phi' = dexp^{-1}_phi(w) with w the
-// world angular velocity (Iserles, Munthe-Kaas, Norsett, Zanna 2000, Acta Numerica, §2.3;
-// the closed form on so(3) sums the Bernoulli series).
-//   dexp^{-1}_phi(u) = u - 1/2 phi x u + (1 - (t/2) cot(t/2)) / t^2 * phi x (phi x u)
+/// dexp^{-1}_phi(u): if R(t) = exp([phi(t)]x) R0 then phi' = dexp^{-1}_phi(w) with w the
+/// world angular velocity (Iserles, Munthe-Kaas, Norsett, Zanna 2000, Acta Numerica, §2.3;
+/// the closed form on so(3) sums the Bernoulli series).
+///   dexp^{-1}_phi(u) = u - 1/2 phi x u + (1 - (t/2) cot(t/2)) / t^2 * phi x (phi x u)
 template <typename T>
 [[nodiscard]] Vec3<T> so3_dexp_inv(const Vec3<T>& phi, const Vec3<T>& u) {
   const T t2 = phi.squaredNorm();
@@ -75,18 +76,19 @@ template <typename T>
   return u - T(0.5) * pxu + c * phi.cross(pxu);
 }
 
-// The Cayley map cay(a) = (E - [b]x)^-1 (E + [b]x) = E + 2/(1 + |b|^2) ([b]x + [b]x^2), b = a/2:
-// a rotation by 2 atan(|a|/2) about a, which agrees with exp([a]x) to O(|a|^3) and is
-// orthogonal to round-off without any trigonometric call (Iserles et al. 2000, §8.3).
-// Scaled by 4 to spare the halving, cay(a) = E + s G with G = 4 ([b]x + [b]x^2) =
-// [2a]x + a a^T - |a|^2 E and s = 2 / (4 + |a|^2). G is kept apart from s so that a rotation
-// moves as R + s (R G): the increment keeps its own precision (E + s G rounded first would
-// lose it to the ulp of 1), and R G is formed while s is being divided, which shortens the
-// chain from one step's R to the next (a single body's step is bound by that latency).
+/// The Cayley map cay(a) = (E - [b]x)^-1 (E + [b]x) = E + 2/(1 + |b|^2) ([b]x + [b]x^2), b = a/2:
+/// a rotation by 2 atan(|a|/2) about a, which agrees with exp([a]x) to O(|a|^3) and is
+/// orthogonal to round-off without any trigonometric call (Iserles et al. 2000, §8.3).
+/// Scaled by 4 to spare the halving, cay(a) = E + s G with G = 4 ([b]x + [b]x^2) =
+/// [2a]x + a a^T - |a|^2 E and s = 2 / (4 + |a|^2). G is kept apart from s so that a rotation
+/// moves as R + s (R G): the increment keeps its own precision (E + s G rounded first would
+/// lose it to the ulp of 1), and R G is formed while s is being divided, which shortens the
+/// chain from one step's R to the next (a single body's step is bound by that latency).
 template <typename T>
 struct CayleyFactors {
-  Mat3<T> G;  // 4 ([a/2]x + [a/2]x^2)
-  T s;        // 2 / (4 + |a|^2)
+  Mat3<T> G;  ///< 4 ([a/2]x + [a/2]x^2)
+  T s;        ///< 2 / (4 + |a|^2)
+  /// The factors of cay(a) for the rotation vector a (radians, any frame).
   explicit CayleyFactors(const Vec3<T>& a) {
     const T ax = a.x(), ay = a.y(), az = a.z();
     const T xx = ax * ax, yy = ay * ay, zz = az * az;
@@ -101,6 +103,7 @@ struct CayleyFactors {
   }
 };
 
+/// cay(a) = E + s G, the Cayley rotation of the rotation vector a.
 template <typename T>
 [[nodiscard]] Mat3<T> so3_cayley(const Vec3<T>& a) {
   const CayleyFactors<T> f(a);
@@ -108,9 +111,9 @@ template <typename T>
 }
 
 namespace detail {
-// R + s (A B), entry by entry. At 3x3 Eigen's packet code for the product (shuffles and
-// horizontal adds) has twice the latency of the nine plain dot products, and in a single
-// body's step that latency is the cost.
+/// R + s (A B), entry by entry. At 3x3 Eigen's packet code for the product (shuffles and
+/// horizontal adds) has twice the latency of the nine plain dot products, and in a single
+/// body's step that latency is the cost.
 template <typename T>
 [[nodiscard]] Mat3<T> plus_scaled_product(const Mat3<T>& R, T s, const Mat3<T>& A, const Mat3<T>& B) {
   Mat3<T> out;
@@ -120,12 +123,13 @@ template <typename T>
 }
 }  // namespace detail
 
-// cay(a) R and R cay(a), each as R plus its increment.
+/// cay(a) R, as R plus its increment (a in the world frame).
 template <typename T>
 [[nodiscard]] Mat3<T> so3_cayley_left(const Vec3<T>& a, const Mat3<T>& R) {
   const CayleyFactors<T> f(a);
   return detail::plus_scaled_product(R, f.s, f.G, R);
 }
+/// R cay(a), as R plus its increment (a in R's body frame).
 template <typename T>
 [[nodiscard]] Mat3<T> so3_cayley_right(const Mat3<T>& R, const Vec3<T>& a) {
   const CayleyFactors<T> f(a);
@@ -140,8 +144,8 @@ template <typename T>
 // drifts by |D| ~ 1e-5 at most in practice, so one sweep reaches round-off; the loop guards
 // larger departures and stops as soon as the defect is at the level of round-off.
 namespace detail {
-// The entries of the symmetric D = R^T R - E: column dot products, written out (Eigen's
-// vectorised dot on a 3-vector costs more than the three products it replaces).
+/// The entries of the symmetric D = R^T R - E: column dot products, written out (Eigen's
+/// vectorised dot on a 3-vector costs more than the three products it replaces).
 template <typename T>
 struct Gram3 {
   T d00, d11, d22, d01, d02, d12;
@@ -177,15 +181,15 @@ RIGID_COLD void orthonormalize_sweeps(Mat3<T>& R) {
 }
 }  // namespace detail
 
-// ||R^T R - E||_F: how far a matrix has drifted off the rotation group (the six distinct
-// entries of the symmetric R^T R - E, the off-diagonal ones counted twice).
+/// ||R^T R - E||_F: how far a matrix has drifted off the rotation group (the six distinct
+/// entries of the symmetric R^T R - E, the off-diagonal ones counted twice).
 template <typename T>
 [[nodiscard]] T orthonormality_error(const Mat3<T>& R) {
   return std::sqrt(detail::Gram3<T>(R).frobenius2());
 }
 
-// A step that moves along the group (Cayley, exp) leaves a defect at the level of round-off,
-// so the sweeps run about once in a few hundred steps: the check is inline, the sweeps not.
+/// A step that moves along the group (Cayley, exp) leaves a defect at the level of round-off,
+/// so the sweeps run about once in a few hundred steps: the check is inline, the sweeps not.
 template <typename T>
 void orthonormalize(Mat3<T>& R) {
   const T tolerance = T(16) * std::numeric_limits<T>::epsilon();

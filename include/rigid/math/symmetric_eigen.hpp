@@ -1,10 +1,11 @@
 #pragma once
-// Eigen-decomposition of a small symmetric matrix by the cyclic Jacobi method (Golub and Van
-// Loan, Matrix Computations, 4th ed., §8.5). For the 3x3 inertia tensors and the 4x4 contact
-// blocks the library meets, Jacobi is as fast as a tridiagonal QR and more accurate (relative
-// accuracy in every eigenvalue of a well-scaled matrix), and it costs a fraction of the compile
-// time of Eigen::SelfAdjointEigenSolver, whose Householder machinery is instantiated in every
-// translation unit that includes it.
+/// @file
+/// Eigen-decomposition of a small symmetric matrix by the cyclic Jacobi method (Golub and Van
+/// Loan, Matrix Computations, 4th ed., §8.5). For the 3x3 inertia tensors and the 4x4 contact
+/// blocks the library meets, Jacobi is as fast as a tridiagonal QR and more accurate (relative
+/// accuracy in every eigenvalue of a well-scaled matrix), and it costs a fraction of the compile
+/// time of Eigen::SelfAdjointEigenSolver, whose Householder machinery is instantiated in every
+/// translation unit that includes it.
 
 #include <algorithm>
 #include <cmath>
@@ -14,13 +15,14 @@
 
 namespace rigid {
 
+/// The eigen-decomposition of a symmetric N x N matrix: A = vectors diag(values) vectors^T.
 template <typename T, int N>
 struct SymmetricEigen {
-  Eigen::Matrix<T, N, 1> values;   // ascending
-  Eigen::Matrix<T, N, N> vectors;  // column k belongs to values[k]; orthonormal, det +1 or -1
+  Eigen::Matrix<T, N, 1> values;   ///< ascending
+  Eigen::Matrix<T, N, N> vectors;  ///< column k belongs to values[k]; orthonormal, det +1 or -1
 };
 
-// A must be symmetric (only its upper triangle is read) and finite.
+/// A must be symmetric (only its upper triangle is read) and finite.
 template <typename T, int N>
 [[nodiscard]] SymmetricEigen<T, N> symmetric_eigen(const Eigen::Matrix<T, N, N>& A_in) {
   Eigen::Matrix<T, N, N> A = A_in.template selfadjointView<Eigen::Upper>();

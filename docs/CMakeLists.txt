@@ -1,0 +1,39 @@
+# The API reference from the headers (Doxygen; Debian's doxygen): target `docs` writes
+# <build>/docs/html, and the test `docs: the API reference builds without a warning` (label
+# docs) runs the same with every warning an error, undocumented public API included.
+find_package(Doxygen QUIET)
+if(NOT DOXYGEN_FOUND)
+  message(STATUS "rigid: doxygen not found, no docs target (Debian: doxygen)")
+  return()
+endif()
+
+# The headers whose every public type and function has its one line (what it is, units,
+# frames). A header joins this list when it is complete; the rest are listed below it so that
+# the gap is visible, not hidden.
+set(RIGID_DOCUMENTED_HEADERS
+  core.hpp rigid.hpp collision.hpp io.hpp version.hpp error.hpp
+  math/types.hpp math/skew.hpp math/quaternion.hpp math/so3.hpp math/symmetric_eigen.hpp math/elliptic.hpp
+  body/state.hpp body/orientation.hpp body/mass_properties.hpp body/derived.hpp body/forces.hpp
+)
+# Not yet complete (documented in plain // comments, not yet as Doxygen comments):
+#   integrate/*, collision/* (but collision.hpp), debug/*, mesh/*, io/*, response/*, world/*
+
+set(RIGID_DOCS_OUTPUT ${CMAKE_CURRENT_BINARY_DIR})
+set(RIGID_DOCS_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/api.md ${CMAKE_CURRENT_SOURCE_DIR}/namespaces.dox")
+foreach(header IN LISTS RIGID_DOCUMENTED_HEADERS)
+  string(APPEND RIGID_DOCS_INPUT " ${PROJECT_SOURCE_DIR}/include/rigid/${header}")
+endforeach()
+configure_file(Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+
+add_custom_target(docs
+  COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE} -DDOXYFILE=${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+          -DLOG=${RIGID_DOCS_OUTPUT}/warnings.log -P ${CMAKE_CURRENT_SOURCE_DIR}/run_doxygen.cmake
+  COMMENT "API reference: ${RIGID_DOCS_OUTPUT}/html/index.html"
+  VERBATIM)
+
+if(RIGID_BUILD_TESTS)
+  add_test(NAME "docs: the API reference builds without a warning"
+           COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE} -DDOXYFILE=${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                   -DLOG=${RIGID_DOCS_OUTPUT}/warnings.log -P ${CMAKE_CURRENT_SOURCE_DIR}/run_doxygen.cmake)
+  set_tests_properties("docs: the API reference builds without a warning" PROPERTIES LABELS docs)
+endif()

@@ -14,6 +14,12 @@ set(RIGID_DOCUMENTED_HEADERS
   core.hpp rigid.hpp collision.hpp io.hpp version.hpp error.hpp
   math/types.hpp math/skew.hpp math/quaternion.hpp math/so3.hpp math/symmetric_eigen.hpp math/elliptic.hpp
   body/state.hpp body/orientation.hpp body/mass_properties.hpp body/derived.hpp body/forces.hpp
+  integrate/all.hpp integrate/butcher_tableau.hpp integrate/exact_free.hpp integrate/gyroscopic_implicit_euler.hpp
+  integrate/integrator.hpp integrate/lie_runge_kutta.hpp integrate/load_splitting.hpp integrate/runge_kutta.hpp
+  integrate/semi_implicit_euler.hpp integrate/splitting.hpp integrate/step_common.hpp integrate/torque_free_solution.hpp
+  collision/contact.hpp collision/pose.hpp collision/shapes.hpp collision/mass.hpp collision/manifold.hpp
+  collision/time_of_impact.hpp collision/broad_phase.hpp collision/collider.hpp
+  debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
 )
 # Not yet complete (documented in plain // comments, not yet as Doxygen comments):
 #   integrate/*, collision/* (but collision.hpp), debug/*, mesh/*, io/*, response/*, world/*

@@ -1,19 +1,20 @@
 #pragma once
-// The broad phase: an incremental FCL DynamicAABBTreeCollisionManager over the bounded bodies,
-// and the (few) half-spaces tested against each body's box directly — an infinite box in the
-// tree would poison its surface-area heuristic with inf - inf.
-//
-// A pair is a candidate only if it can matter:
-//   - at least one of the two is dynamic (static-static, static-kinematic and
-//     kinematic-kinematic pairs get no response, so they are never tested), and
-//   - at least one of the two is awake and not static (sleeping-sleeping and
-//     sleeping-static pairs are never tested; a body that wakes is tested again), and
-//   - their collision filters accept each other: (a.group & b.mask) && (b.group & a.mask).
-// Boxes are FCL's world AABBs grown by the contact margin, so every pair the narrow phase
-// would report within the margin is a candidate.
-//
-// update() refits only the bodies whose pose changed since the last query (the manager's
-// incremental update), then rebalances the tree as FCL sees fit.
+/// @file
+/// The broad phase: an incremental FCL DynamicAABBTreeCollisionManager over the bounded bodies,
+/// and the (few) half-spaces tested against each body's box directly — an infinite box in the
+/// tree would poison its surface-area heuristic with inf - inf.
+///
+/// A pair is a candidate only if it can matter:
+///   - at least one of the two is dynamic (static-static, static-kinematic and
+///     kinematic-kinematic pairs get no response, so they are never tested), and
+///   - at least one of the two is awake and not static (sleeping-sleeping and
+///     sleeping-static pairs are never tested; a body that wakes is tested again), and
+///   - their collision filters accept each other: (a.group & b.mask) && (b.group & a.mask).
+/// Boxes are FCL's world AABBs grown by the contact margin, so every pair the narrow phase
+/// would report within the margin is a candidate.
+///
+/// update() refits only the bodies whose pose changed since the last query (the manager's
+/// incremental update), then rebalances the tree as FCL sees fit.
 
 #include <algorithm>
 #include <cstdint>
@@ -27,43 +28,59 @@
 
 namespace rigid {
 
+/// How a body moves, for pairing: dynamic bodies pair with anything, others only with dynamic ones.
 enum class Motion : std::uint8_t { dynamic, kinematic, fixed };
 
+/// Collision groups and masks: two bodies may collide if each one's mask has a group of the other.
 struct CollisionFilter {
-  std::uint32_t group = 1;                                      // the groups this body is in
-  std::uint32_t mask = std::numeric_limits<std::uint32_t>::max();  // the groups it collides with
+  std::uint32_t group = 1;                                      ///< the groups this body is in
+  std::uint32_t mask = std::numeric_limits<std::uint32_t>::max();  ///< the groups it collides with
+  /// This mask has one of other's groups.
   [[nodiscard]] bool accepts(const CollisionFilter& other) const { return (mask & other.group) != 0; }
 };
 
+/// A candidate pair of body ids, ordered.
 struct BodyPair {
-  BodyId a, b;  // a < b
+  BodyId a;  ///< the smaller id
+  BodyId b;  ///< the larger id
+  /// Equal ids.
   friend bool operator==(const BodyPair&, const BodyPair&) = default;
+  /// Ordered by a, then b.
   friend auto operator<=>(const BodyPair&, const BodyPair&) = default;
 };
 
+/// What the broad phase knows of a body besides its geometry.
 struct BroadPhaseBody {
+  /// dynamic, kinematic or fixed.
   Motion motion = Motion::dynamic;
+  /// A sleeping body pairs only with awake dynamic ones.
   bool sleeping = false;
+  /// Its groups and mask.
   CollisionFilter filter{};
+  /// Moving and awake.
   [[nodiscard]] bool active() const { return motion != Motion::fixed && !sleeping; }
 };
 
-// The rule above, for any two bodies (also what a brute-force reference uses).
+/// The rule above, for any two bodies (also what a brute-force reference uses).
 [[nodiscard]] inline bool may_collide(const BroadPhaseBody& x, const BroadPhaseBody& y) {
   return (x.motion == Motion::dynamic || y.motion == Motion::dynamic) && (x.active() || y.active()) &&
          x.filter.accepts(y.filter) && y.filter.accepts(x.filter);
 }
 
+/// An FCL dynamic AABB tree over the bodies: candidate pairs each step, then their contacts.
 template <Scalar T>
 class BroadPhase {
  public:
+  /// margin (m): boxes are inflated by it, so pairs within it are found (speculative contacts).
   explicit BroadPhase(T margin = ContactOptions<T>{}.margin) : margin_(double(margin)) {
     if (!(margin >= T(0)) || !std::isfinite(margin))
       throw InvalidArgument(detail::concat("broad-phase margin must be finite and >= 0, got ", margin));
   }
+  /// margin (m): boxes are inflated by it, so pairs within it are found (speculative contacts).
   BroadPhase(const BroadPhase&) = delete;
   BroadPhase& operator=(const BroadPhase&) = delete;
 
+  /// Adds body id with its collider at pose (world); throws InvalidArgument if id is taken.
   void add(BodyId id, const Collider<T>& collider, const Pose<T>& pose, BroadPhaseBody props = {}) {
     if (slot_of_.count(id)) throw InvalidArgument(detail::concat("body ", id, " is already in the broad phase"));
     require_valid_pose(pose, "pose of a body added to the broad phase");
@@ -90,6 +107,7 @@ class BroadPhase {
     ++count_;
   }
 
+  /// Removes body id.
   void remove(BodyId id) {
     const std::uint32_t slot = slot_at(id);
     Entry& e = entries_[slot];
@@ -102,6 +120,7 @@ class BroadPhase {
     --count_;
   }
 
+  /// Moves body id to pose (world).
   void set_pose(BodyId id, const Pose<T>& pose) {
     require_valid_pose(pose, "pose given to the broad phase");
     const std::uint32_t slot = slot_at(id);
@@ -110,21 +129,29 @@ class BroadPhase {
     e.object->setTransform(detail::to_fcl(pose));
     if (!e.dirty) e.dirty = true, dirty_.push_back(slot);
   }
+  /// Marks body id asleep or awake.
   void set_sleeping(BodyId id, bool sleeping) { entries_[slot_at(id)].props.sleeping = sleeping; }
+  /// Changes how body id moves.
   void set_motion(BodyId id, Motion m) {
     Entry& e = entries_[slot_at(id)];
     if (!e.bounded && m == Motion::dynamic) throw InvalidArgument("a half-space cannot be dynamic");
     e.props.motion = m;
   }
+  /// Changes body id's groups and mask.
   void set_filter(BodyId id, CollisionFilter f) { entries_[slot_at(id)].props.filter = f; }
 
+  /// The number of bodies.
   [[nodiscard]] std::size_t size() const { return count_; }
+  /// Body id is in the broad phase.
   [[nodiscard]] bool contains(BodyId id) const { return slot_of_.count(id) != 0; }
+  /// Body id's motion, sleeping flag and filter.
   [[nodiscard]] const BroadPhaseBody& properties(BodyId id) const { return entries_[slot_at(id)].props; }
+  /// Body id's pose (world).
   [[nodiscard]] const Pose<T>& pose(BodyId id) const { return entries_[slot_at(id)].pose; }
+  /// Body id's collider.
   [[nodiscard]] const Collider<T>& collider(BodyId id) const { return *entries_[slot_at(id)].collider; }
 
-  // Refits the boxes of the bodies moved since the last call.
+  /// Refits the boxes of the bodies moved since the last call.
   void update() {
     if (!dirty_.empty()) {
       thread_local std::vector<fcl::CollisionObjectd*> moved;
@@ -141,8 +168,8 @@ class BroadPhase {
     manager_.setup();
   }
 
-  // Candidate pairs, each once with a < b, sorted (so the order is deterministic). Replaces
-  // the contents of `out`.
+  /// Candidate pairs, each once with a < b, sorted (so the order is deterministic). Replaces
+  /// the contents of `out`.
   void candidate_pairs(std::vector<BodyPair>& out) {
     update();
     out.clear();
@@ -168,8 +195,8 @@ class BroadPhase {
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
 
-  // Broad phase then narrow phase: every contact of every candidate pair, appended to `out`
-  // (cleared first). Body A of each contact is the pair's smaller id.
+  /// Broad phase then narrow phase: every contact of every candidate pair, appended to `out`
+  /// (cleared first). Body A of each contact is the pair's smaller id.
   void contacts(std::vector<Contact<T>>& out, const ContactOptions<T>& options = {}) {
     candidate_pairs(pairs_);
     out.clear();
@@ -179,11 +206,12 @@ class BroadPhase {
       append_contacts(*a.collider, a.pose, a.id, *b.collider, b.pose, b.id, out, options);
     }
   }
+  /// The candidate pairs of the last query, ordered.
   [[nodiscard]] const std::vector<BodyPair>& last_pairs() const { return pairs_; }
 
  private:
-  // FCL keeps the world box in a protected member; this lets the broad phase grow it by the
-  // contact margin after FCL has computed it.
+  /// FCL keeps the world box in a protected member; this lets the broad phase grow it by the
+  /// contact margin after FCL has computed it.
   struct Object : fcl::CollisionObjectd {
     using fcl::CollisionObjectd::CollisionObjectd;
     void refit(double margin) {

@@ -1,18 +1,19 @@
 #pragma once
-// The bridge to FCL: a Collider is a Shape plus the FCL geometry built from it once (BVH for
-// a mesh, fcl::Convex for a hull). FCL works in double here whatever T is — libccd, which FCL
-// uses for GJK/EPA, is double only — so every value crosses this file converted.
-//
-// fcl_contacts() is the ONE place where FCL's contact convention is turned into ours:
-// FCL's normal points from contact.o1 into contact.o2, and for shape-vs-mesh pairs FCL swaps
-// the objects (o1 is then the mesh), so the orientation is decided by comparing contact.o1
-// with our body A's geometry, never by argument order. Ours: from B to A (docs/conventions.md,
-// "The contact convention").
-//
-// Measured on Debian's FCL 0.7 / libccd 2.1: only the GJK solver GST_LIBCCD gives usable
-// depths and normals (GST_INDEP returned negative depths and normals in the wrong frame), and
-// libccd's EPA has returned a NaN normal (libccd issue 25), so every value is checked before it
-// is used and a contact with a non-finite or degenerate value is dropped.
+/// @file
+/// The bridge to FCL: a Collider is a Shape plus the FCL geometry built from it once (BVH for
+/// a mesh, fcl::Convex for a hull). FCL works in double here whatever T is — libccd, which FCL
+/// uses for GJK/EPA, is double only — so every value crosses this file converted.
+///
+/// fcl_contacts() is the ONE place where FCL's contact convention is turned into ours:
+/// FCL's normal points from contact.o1 into contact.o2, and for shape-vs-mesh pairs FCL swaps
+/// the objects (o1 is then the mesh), so the orientation is decided by comparing contact.o1
+/// with our body A's geometry, never by argument order. Ours: from B to A (docs/conventions.md,
+/// "The contact convention").
+///
+/// Measured on Debian's FCL 0.7 / libccd 2.1: only the GJK solver GST_LIBCCD gives usable
+/// depths and normals (GST_INDEP returned negative depths and normals in the wrong frame), and
+/// libccd's EPA has returned a NaN normal (libccd issue 25), so every value is checked before it
+/// is used and a contact with a non-finite or degenerate value is dropped.
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +41,8 @@ template <Scalar T>
   return tf;
 }
 
-// Whether every vertex lies on the inner side of every triangle's plane (to a relative
-// tolerance): O(V F), once per mesh.
+/// Whether every vertex lies on the inner side of every triangle's plane (to a relative
+/// tolerance): O(V F), once per mesh.
 template <Scalar T>
 [[nodiscard]] bool mesh_is_convex(const TriangleMesh<T>& m) {
   T scale = 0;
@@ -117,9 +118,11 @@ template <Scalar T>
 
 }  // namespace detail
 
+/// A shape with its FCL geometry, built once and shared by every copy.
 template <Scalar T>
 class Collider {
  public:
+  /// Builds the FCL geometry of shape (body frame, m).
   explicit Collider(Shape<T> shape)
       : shape_(std::move(shape)), geometry_(detail::make_fcl_geometry<T>(shape_)),
         convex_(kind() != ShapeKind::half_space &&
@@ -127,24 +130,27 @@ class Collider {
     if (kind() == ShapeKind::mesh && !convex_) build_neighbours(*std::get<Mesh<T>>(shape_).data);
   }
 
+  /// The shape, in body coordinates.
   [[nodiscard]] const Shape<T>& shape() const { return shape_; }
+  /// Which alternative the shape is.
   [[nodiscard]] ShapeKind kind() const { return rigid::kind(shape_); }
-  // Shared so that the broad phase's fcl::CollisionObject and every copy of this collider use
-  // one geometry (one BVH per mesh).
+  /// Shared so that the broad phase's fcl::CollisionObject and every copy of this collider use
+  /// one geometry (one BVH per mesh).
   [[nodiscard]] const std::shared_ptr<fcl::CollisionGeometryd>& geometry() const { return geometry_; }
-  // A bounded convex solid (every primitive but the half-space, a hull, a convex mesh): FCL
-  // handles it with GJK/EPA, and the narrow phase can clip a manifold for it.
+  /// A bounded convex solid (every primitive but the half-space, a hull, a convex mesh): FCL
+  /// handles it with GJK/EPA, and the narrow phase can clip a manifold for it.
   [[nodiscard]] bool convex() const { return convex_; }
 
-  // For a non-convex mesh: the triangles sharing a vertex with triangle t (t included), in
-  // [begin, end). The narrow phase widens FCL's crossing triangles by these, so that the
-  // triangle under a body's corner is seen where the body does not cross it.
+  /// For a non-convex mesh: the triangles sharing a vertex with triangle t (t included), in
+  /// [begin, end). The narrow phase widens FCL's crossing triangles by these, so that the
+  /// triangle under a body's corner is seen where the body does not cross it.
   [[nodiscard]] std::pair<const int*, const int*> neighbours(int t) const {
     const auto& off = neighbours_->first;
     const auto& idx = neighbours_->second;
     const auto i = static_cast<std::size_t>(t);
     return {idx.data() + off[i], idx.data() + off[i + 1]};
   }
+  /// neighbours() is available (a non-convex mesh).
   [[nodiscard]] bool has_neighbours() const { return neighbours_ != nullptr; }
 
  private:
@@ -183,8 +189,8 @@ class Collider {
 
 namespace detail {
 
-// How many contacts FCL may report for one pair. Box-box gives up to 8 (a manifold); the
-// triangle queries for a mesh need one per triangle (pair) in contact.
+/// How many contacts FCL may report for one pair. Box-box gives up to 8 (a manifold); the
+/// triangle queries for a mesh need one per triangle (pair) in contact.
 inline constexpr std::size_t fcl_max_contacts = 64;
 inline constexpr std::size_t fcl_max_triangle_pairs = std::size_t(1) << 16;
 
@@ -194,8 +200,8 @@ inline fcl::CollisionRequestd fcl_collision_request(std::size_t max_contacts = f
   return request;
 }
 
-// Appends FCL's contacts for (a at pa, b at pb) in our convention (normal B -> A). The FCL
-// result object is reused per thread, so the hot path does not allocate once warmed up.
+/// Appends FCL's contacts for (a at pa, b at pb) in our convention (normal B -> A). The FCL
+/// result object is reused per thread, so the hot path does not allocate once warmed up.
 template <Scalar T>
 std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
                          const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out) {
@@ -232,8 +238,8 @@ std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, c
   return out.size() - before;
 }
 
-// The primitive pairs FCL finds in contact: (triangle of A, triangle of B), -1 on a side that
-// is not a triangle mesh. Orientation by contact.o1, as in fcl_contacts.
+/// The primitive pairs FCL finds in contact: (triangle of A, triangle of B), -1 on a side that
+/// is not a triangle mesh. Orientation by contact.o1, as in fcl_contacts.
 template <Scalar T>
 void fcl_primitive_pairs(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b, const Pose<T>& pb,
                          std::vector<std::pair<int, int>>& pairs) {
@@ -251,10 +257,10 @@ void fcl_primitive_pairs(const Collider<T>& a, const Pose<T>& pa, const Collider
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 }
 
-// Two shapes FCL's collide() did not report: if GJK says they are within `margin` (also
-// exactly touching, where GJK/EPA may go either way), one contact of depth 0. For touching
-// shapes the nearest points coincide and give no direction, so A is first moved away from B
-// along the line between their origins by 2 margin, and the normal is taken there.
+/// Two shapes FCL's collide() did not report: if GJK says they are within `margin` (also
+/// exactly touching, where GJK/EPA may go either way), one contact of depth 0. For touching
+/// shapes the nearest points coincide and give no direction, so A is first moved away from B
+/// along the line between their origins by 2 margin, and the normal is taken there.
 template <Scalar T>
 bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b, const Pose<T>& pb,
                         BodyId id_b, double margin, std::vector<Contact<T>>& out) {
@@ -298,8 +304,8 @@ bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, co
   return true;
 }
 
-// The Euclidean distance between two separated shapes, or a value <= 0 if they overlap
-// (then it is not a penetration depth). Returns NaN if FCL produced nothing usable.
+/// The Euclidean distance between two separated shapes, or a value <= 0 if they overlap
+/// (then it is not a penetration depth). Returns NaN if FCL produced nothing usable.
 template <Scalar T>
 [[nodiscard]] double fcl_distance(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b, const Pose<T>& pb) {
   fcl::DistanceRequestd request;

@@ -1,8 +1,9 @@
 #pragma once
-// One contact point between two bodies, in the convention of docs/conventions.md ("The contact
-// convention"): the normal is a
-// unit vector pointing from body B towards body A, and depth >= 0 is the penetration along it.
-// This header needs only Eigen, so the response code can use contacts without FCL.
+/// @file
+/// One contact point between two bodies, in the convention of docs/conventions.md ("The contact
+/// convention"): the normal is a
+/// unit vector pointing from body B towards body A, and depth >= 0 is the penetration along it.
+/// This header needs only Eigen, so the response code can use contacts without FCL.
 
 #include <cstdint>
 
@@ -10,17 +11,24 @@
 
 namespace rigid {
 
+/// A body's id: its index in a World or a BroadPhase, valid for the owner's life.
 using BodyId = std::uint32_t;
 
+/// One contact point: normal from B towards A, depth >= 0 (docs/conventions.md).
 template <Scalar T>
 struct Contact {
+  /// Body A, the one the normal points towards.
   BodyId body_a{};
+  /// Body B.
   BodyId body_b{};
+  /// The contact point (world frame, m).
   Vec3<T> point_world = Vec3<T>::Zero();
-  Vec3<T> normal_world = Vec3<T>::UnitZ();  // unit, from B towards A
-  T depth{};                                // >= 0
+  Vec3<T> normal_world = Vec3<T>::UnitZ();  ///< unit, from B towards A
+  T depth{};                                ///< >= 0
   // Signed distance of the surfaces along the normal: -depth when they overlap, the gap when a
   // detector reports surfaces that are apart but within its margin (speculative contacts).
+  /// Signed distance of the surfaces along the normal (m): -depth when they overlap, the gap
+  /// when a detector reports surfaces that are apart but within its margin (speculative contacts).
   T separation{};
 };
 

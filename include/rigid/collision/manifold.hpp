@@ -1,13 +1,14 @@
 #pragma once
-// Contact manifolds by feature clipping, for convex pairs where FCL's GJK/EPA gives a single
-// point (box-cylinder, cylinder-cylinder, hull-box, ...). Given the contact normal n (B -> A),
-// take the feature of A most extreme along -n and of B along +n (a face polygon, an edge
-// segment or a point), project both onto the plane orthogonal to n, clip one against the
-// other (Sutherland and Hodgman 1974, "Reentrant polygon clipping", CACM 17), and measure at
-// every clipped point the gap between the two surfaces along n. This is the usual reference /
-// incident face construction (e.g. Ericson, "Real-Time Collision Detection", 2005, §5.x, and
-// the box-box clipping of ODE): the points are exact for polyhedral features, the depths are
-// exact for flat features, and a cylinder cap is its inscribed regular K-gon.
+/// @file
+/// Contact manifolds by feature clipping, for convex pairs where FCL's GJK/EPA gives a single
+/// point (box-cylinder, cylinder-cylinder, hull-box, ...). Given the contact normal n (B -> A),
+/// take the feature of A most extreme along -n and of B along +n (a face polygon, an edge
+/// segment or a point), project both onto the plane orthogonal to n, clip one against the
+/// other (Sutherland and Hodgman 1974, "Reentrant polygon clipping", CACM 17), and measure at
+/// every clipped point the gap between the two surfaces along n. This is the usual reference /
+/// incident face construction (e.g. Ericson, "Real-Time Collision Detection", 2005, §5.x, and
+/// the box-box clipping of ODE): the points are exact for polyhedral features, the depths are
+/// exact for flat features, and a cylinder cap is its inscribed regular K-gon.
 
 #include <algorithm>
 #include <array>
@@ -21,8 +22,8 @@ namespace rigid::detail {
 
 template <Scalar T>
 struct Feature {
-  // World points; for a polygon (>= 3) counter-clockwise about the feature's outward normal
-  // after sort_polygon. At most 2 points: an edge or a point.
+  /// World points; for a polygon (>= 3) counter-clockwise about the feature's outward normal
+  /// after sort_polygon. At most 2 points: an edge or a point.
   static constexpr int max_points = 32;
   std::array<Vec3<T>, max_points> points;
   int count = 0;
@@ -31,13 +32,13 @@ struct Feature {
   }
 };
 
-// The cosine test for "this feature faces the direction": within about 1.1 degrees.
+/// The cosine test for "this feature faces the direction": within about 1.1 degrees.
 template <Scalar T>
 constexpr T feature_sin_tolerance() {
   return T(0.02);
 }
 
-// The feature of `shape` at `pose` most extreme along the world direction d (unit).
+/// The feature of `shape` at `pose` most extreme along the world direction d (unit).
 template <Scalar T>
 void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& d, int rim_points, Feature<T>& f) {
   f.count = 0;
@@ -119,11 +120,11 @@ void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& 
 template <Scalar T>
 struct Point2 {
   T u, v;
-  Vec3<T> p3;  // the 3D point on the feature it came from
+  Vec3<T> p3;  ///< the 3D point on the feature it came from
 };
 
-// A polygon in the contact plane, fixed capacity (no allocation per contact): clipping a
-// K-gon by an M-gon gives at most K + M vertices.
+/// A polygon in the contact plane, fixed capacity (no allocation per contact): clipping a
+/// K-gon by an M-gon gives at most K + M vertices.
 template <Scalar T>
 struct Poly {
   std::array<Point2<T>, 2 * Feature<T>::max_points> p;
@@ -141,7 +142,7 @@ struct Poly {
   auto end() const { return p.begin() + static_cast<std::ptrdiff_t>(n); }
 };
 
-// Orders a polygon counter-clockwise in (u, v).
+/// Orders a polygon counter-clockwise in (u, v).
 template <Scalar T>
 void sort_ccw(Poly<T>& poly) {
   T cu = 0, cv = 0;
@@ -152,8 +153,8 @@ void sort_ccw(Poly<T>& poly) {
   });
 }
 
-// Height along n of the plane through a polygon feature, above the lateral position of x:
-// the surface point x + t n with (x + t n - q) . m = 0.
+/// Height along n of the plane through a polygon feature, above the lateral position of x:
+/// the surface point x + t n with (x + t n - q) . m = 0.
 template <Scalar T>
 bool plane_height(const Poly<T>& poly, const Vec3<T>& n, const Vec3<T>& x, T& height) {
   Vec3<T> m = Vec3<T>::Zero(), q = Vec3<T>::Zero();
@@ -170,10 +171,10 @@ bool plane_height(const Poly<T>& poly, const Vec3<T>& n, const Vec3<T>& x, T& he
   return true;
 }
 
-// Builds the manifold: if the surfaces are within `margin` at some clipped point, emit(point,
-// depth) for each clipped point where they are within max(margin, reach) (depth < 0: apart).
-// Returns false when the features do not give one (point features, crossing edges, nothing
-// within the margin): the caller keeps its single contact then.
+/// Builds the manifold: if the surfaces are within `margin` at some clipped point, emit(point,
+/// depth) for each clipped point where they are within max(margin, reach) (depth < 0: apart).
+/// Returns false when the features do not give one (point features, crossing edges, nothing
+/// within the margin): the caller keeps its single contact then.
 template <Scalar T, typename Emit>
 bool clip_features(const Feature<T>& fa, const Feature<T>& fb, const Vec3<T>& n, T margin, T reach, Emit&& emit) {
   if (fa.count < 3 && fb.count < 3) return false;

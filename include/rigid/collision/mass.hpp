@@ -1,12 +1,13 @@
 #pragma once
-// Mass properties of a shape from a density or a total mass.
-//
-// The primitives use the closed forms of MassProperties (centred, axes along the body axes).
-// A convex hull or a closed mesh uses the mesh module's exact polyhedral integrals
-// (mesh/mass_properties.hpp), which validate the surface first.
-//
-// A half-space is infinite: it has no mass, and asking for it is an error (use it for static
-// bodies only).
+/// @file
+/// Mass properties of a shape from a density or a total mass.
+///
+/// The primitives use the closed forms of MassProperties (centred, axes along the body axes).
+/// A convex hull or a closed mesh uses the mesh module's exact polyhedral integrals
+/// (mesh/mass_properties.hpp), which validate the surface first.
+///
+/// A half-space is infinite: it has no mass, and asking for it is an error (use it for static
+/// bodies only).
 
 #include <algorithm>
 #include <numbers>
@@ -17,29 +18,32 @@
 
 namespace rigid {
 
+/// A density (kg/m^3), to give a shape its mass properties.
 template <Scalar T>
 struct Density {
-  T value;  // kg / m^3
+  T value;  ///< kg / m^3
 };
+/// A total mass (kg), to give a shape its mass properties.
 template <Scalar T>
 struct TotalMass {
-  T value;  // kg
+  T value;  ///< kg
 };
 
+/// A shape's mass properties, its centre of mass and its volume.
 template <Scalar T>
 struct ShapeMassProperties {
-  MassProperties<T> properties;  // about centre_of_mass, in body axes
-  Vec3<T> centre_of_mass;        // body frame; zero for the primitives. A body's frame must sit at
-                                 // its centre of mass (docs/conventions.md): shift the vertices by
-                                 // -centre_of_mass (recentred() below) before using the shape.
-  T volume;
+  MassProperties<T> properties;  ///< about centre_of_mass, in body axes
+  Vec3<T> centre_of_mass;        ///< body frame; zero for the primitives. A body's frame must sit at
+                                 ///< its centre of mass (docs/conventions.md): shift the vertices by
+                                 ///< -centre_of_mass (recentred() below) before using the shape.
+  T volume;  ///< m^3
 };
 
 namespace detail {
 
-// A hull or mesh is integrated by the mesh module, which validates it first (closed,
-// manifold, consistently and outward wound, non-degenerate) and integrates about a point
-// near the centroid; at unit density its mass is the volume.
+/// A hull or mesh is integrated by the mesh module, which validates it first (closed,
+/// manifold, consistently and outward wound, non-degenerate) and integrates about a point
+/// near the centroid; at unit density its mass is the volume.
 template <Scalar T>
 [[nodiscard]] MeshMassProperties<T> unit_density_properties(const Shape<T>& shape) {
   return std::visit(
@@ -57,6 +61,7 @@ template <Scalar T>
 
 }  // namespace detail
 
+/// The volume of shape (m^3); infinity for a half-space.
 template <Scalar T>
 [[nodiscard]] T volume(const Shape<T>& shape) {
   constexpr T pi = std::numbers::pi_v<T>;
@@ -74,6 +79,7 @@ template <Scalar T>
       shape);
 }
 
+/// The mass properties of shape as a uniform solid of total mass m.
 template <Scalar T>
 [[nodiscard]] ShapeMassProperties<T> mass_properties(const Shape<T>& shape, TotalMass<T> m) {
   return std::visit(
@@ -101,6 +107,7 @@ template <Scalar T>
       shape);
 }
 
+/// The mass properties of shape as a uniform solid of density rho.
 template <Scalar T>
 [[nodiscard]] ShapeMassProperties<T> mass_properties(const Shape<T>& shape, Density<T> rho) {
   if (!(rho.value > T(0)) || !std::isfinite(rho.value))
@@ -108,10 +115,10 @@ template <Scalar T>
   return mass_properties(shape, TotalMass<T>{rho.value * volume(shape)});
 }
 
-// The same hull or mesh with its vertices shifted by -offset (so that passing the
-// centre_of_mass of mass_properties puts the body origin at the centre of mass). Primitives
-// are returned as they are when offset is zero and rejected otherwise (they are centred by
-// definition).
+/// The same hull or mesh with its vertices shifted by -offset (so that passing the
+/// centre_of_mass of mass_properties puts the body origin at the centre of mass). Primitives
+/// are returned as they are when offset is zero and rejected otherwise (they are centred by
+/// definition).
 template <Scalar T>
 [[nodiscard]] Shape<T> recentred(const Shape<T>& shape, const Vec3<T>& offset) {
   if (!offset.allFinite())

@@ -1,18 +1,19 @@
 #pragma once
-// The collision shapes, in body coordinates (origin at the centre of mass for the solid
-// primitives; axes of symmetry along body z). Eigen only: the FCL geometry for a shape is
-// built by rigid/collision/collider.hpp.
-//
-//   Sphere      radius
-//   Box         full side lengths along body x, y, z (as MassProperties::solid_box)
-//   Capsule     radius and the length of its cylindrical part, axis z (as solid_capsule)
-//   Cylinder    radius and full height, axis z (as solid_cylinder)
-//   HalfSpace   the solid {r : normal . r <= offset}; infinite, so only for static bodies
-//   ConvexHull  the convex hull of a point set (rigid/collision/convex_hull.hpp builds it)
-//   Mesh        a closed triangle mesh (rigid::TriangleMesh), shared, not copied
-//
-// Hull and mesh data sit behind shared_ptr<const ...> so that a Shape is cheap to copy and
-// many bodies can share one mesh.
+/// @file
+/// The collision shapes, in body coordinates (origin at the centre of mass for the solid
+/// primitives; axes of symmetry along body z). Eigen only: the FCL geometry for a shape is
+/// built by rigid/collision/collider.hpp.
+///
+///   Sphere      radius
+///   Box         full side lengths along body x, y, z (as MassProperties::solid_box)
+///   Capsule     radius and the length of its cylindrical part, axis z (as solid_capsule)
+///   Cylinder    radius and full height, axis z (as solid_cylinder)
+///   HalfSpace   the solid {r : normal . r <= offset}; infinite, so only for static bodies
+///   ConvexHull  the convex hull of a point set (rigid/collision/convex_hull.hpp builds it)
+///   Mesh        a closed triangle mesh (rigid::TriangleMesh), shared, not copied
+///
+/// Hull and mesh data sit behind shared_ptr<const ...> so that a Shape is cheap to copy and
+/// many bodies can share one mesh.
 
 #include <algorithm>
 #include <array>
@@ -37,26 +38,36 @@ void require_positive_length(T value, const char* what) {
 }
 }  // namespace detail
 
+/// A sphere about the body origin.
 template <Scalar T>
 struct Sphere {
+  /// m, > 0.
   T radius;
+  /// Throws InvalidArgument unless r is finite and > 0.
   explicit Sphere(T r) : radius(r) { detail::require_positive_length(r, "sphere radius"); }
 };
 
+/// A box centred on the body origin, edges along the body axes.
 template <Scalar T>
 struct Box {
-  Vec3<T> sides;  // full edge lengths
+  Vec3<T> sides;  ///< full edge lengths
+  /// Full edge lengths s (m); throws InvalidArgument unless each is finite and > 0.
   explicit Box(const Vec3<T>& s) : sides(s) {
     for (int k = 0; k < 3; ++k) detail::require_positive_length(s[k], "box side length");
   }
+  /// Full edge lengths along body x, y, z (m).
   Box(T sx, T sy, T sz) : Box(Vec3<T>(sx, sy, sz)) {}
+  /// Half the edge lengths (m).
   [[nodiscard]] Vec3<T> half_extents() const { return T(0.5) * sides; }
 };
 
+/// A capsule along body z: a cylinder capped by two hemispheres, centred on the origin.
 template <Scalar T>
 struct Capsule {
+  /// m, > 0.
   T radius;
-  T cylinder_height;  // the segment between the two hemisphere centres, >= 0
+  T cylinder_height;  ///< the segment between the two hemisphere centres, >= 0
+  /// Radius r > 0 and cylinder height h >= 0 (m).
   Capsule(T r, T h) : radius(r), cylinder_height(h) {
     detail::require_positive_length(r, "capsule radius");
     if (!(h >= T(0)) || !std::isfinite(h))
@@ -64,20 +75,26 @@ struct Capsule {
   }
 };
 
+/// A solid cylinder along body z, centred on the origin.
 template <Scalar T>
 struct Cylinder {
+  /// m, > 0.
   T radius;
+  /// The full length along z (m), > 0.
   T height;
+  /// Radius r and full height h (m), both > 0.
   Cylinder(T r, T h) : radius(r), height(h) {
     detail::require_positive_length(r, "cylinder radius");
     detail::require_positive_length(h, "cylinder height");
   }
 };
 
+/// The solid half-space normal . r <= offset (the ground, a wall); static bodies only.
 template <Scalar T>
 struct HalfSpace {
-  Vec3<T> normal;  // unit, outward (pointing out of the solid)
-  T offset;        // the boundary plane is normal . r = offset
+  Vec3<T> normal;  ///< unit, outward (pointing out of the solid)
+  T offset;        ///< the boundary plane is normal . r = offset
+  /// Outward normal n (normalised here) and offset d (m).
   explicit HalfSpace(const Vec3<T>& n = Vec3<T>::UnitZ(), T d = T(0)) : offset(d) {
     const T len = n.norm();
     if (!n.allFinite() || !(len > T(0)) || !std::isfinite(d))
@@ -88,19 +105,23 @@ struct HalfSpace {
   }
 };
 
-// A convex polyhedron: vertices (all of them on the hull) and outward triangles.
+/// A convex polyhedron: vertices (all of them on the hull) and outward triangles.
 template <Scalar T>
 struct ConvexHullData {
+  /// The hull's vertices (body frame, m).
   std::vector<Vec3<T>> vertices;
+  /// Outward (counter-clockwise seen from outside) triangles, indices into vertices.
   std::vector<std::array<std::uint32_t, 3>> triangles;
 };
 
+/// A convex polyhedron shape, shared between copies.
 template <Scalar T>
 struct ConvexHull {
+  /// The polyhedron (body frame).
   std::shared_ptr<const ConvexHullData<T>> data;
-  // make_convex_hull (convex_hull.hpp) builds valid data; data made by hand is checked here for
-  // what the collision code dereferences: present, a solid (>= 4 vertices and faces), indices
-  // in range, finite vertices. Convexity and orientation are the builder's to guarantee.
+  /// make_convex_hull (convex_hull.hpp) builds valid data; data made by hand is checked here for
+  /// what the collision code dereferences: present, a solid (>= 4 vertices and faces), indices
+  /// in range, finite vertices. Convexity and orientation are the builder's to guarantee.
   explicit ConvexHull(std::shared_ptr<const ConvexHullData<T>> hull) : data(std::move(hull)) {
     if (!data) throw InvalidArgument("convex hull shape needs hull data, got a null pointer");
     const auto n = data->vertices.size();
@@ -119,9 +140,12 @@ struct ConvexHull {
   }
 };
 
+/// A triangle mesh shape (closed or not), shared between copies.
 template <Scalar T>
 struct Mesh {
+  /// The triangles (body frame, m).
   std::shared_ptr<const TriangleMesh<T>> data;
+  /// Shares mesh; throws InvalidArgument for an empty or non-finite one.
   explicit Mesh(std::shared_ptr<const TriangleMesh<T>> mesh) : data(std::move(mesh)) {
     if (!data || data->vertices.empty() || data->triangles.empty())
       throw InvalidArgument("mesh shape needs a non-empty triangle mesh");
@@ -135,35 +159,41 @@ struct Mesh {
       if (!data->vertices[i].allFinite())
         throw InvalidArgument(detail::concat("mesh vertex ", i, " is not finite"));
   }
+  /// Takes mesh over.
   explicit Mesh(TriangleMesh<T> mesh) : Mesh(std::make_shared<const TriangleMesh<T>>(std::move(mesh))) {}
 };
 
+/// Any collision shape, in body coordinates.
 template <Scalar T>
 using Shape = std::variant<Sphere<T>, Box<T>, Capsule<T>, Cylinder<T>, HalfSpace<T>, ConvexHull<T>, Mesh<T>>;
 
-// The kind of a shape, in the variant's order (used to dispatch pairs and to name them).
+/// The kind of a shape, in the variant's order (used to dispatch pairs and to name them).
 enum class ShapeKind : std::uint8_t { sphere, box, capsule, cylinder, half_space, convex_hull, mesh };
+/// How many kinds of shape there are.
 inline constexpr int shape_kind_count = 7;
 
+/// Which alternative s holds.
 template <Scalar T>
 [[nodiscard]] ShapeKind kind(const Shape<T>& s) {
   return static_cast<ShapeKind>(s.index());
 }
 
+/// "sphere", "box", ...: the kind's name in messages.
 [[nodiscard]] inline const char* name(ShapeKind k) {
   constexpr std::array<const char*, shape_kind_count> names{"sphere",     "box",         "capsule", "cylinder",
                                                             "half-space", "convex hull", "mesh"};
   return names[static_cast<std::size_t>(k)];
 }
 
+/// Every shape but the half-space is bounded.
 template <Scalar T>
 [[nodiscard]] bool is_bounded(const Shape<T>& s) {
   return !std::holds_alternative<HalfSpace<T>>(s);
 }
 
-// The point of the shape furthest along direction d (body frame; d need not be unit). For a
-// mesh it is a vertex of its convex hull, which is exact wherever only the extreme matters
-// (a support plane, a bounding box).
+/// The point of the shape furthest along direction d (body frame; d need not be unit). For a
+/// mesh it is a vertex of its convex hull, which is exact wherever only the extreme matters
+/// (a support plane, a bounding box).
 template <Scalar T>
 [[nodiscard]] Vec3<T> support(const Shape<T>& shape, const Vec3<T>& d) {
   auto sgn = [](T v) { return v >= T(0) ? T(1) : T(-1); };
@@ -205,8 +235,8 @@ template <Scalar T>
       shape);
 }
 
-// The largest distance from the body origin to a point of the shape: bounds how far any
-// point moves when the body turns (time of impact).
+/// The largest distance from the body origin to a point of the shape: bounds how far any
+/// point moves when the body turns (time of impact).
 template <Scalar T>
 [[nodiscard]] T bounding_radius(const Shape<T>& shape) {
   auto max_norm = [](const std::vector<Vec3<T>>& vs) {
@@ -227,11 +257,11 @@ template <Scalar T>
       shape);
 }
 
-// A length the shape is at least as thick as, about its origin: the radius of a ball around
-// the origin inside the shape for the primitives (half the thinnest extent). For a hull it is
-// the distance from the origin to the nearest face plane (0 if the origin is outside); for a
-// mesh, which may be arbitrarily thin, 0 — the bisection time of impact then needs an explicit
-// sample count (see time_of_impact.hpp).
+/// A length the shape is at least as thick as, about its origin: the radius of a ball around
+/// the origin inside the shape for the primitives (half the thinnest extent). For a hull it is
+/// the distance from the origin to the nearest face plane (0 if the origin is outside); for a
+/// mesh, which may be arbitrarily thin, 0 — the bisection time of impact then needs an explicit
+/// sample count (see time_of_impact.hpp).
 template <Scalar T>
 [[nodiscard]] T inner_radius(const Shape<T>& shape) {
   return std::visit(

@@ -1,32 +1,33 @@
 #pragma once
-// Time of impact within a step, for two bodies each moving from a pose at the start of the
-// step to one at its end (interpolate() in pose.hpp: straight-line translation, constant world
-// angular velocity). Times are fractions s in [0, 1] of the step.
-//
-// Two methods, as the formulation names them:
-//
-// conservative_advancement   (Mirtich 1996, "Impulse-based dynamic simulation of rigid body
-//   systems", PhD thesis, §2.3; Zhang, Redon, Lee, Kim 2006, "Continuous collision detection
-//   for articulated models using Taylor models and temporal culling"). No point of A moves
-//   relative to B by more than
-//       mu = |dx_A - dx_B| + |phi_A| r_A + |phi_B| r_B
-//   over the whole step (r: the bounding radius about the body origin, phi: the rotation
-//   vector of the step), so with separation d the bodies cannot touch before s + d / mu.
-//   Advancing by that bound never steps over the first contact, and for a pure translation
-//   along the separating direction it lands on it in one step (exact for a sphere falling on
-//   a plane or a box face). Separation comes from the analytic half-space support, the
-//   sphere-sphere formula, or FCL's GJK distance (GST_LIBCCD) — meshes included.
-//
-// bisection   samples the step uniformly, finely enough that the relative motion between two
-//   samples is below the thinner body's inner radius (shapes.hpp), so a small fast body
-//   cannot jump over a thin one between samples; then bisects the first interval on whose end
-//   the bodies overlap, on the sign of the separation. Meshes (no inner radius) need
-//   options.samples.
-//
-// Both report the last time at which the bodies are still apart by more than the tolerance
-// (safe to advance to) and the bracket it was found in. FCL's own continuousCollide is not
-// used: on this FCL its screw, spline and polynomial modes were wrong, missed or crashed and
-// the default solver tunnels (measured, see issue 4).
+/// @file
+/// Time of impact within a step, for two bodies each moving from a pose at the start of the
+/// step to one at its end (interpolate() in pose.hpp: straight-line translation, constant world
+/// angular velocity). Times are fractions s in [0, 1] of the step.
+///
+/// Two methods, as the formulation names them:
+///
+/// conservative_advancement   (Mirtich 1996, "Impulse-based dynamic simulation of rigid body
+///   systems", PhD thesis, §2.3; Zhang, Redon, Lee, Kim 2006, "Continuous collision detection
+///   for articulated models using Taylor models and temporal culling"). No point of A moves
+///   relative to B by more than
+///       mu = |dx_A - dx_B| + |phi_A| r_A + |phi_B| r_B
+///   over the whole step (r: the bounding radius about the body origin, phi: the rotation
+///   vector of the step), so with separation d the bodies cannot touch before s + d / mu.
+///   Advancing by that bound never steps over the first contact, and for a pure translation
+///   along the separating direction it lands on it in one step (exact for a sphere falling on
+///   a plane or a box face). Separation comes from the analytic half-space support, the
+///   sphere-sphere formula, or FCL's GJK distance (GST_LIBCCD) — meshes included.
+///
+/// bisection   samples the step uniformly, finely enough that the relative motion between two
+///   samples is below the thinner body's inner radius (shapes.hpp), so a small fast body
+///   cannot jump over a thin one between samples; then bisects the first interval on whose end
+///   the bodies overlap, on the sign of the separation. Meshes (no inner radius) need
+///   options.samples.
+///
+/// Both report the last time at which the bodies are still apart by more than the tolerance
+/// (safe to advance to) and the bracket it was found in. FCL's own continuousCollide is not
+/// used: on this FCL its screw, spline and polynomial modes were wrong, missed or crashed and
+/// the default solver tunnels (measured, see issue 4).
 
 #include <algorithm>
 #include <cmath>
@@ -35,26 +36,31 @@
 
 namespace rigid {
 
+/// When two moving bodies first touch within a step (times as fractions of the step).
 template <Scalar T>
 struct TimeOfImpact {
-  bool hit = false;  // the bodies touch within the step
-  T time = T(1);     // a fraction of the step; if hit, the bodies are still separated at time
-  T upper = T(1);    // if hit, they touch or overlap at upper (time <= first contact <= upper)
+  bool hit = false;  ///< the bodies touch within the step
+  T time = T(1);     ///< a fraction of the step; if hit, the bodies are still separated at time
+  T upper = T(1);    ///< if hit, they touch or overlap at upper (time <= first contact <= upper)
+  /// Distance queries spent.
   int iterations = 0;
 };
 
+/// Tolerances and limits of the time-of-impact searches.
 template <Scalar T>
 struct TimeOfImpactOptions {
-  T distance_tolerance = T(1e-6);  // m: surfaces this close count as touching
-  T time_tolerance = T(1e-9);      // bisection stops when the bracket is narrower
+  T distance_tolerance = T(1e-6);  ///< m: surfaces this close count as touching
+  T time_tolerance = T(1e-9);      ///< bisection stops when the bracket is narrower
+  /// Conservative advancement gives up (reporting the safe time) after this many steps.
   int max_iterations = 200;
-  int samples = 0;                 // bisection: 0 = from the inner radii, else this many
+  int samples = 0;                 ///< bisection: 0 = from the inner radii, else this many
+  /// Bisection samples the motion at most this many times.
   int max_samples = 4096;
 };
 
 namespace detail {
 
-// Signed separation: the distance if apart, minus the deepest penetration if overlapping.
+/// Signed separation: the distance if apart, minus the deepest penetration if overlapping.
 template <Scalar T>
 [[nodiscard]] T separation(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b, const Pose<T>& pb) {
   const auto* ha = std::get_if<HalfSpace<T>>(&a.shape());
@@ -125,6 +131,9 @@ void validate_motion(const Pose<T>& a0, const Pose<T>& a1, const Pose<T>& b0, co
 
 }  // namespace detail
 
+/// Time of impact of A moving from pose a0 to a1 and B from b0 to b1 (linear in x, geodesic in
+/// R over the step) by conservative advancement: safe steps from the distance and a bound on
+/// the speed of every point.
 template <Scalar T>
 [[nodiscard]] TimeOfImpact<T> conservative_advancement(const Collider<T>& a, const Pose<T>& a0, const Pose<T>& a1,
                                                        const Collider<T>& b, const Pose<T>& b0, const Pose<T>& b1,
@@ -155,6 +164,8 @@ template <Scalar T>
   return r;
 }
 
+/// The same by sampling the motion and bisecting the first overlapping interval (a check for
+/// conservative_advancement; can miss contacts between samples).
 template <Scalar T>
 [[nodiscard]] TimeOfImpact<T> bisection(const Collider<T>& a, const Pose<T>& a0, const Pose<T>& a1,
                                         const Collider<T>& b, const Pose<T>& b0, const Pose<T>& b1,

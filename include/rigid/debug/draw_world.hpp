@@ -1,13 +1,14 @@
 #pragma once
-// debug_draw(world, drawer): walks a World's public state and calls the drawer
-// (rigid/debug/drawer.hpp) for every body, every contact of the last step and, if asked, every
-// velocity. Reads only; costs nothing unless called, and never allocates.
+/// @file
+/// debug_draw(world, drawer): walks a World's public state and calls the drawer
+/// (rigid/debug/drawer.hpp) for every body, every contact of the last step and, if asked, every
+/// velocity. Reads only; costs nothing unless called, and never allocates.
 
 #include "rigid/debug/drawer.hpp"
 
 namespace rigid {
 
-// W is any rigid::World<T, I, D>: the walker uses only its public accessors.
+/// W is any rigid::World<T, I, D>: the walker uses only its public accessors.
 template <typename W, typename D>
   requires DebugDrawer<D, typename W::Scalar>
 void debug_draw(const W& world, D& drawer, const DebugDrawOptions& options = {}) {

@@ -1,12 +1,13 @@
 #pragma once
-// A triangle mesh of a collision shape, in body coordinates, for renderers and exporters:
-// closed and outward-wound for every bounded shape (spheres, cylinders and capsules inscribed:
-// every vertex on the exact surface). With `segments` a multiple of 4 and `stacks` even (the
-// defaults) vertices sit on the body axes, so the mesh's bounding box is exactly the shape's.
-//
-// A half-space is infinite, so it is drawn as a finite square of side `half_space_size` in its
-// boundary plane, centred on the plane's point nearest the body origin and facing out of the
-// solid (two triangles, open: draw it double-sided).
+/// @file
+/// A triangle mesh of a collision shape, in body coordinates, for renderers and exporters:
+/// closed and outward-wound for every bounded shape (spheres, cylinders and capsules inscribed:
+/// every vertex on the exact surface). With `segments` a multiple of 4 and `stacks` even (the
+/// defaults) vertices sit on the body axes, so the mesh's bounding box is exactly the shape's.
+///
+/// A half-space is infinite, so it is drawn as a finite square of side `half_space_size` in its
+/// boundary plane, centred on the plane's point nearest the body origin and facing out of the
+/// solid (two triangles, open: draw it double-sided).
 
 #include <cmath>
 #include <cstdint>
@@ -22,17 +23,18 @@
 
 namespace rigid {
 
+/// How finely shape_mesh tessellates round shapes.
 template <Scalar T>
 struct ShapeMeshDetail {
-  int segments = 24;         // around a sphere's, cylinder's or capsule's axis (>= 3)
-  int stacks = 12;           // pole to pole on a sphere or capsule (even, >= 2)
-  T half_space_size = T(20);  // m: side of the square a half-space is drawn as
+  int segments = 24;         ///< around a sphere's, cylinder's or capsule's axis (>= 3)
+  int stacks = 12;           ///< pole to pole on a sphere or capsule (even, >= 2)
+  T half_space_size = T(20);  ///< m: side of the square a half-space is drawn as
 };
 
 namespace detail {
 
-// A closed surface of revolution about z: a pole at z_top, rings (radius, z) from top to
-// bottom, a pole at z_bottom. Triangles wind outward (counter-clockwise seen from outside).
+/// A closed surface of revolution about z: a pole at z_top, rings (radius, z) from top to
+/// bottom, a pole at z_bottom. Triangles wind outward (counter-clockwise seen from outside).
 template <Scalar T>
 TriangleMesh<T> lathe(T z_top, const std::vector<std::pair<T, T>>& rings, T z_bottom, int segments) {
   const T pi = std::numbers::pi_v<T>;
@@ -95,6 +97,8 @@ TriangleMesh<T> half_space_square(const HalfSpace<T>& plane, T size) {
 
 }  // namespace detail
 
+/// Triangles for drawing shape (body coordinates, m); a half-space becomes a square of side
+/// how.half_space_size.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> shape_mesh(const Shape<T>& shape, const ShapeMeshDetail<T>& how = {}) {
   if (how.segments < 3) throw InvalidArgument(detail::concat("shape mesh segments must be >= 3, got ", how.segments));

@@ -1,5 +1,6 @@
 #pragma once
-// Every integrator the library offers.
+/// @file
+/// Every integrator the library offers.
 
 #include "rigid/integrate/exact_free.hpp"
 #include "rigid/integrate/gyroscopic_implicit_euler.hpp"

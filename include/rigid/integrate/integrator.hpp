@@ -1,7 +1,8 @@
 #pragma once
-// What an integrator must provide: a name (the one the examples accept), its order, and
-// a step that advances one body's state by h under a force field, throwing before any
-// change on bad input and leaving the state as it was if the result is not finite.
+/// @file
+/// What an integrator must provide: a name (the one the examples accept), its order, and
+/// a step that advances one body's state by h under a force field, throwing before any
+/// change on bad input and leaving the state as it was if the result is not finite.
 
 #include <concepts>
 #include <string_view>
@@ -19,8 +20,8 @@ concept Integrator = OrientationRepresentation<O> &&
       { integrator.step(s, m, t, h, forces) } -> std::same_as<void>;
     };
 
-// n steps of size h from time t0; returns the final time t0 + n h (accumulated as t0 + i h,
-// not by repeated addition, so long runs do not drift in time). n < 0 is InvalidArgument.
+/// n steps of size h from time t0; returns the final time t0 + n h (accumulated as t0 + i h,
+/// not by repeated addition, so long runs do not drift in time). n < 0 is InvalidArgument.
 template <OrientationRepresentation O, Integrator<O> I, ForceField<O> F>
 typename O::Scalar integrate_steps(const I& integrator, State<O>& s,
                                    const MassProperties<typename O::Scalar>& m,

@@ -1,15 +1,16 @@
 #pragma once
-// Runge-Kutta-Munthe-Kaas: the same Butcher tableau, with the orientation advanced on the
-// group instead of in the embedding (Munthe-Kaas 1998, BIT 38; Iserles et al. 2000, Acta
-// Numerica §3). The orientation of stage i is exp([theta_i]x) o0 with
-//   theta_i = h sum_j a_ij k_j,   k_j = dexp^{-1}_{theta_j}(w_j),
-// where w_j is the world angular velocity at stage j; then o1 = exp([theta]x) o0 with
-// theta = h sum b_i k_i. x, p and L are advanced as in the explicit scheme. Every
-// orientation the scheme forms is on SO(3) to round-off, and with the exact dexp^{-1}
-// the classical order carries over.
-//
-// LieRungeKutta<tableau::Euler> is R <- exp(h [w]x) R with the other components as in
-// explicit Euler.
+/// @file
+/// Runge-Kutta-Munthe-Kaas: the same Butcher tableau, with the orientation advanced on the
+/// group instead of in the embedding (Munthe-Kaas 1998, BIT 38; Iserles et al. 2000, Acta
+/// Numerica §3). The orientation of stage i is exp([theta_i]x) o0 with
+///   theta_i = h sum_j a_ij k_j,   k_j = dexp^{-1}_{theta_j}(w_j),
+/// where w_j is the world angular velocity at stage j; then o1 = exp([theta]x) o0 with
+/// theta = h sum b_i k_i. x, p and L are advanced as in the explicit scheme. Every
+/// orientation the scheme forms is on SO(3) to round-off, and with the exact dexp^{-1}
+/// the classical order carries over.
+///
+/// LieRungeKutta<tableau::Euler> is R <- exp(h [w]x) R with the other components as in
+/// explicit Euler.
 
 #include <array>
 
@@ -18,15 +19,22 @@
 
 namespace rigid {
 
+/// Runge-Kutta-Munthe-Kaas on the rotation group for the explicit tableau Tableau: every stage
+/// stays on SO(3) by the exponential map.
 template <ButcherTableau Tableau>
 class LieRungeKutta {
  public:
+  /// The name the examples accept (--integrator).
   static constexpr std::string_view name = Tableau::lie_name;
+  /// The order of accuracy (observed and checked by the tests).
   static constexpr int order = Tableau::order;
 
-  // Every value is on the group already; projection removes only the round-off random walk.
+  /// Whether R (or q) is projected back onto the rotations after each step (the default).
+  /// Every value is on the group already; projection removes only the round-off random walk.
   Projection projection = Projection::after_step;
 
+  /// Advances s by one step of h seconds from time t (s) under the loads `forces`; on a throw
+  /// (InvalidArgument for bad input, NumericalError for a non-finite result) s is unchanged.
   template <OrientationRepresentation O, ForceField<O> F>
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
@@ -80,7 +88,9 @@ class LieRungeKutta {
   }
 };
 
+/// Euler on the group (`lie-euler`): R <- exp(h [w]x) R. First order.
 using LieEuler = LieRungeKutta<tableau::Euler>;
+/// Runge-Kutta-Munthe-Kaas with the classic tableau (`lie-rk4`). Fourth order.
 using LieRungeKutta4 = LieRungeKutta<tableau::ClassicRk4>;
 
 }  // namespace rigid

@@ -1,12 +1,13 @@
 #pragma once
-// Explicit Runge-Kutta on the embedded state: every component, R (or q) included, is
-// advanced additively, s1 = s0 + h sum b_i k_i. R leaves SO(3) by O(h^(p+1)) a step; with
-// Projection::after_step it is projected back once per step (not per stage: the stages
-// are part of the scheme's consistency and must see the unprojected combination).
-//
-// ExplicitRungeKutta<tableau::Euler> is explicit Euler exactly as the formulation writes it
-// (docs/conventions.md, "The state derivative"):
-// x += h p/m, R += h [w]x R, p += h f, L += h tau, all rates taken at the old state.
+/// @file
+/// Explicit Runge-Kutta on the embedded state: every component, R (or q) included, is
+/// advanced additively, s1 = s0 + h sum b_i k_i. R leaves SO(3) by O(h^(p+1)) a step; with
+/// Projection::after_step it is projected back once per step (not per stage: the stages
+/// are part of the scheme's consistency and must see the unprojected combination).
+///
+/// ExplicitRungeKutta<tableau::Euler> is explicit Euler exactly as the formulation writes it
+/// (docs/conventions.md, "The state derivative"):
+/// x += h p/m, R += h [w]x R, p += h f, L += h tau, all rates taken at the old state.
 
 #include <array>
 
@@ -15,14 +16,21 @@
 
 namespace rigid {
 
+/// The explicit Runge-Kutta scheme of the tableau Tableau on the whole state, with an
+/// additive orientation update projected once per step.
 template <ButcherTableau Tableau>
 class ExplicitRungeKutta {
  public:
+  /// The name the examples accept (--integrator).
   static constexpr std::string_view name = Tableau::name;
+  /// The order of accuracy (observed and checked by the tests).
   static constexpr int order = Tableau::order;
 
+  /// Whether R (or q) is projected back onto the rotations after each step (the default).
   Projection projection = Projection::after_step;
 
+  /// Advances s by one step of h seconds from time t (s) under the loads `forces`; on a throw
+  /// (InvalidArgument for bad input, NumericalError for a non-finite result) s is unchanged.
   template <OrientationRepresentation O, ForceField<O> F>
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
@@ -66,10 +74,15 @@ class ExplicitRungeKutta {
   }
 };
 
+/// Explicit Euler (`euler`), exactly as the formulation writes it.
 using ExplicitEuler = ExplicitRungeKutta<tableau::Euler>;
+/// The explicit midpoint rule (`midpoint`), second order.
 using ExplicitMidpoint = ExplicitRungeKutta<tableau::Midpoint>;
+/// Heun's method (`heun`), second order.
 using Heun = ExplicitRungeKutta<tableau::Heun>;
+/// Kutta's third-order method (`rk3`).
 using Kutta3 = ExplicitRungeKutta<tableau::Kutta3>;
+/// The classic fourth-order Runge-Kutta method (`rk4`).
 using RungeKutta4 = ExplicitRungeKutta<tableau::ClassicRk4>;
 
 }  // namespace rigid

@@ -1,25 +1,33 @@
 #pragma once
-// Semi-implicit (symplectic) Euler: momenta first from the loads at the old state, then
-// positions from the new momenta,
-//   p1 = p0 + h f(s0),  L1 = L0 + h tau(s0),  x1 = x0 + h p1/m,  R1 = cay(h w1) R0,
-// with w1 = R0 I0^-1 R0^T L1. For translation under a position-dependent force this is the
-// symplectic Euler map (Hairer, Lubich, Wanner, Geometric Numerical Integration, §VI.3),
-// which keeps energy errors bounded instead of drifting. The rotation moves by the Cayley map,
-// which is on SO(3) to round-off, costs no trigonometry and differs from exp(h [w1]x) only at
-// O(h^3), below the scheme's O(h^2) local error; explicit Euler is the additive R += h [w]x R.
+/// @file
+/// Semi-implicit (symplectic) Euler: momenta first from the loads at the old state, then
+/// positions from the new momenta,
+///   p1 = p0 + h f(s0),  L1 = L0 + h tau(s0),  x1 = x0 + h p1/m,  R1 = cay(h w1) R0,
+/// with w1 = R0 I0^-1 R0^T L1. For translation under a position-dependent force this is the
+/// symplectic Euler map (Hairer, Lubich, Wanner, Geometric Numerical Integration, §VI.3),
+/// which keeps energy errors bounded instead of drifting. The rotation moves by the Cayley map,
+/// which is on SO(3) to round-off, costs no trigonometry and differs from exp(h [w1]x) only at
+/// O(h^3), below the scheme's O(h^2) local error; explicit Euler is the additive R += h [w]x R.
 
 #include "rigid/integrate/step_common.hpp"
 
 namespace rigid {
 
+/// Semi-implicit (symplectic) Euler: momenta first, then positions with the new velocities,
+/// the rotation by the Cayley map. First order.
 class SemiImplicitEuler {
  public:
+  /// The name the examples accept (--integrator).
   static constexpr std::string_view name = "semi-implicit-euler";
+  /// The order of accuracy (observed and checked by the tests).
   static constexpr int order = 1;
 
-  // The Cayley update is on the group; projection removes only the round-off random walk.
+  /// Whether R (or q) is projected back onto the rotations after each step (the default).
+  /// The Cayley update is on the group; projection removes only the round-off random walk.
   Projection projection = Projection::after_step;
 
+  /// Advances s by one step of h seconds from time t (s) under the loads `forces`; on a throw
+  /// (InvalidArgument for bad input, NumericalError for a non-finite result) s is unchanged.
   template <OrientationRepresentation O, ForceField<O> F>
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {

@@ -1,24 +1,25 @@
 #pragma once
-// Splitting integrators for the free rigid body (McLachlan 1993, Phys. Rev. Lett. 71;
-// Reich 1994, Fields Inst. Commun. 1; Touma and Wisdom 1994, Astron. J. 107; Hairer, Lubich,
-// Wanner, Geometric Numerical Integration, §VII.5).
-//
-// The kinetic energy in the principal frame is a sum of three terms,
-//     T = T1 + T2 + T3,   Ti = M_i^2 / (2 I_i),   M = R^T L (body angular momentum),
-// and the flow of each one alone is exact and elementary: under Ti, M_i is constant, so the
-// body turns about its own axis e_i at the constant rate M_i / I_i:
-//     R <- R exp(tau (M_i / I_i) [e_i]x),   L_world unchanged,
-// i.e. M <- exp(-tau (M_i / I_i) [e_i]x) M. Each sub-flow is a rotation, so R stays on SO(3)
-// and L_world is never modified at all: world L and |L| are conserved exactly, and each
-// sub-flow is a symplectic (Poisson) map, so energy errors stay bounded without drift.
-//
-//   Split2 "split2": Strang, T1(h/2) T2(h/2) T3(h) T2(h/2) T1(h/2) with the axes taken in
-//                    order of increasing moment (1 smallest, 3 largest): symmetric, order 2.
-//   Split4 "split4": Yoshida's triple jump of split2 (load_splitting.hpp), order 4.
-//
-// Loads: the Strang kick-free-kick splitting of load_splitting.hpp around each free step
-// (split2: two load evaluations per step; split4: four, the inner kicks merged). Translation
-// is exact for constant forces. A non-diagonal I_body is diagonalised once per step.
+/// @file
+/// Splitting integrators for the free rigid body (McLachlan 1993, Phys. Rev. Lett. 71;
+/// Reich 1994, Fields Inst. Commun. 1; Touma and Wisdom 1994, Astron. J. 107; Hairer, Lubich,
+/// Wanner, Geometric Numerical Integration, §VII.5).
+///
+/// The kinetic energy in the principal frame is a sum of three terms,
+///     T = T1 + T2 + T3,   Ti = M_i^2 / (2 I_i),   M = R^T L (body angular momentum),
+/// and the flow of each one alone is exact and elementary: under Ti, M_i is constant, so the
+/// body turns about its own axis e_i at the constant rate M_i / I_i:
+///     R <- R exp(tau (M_i / I_i) [e_i]x),   L_world unchanged,
+/// i.e. M <- exp(-tau (M_i / I_i) [e_i]x) M. Each sub-flow is a rotation, so R stays on SO(3)
+/// and L_world is never modified at all: world L and |L| are conserved exactly, and each
+/// sub-flow is a symplectic (Poisson) map, so energy errors stay bounded without drift.
+///
+///   Split2 "split2": Strang, T1(h/2) T2(h/2) T3(h) T2(h/2) T1(h/2) with the axes taken in
+///                    order of increasing moment (1 smallest, 3 largest): symmetric, order 2.
+///   Split4 "split4": Yoshida's triple jump of split2 (load_splitting.hpp), order 4.
+///
+/// Loads: the Strang kick-free-kick splitting of load_splitting.hpp around each free step
+/// (split2: two load evaluations per step; split4: four, the inner kicks merged). Translation
+/// is exact for constant forces. A non-diagonal I_body is diagonalised once per step.
 
 #include <algorithm>
 
@@ -28,7 +29,7 @@ namespace rigid {
 
 namespace detail {
 
-// The Strang splitting of the free rotation over dt, on the principal-frame orientation.
+/// The Strang splitting of the free rotation over dt, on the principal-frame orientation.
 template <OrientationRepresentation O>
 void strang_free_rotation(State<O>& s, const BodyPrincipalFrame<typename O::Scalar>& axes, typename O::Scalar dt) {
   using T = typename O::Scalar;
@@ -72,12 +73,17 @@ class RotationSplitting {
   static_assert(Order == 2 || Order == 4);
 
  public:
+  /// The name the examples accept (--integrator).
   static constexpr std::string_view name = Order == 2 ? "split2" : "split4";
+  /// The order of accuracy (observed and checked by the tests).
   static constexpr int order = Order;
 
   // Every sub-flow is a rotation; projection only stops the round-off random walk of R (q).
+  /// Whether R (or q) is projected back onto the rotations after each step (the default).
   Projection projection = Projection::after_step;
 
+  /// Advances s by one step of h seconds from time t (s) under the loads `forces`; on a throw
+  /// (InvalidArgument for bad input, NumericalError for a non-finite result) s is unchanged.
   template <OrientationRepresentation O, ForceField<O> F>
   void step(State<O>& s, const MassProperties<typename O::Scalar>& m, typename O::Scalar t,
             typename O::Scalar h, const F& forces) const {
@@ -98,7 +104,10 @@ class RotationSplitting {
 
 }  // namespace detail
 
+/// Strang splitting of the kinetic energy into exact rotations about the principal axes
+/// (`split2`). Second order.
 using Split2 = detail::RotationSplitting<2>;
+/// Yoshida's composition of Split2 (`split4`). Fourth order.
 using Split4 = detail::RotationSplitting<4>;
 
 }  // namespace rigid

@@ -1,54 +1,55 @@
 #pragma once
-// The closed-form motion of a free rigid body (no force, no torque): the body-frame angular
-// momentum from Jacobi elliptic functions and the orientation from it (Landau and Lifshitz,
-// Mechanics §37; Celledoni, Fasso, Safstrom and Zanna, SIAM J. Sci. Comput. 30, 2008).
-// The exact-free integrator advances a state by this flow; tests and benchmarks use
-// TorqueFreeSolution as the exact reference.
-//
-// Physics, in the principal frame (moments I1, I2, I3, body angular momentum M = I Omega):
-//   Euler:     dM/dt = M x Omega,         kinematics: dR/dt = R [Omega]x,   L = R M constant,
-// with two integrals, G^2 = |M|^2 and 2E = sum M_i^2 / I_i. Order the axes so that I2 is
-// the middle moment and axis 3 is the one M circulates about: the largest moment when
-// G^2 > 2E I2, the smallest when G^2 < 2E I2. In the second case the canonical axes are
-// (e3, -e2, e1) of the ascending order (a proper rotation, so Euler's equations keep their
-// form), I1 > I2 > I3, every formula below holds unchanged, and lambda is negative. With
-//   r = (I3 - I2)/(I3 - I1),  s = (I2 - I1)/(I3 - I1)      (both in [0, 1], r + s = 1),
-// and mu = M / G, the solution is (LL §37, eqs. 37.10-37.11, rewritten without cancellation)
-//   M1 = G a1 cn(tau), M2 = G a2 sn(tau), M3 = G a3 dn(tau),   tau = lambda (t - t0),
-//   a1^2 = mu1^2 + mu2^2 I1 r / I2,   a2^2 = mu1^2 I2 / (I1 r) + mu2^2,
-//   a3^2 = mu2^2 I3 s / I2 + mu3^2,
-//   lambda = G (I3 - I1) sqrt(D / (I1 I2 I3)),   D = r (mu2^2 s / I2 + mu3^2 / I3),
-//   m  = s (mu1^2 / I1 + mu2^2 r / I2) / D,
-//   mc = 1 - m = (r mu3^2 / I3 - s mu1^2 / I1) / D.
-// Each a_i^2 and D is a sum of non-negative terms; 2E I3 - G^2 and G^2 - 2E I1, which LL
-// write as differences, never get formed. mc is the one genuine difference: its numerator
-// is the (signed) distance from the separatrix, known only as well as the state itself.
-// Substituting shows dM/dt = M x Omega with d sn = cn dn, d cn = -sn dn, d dn = -m sn cn.
-//
-// Orientation. Let Rz be the rotation about the world axis along L (taken as z of an
-// "L frame"). With the z-x-z Euler angles of LL §35, body to L frame is
-// P = Rz(phi) Rx(theta) Rz(psi), and the last two factors are fixed by M alone:
-// B(M) = Rx(theta) Rz(psi) is the rotation whose rows are
-//   ( M2, -M1, 0 ) / rho,   ( M1 M3, M2 M3, -rho^2 ) / (G rho),   M / G,   rho = |(M1, M2)|,
-// so that B M = G e_z. The precession angle obeys (LL eq. 37.15)
-//   dphi/dt = G (M1^2/I1 + M2^2/I2) / (M1^2 + M2^2).
-// Writing M1^2 + M2^2 = G^2 - M3^2 with M3 = G a3 dn, dn^2 = 1 - m sn^2, this is
-//   dphi/dt = G/I3 + G (I3 - I1) / (I1 I3 (1 + n sn^2 tau)),   n = I3 s / (I1 r),
-// and integrating, with Psi(u) = integral_0^u sn^2 / (1 + n sn^2),
-//   phi(t) = G t / I1 - G (I3 - I1) n / (I1 I3 lambda) (Psi(tau1) - Psi(tau0)).
-// Psi is an incomplete elliptic integral of the third kind; for |u| <= K it is
-//   Psi(u) = sn^3 R_J(cn^2, dn^2, 1, 1 + n sn^2) / 3    (DLMF 19.25.14 scaled by sn^2),
-// and Psi(u + 2K j) = Psi(u) + 2 j Psi(K), Psi(K) = R_J(0, mc, 1, 1 + n) / 3. Then
-//   R(t) = R0 B(M0)^T Rz(phi) B(M(t)).
-// The initial phase tau0 (with sn, cn, dn fixed by M0) is u = sn R_F(cn^2, dn^2, 1) on
-// [-K, K] (DLMF 19.25.5), or +-2K - u when cn < 0.
-//
-// Exact special cases, which the formulas above would divide by zero on:
-//  - two equal moments (symmetric top): T = G^2/(2 I_t) + M_c^2 (1/I_c - 1/I_t)/2 is a sum
-//    of two commuting terms, so R(t) = exp(t [L/I_t]x) R0 exp(t nu [e_c]x) with
-//    nu = M_c (1/I_c - 1/I_t) (LL §33); all three equal: R(t) = exp(t [L/I]x) R0;
-//  - M along a principal axis (two components exactly zero): steady rotation about it, also
-//    about the middle axis (an unstable equilibrium is still an equilibrium).
+/// @file
+/// The closed-form motion of a free rigid body (no force, no torque): the body-frame angular
+/// momentum from Jacobi elliptic functions and the orientation from it (Landau and Lifshitz,
+/// Mechanics §37; Celledoni, Fasso, Safstrom and Zanna, SIAM J. Sci. Comput. 30, 2008).
+/// The exact-free integrator advances a state by this flow; tests and benchmarks use
+/// TorqueFreeSolution as the exact reference.
+///
+/// Physics, in the principal frame (moments I1, I2, I3, body angular momentum M = I Omega):
+///   Euler:     dM/dt = M x Omega,         kinematics: dR/dt = R [Omega]x,   L = R M constant,
+/// with two integrals, G^2 = |M|^2 and 2E = sum M_i^2 / I_i. Order the axes so that I2 is
+/// the middle moment and axis 3 is the one M circulates about: the largest moment when
+/// G^2 > 2E I2, the smallest when G^2 < 2E I2. In the second case the canonical axes are
+/// (e3, -e2, e1) of the ascending order (a proper rotation, so Euler's equations keep their
+/// form), I1 > I2 > I3, every formula below holds unchanged, and lambda is negative. With
+///   r = (I3 - I2)/(I3 - I1),  s = (I2 - I1)/(I3 - I1)      (both in [0, 1], r + s = 1),
+/// and mu = M / G, the solution is (LL §37, eqs. 37.10-37.11, rewritten without cancellation)
+///   M1 = G a1 cn(tau), M2 = G a2 sn(tau), M3 = G a3 dn(tau),   tau = lambda (t - t0),
+///   a1^2 = mu1^2 + mu2^2 I1 r / I2,   a2^2 = mu1^2 I2 / (I1 r) + mu2^2,
+///   a3^2 = mu2^2 I3 s / I2 + mu3^2,
+///   lambda = G (I3 - I1) sqrt(D / (I1 I2 I3)),   D = r (mu2^2 s / I2 + mu3^2 / I3),
+///   m  = s (mu1^2 / I1 + mu2^2 r / I2) / D,
+///   mc = 1 - m = (r mu3^2 / I3 - s mu1^2 / I1) / D.
+/// Each a_i^2 and D is a sum of non-negative terms; 2E I3 - G^2 and G^2 - 2E I1, which LL
+/// write as differences, never get formed. mc is the one genuine difference: its numerator
+/// is the (signed) distance from the separatrix, known only as well as the state itself.
+/// Substituting shows dM/dt = M x Omega with d sn = cn dn, d cn = -sn dn, d dn = -m sn cn.
+///
+/// Orientation. Let Rz be the rotation about the world axis along L (taken as z of an
+/// "L frame"). With the z-x-z Euler angles of LL §35, body to L frame is
+/// P = Rz(phi) Rx(theta) Rz(psi), and the last two factors are fixed by M alone:
+/// B(M) = Rx(theta) Rz(psi) is the rotation whose rows are
+///   ( M2, -M1, 0 ) / rho,   ( M1 M3, M2 M3, -rho^2 ) / (G rho),   M / G,   rho = |(M1, M2)|,
+/// so that B M = G e_z. The precession angle obeys (LL eq. 37.15)
+///   dphi/dt = G (M1^2/I1 + M2^2/I2) / (M1^2 + M2^2).
+/// Writing M1^2 + M2^2 = G^2 - M3^2 with M3 = G a3 dn, dn^2 = 1 - m sn^2, this is
+///   dphi/dt = G/I3 + G (I3 - I1) / (I1 I3 (1 + n sn^2 tau)),   n = I3 s / (I1 r),
+/// and integrating, with Psi(u) = integral_0^u sn^2 / (1 + n sn^2),
+///   phi(t) = G t / I1 - G (I3 - I1) n / (I1 I3 lambda) (Psi(tau1) - Psi(tau0)).
+/// Psi is an incomplete elliptic integral of the third kind; for |u| <= K it is
+///   Psi(u) = sn^3 R_J(cn^2, dn^2, 1, 1 + n sn^2) / 3    (DLMF 19.25.14 scaled by sn^2),
+/// and Psi(u + 2K j) = Psi(u) + 2 j Psi(K), Psi(K) = R_J(0, mc, 1, 1 + n) / 3. Then
+///   R(t) = R0 B(M0)^T Rz(phi) B(M(t)).
+/// The initial phase tau0 (with sn, cn, dn fixed by M0) is u = sn R_F(cn^2, dn^2, 1) on
+/// [-K, K] (DLMF 19.25.5), or +-2K - u when cn < 0.
+///
+/// Exact special cases, which the formulas above would divide by zero on:
+///  - two equal moments (symmetric top): T = G^2/(2 I_t) + M_c^2 (1/I_c - 1/I_t)/2 is a sum
+///    of two commuting terms, so R(t) = exp(t [L/I_t]x) R0 exp(t nu [e_c]x) with
+///    nu = M_c (1/I_c - 1/I_t) (LL §33); all three equal: R(t) = exp(t [L/I]x) R0;
+///  - M along a principal axis (two components exactly zero): steady rotation about it, also
+///    about the middle axis (an unstable equilibrium is still an equilibrium).
 
 #include <algorithm>
 #include <array>
@@ -62,18 +63,19 @@
 
 namespace rigid {
 
-// I_body = V diag(moments) V^T with V a rotation (det +1). A diagonal I_body (the body axes
-// are principal, the fast path) gives V = E without any eigen-decomposition. Unlike
-// principal_axes() (mesh/principal_axes.hpp), which sorts the moments and fixes canonical
-// axes for presenting a mesh, this keeps the body's own axes and order when they are already
-// principal: the integrators only need some principal frame, and the cheapest one.
+/// I_body = V diag(moments) V^T with V a rotation (det +1). A diagonal I_body (the body axes
+/// are principal, the fast path) gives V = E without any eigen-decomposition. Unlike
+/// principal_axes() (mesh/principal_axes.hpp), which sorts the moments and fixes canonical
+/// axes for presenting a mesh, this keeps the body's own axes and order when they are already
+/// principal: the integrators only need some principal frame, and the cheapest one.
 template <Scalar T>
 struct BodyPrincipalFrame {
-  Vec3<T> moments;
-  Mat3<T> V = Mat3<T>::Identity();  // columns: the principal axes in body coordinates
-  bool body_axes_are_principal = true;
+  Vec3<T> moments;                  ///< principal moments of inertia (kg m^2)
+  Mat3<T> V = Mat3<T>::Identity();  ///< columns: the principal axes in body coordinates
+  bool body_axes_are_principal = true;  ///< I_body was diagonal already: V = E
 };
 
+/// A principal frame of I_body (kg m^2, body axes), without decomposition when it is diagonal.
 template <Scalar T>
 [[nodiscard]] BodyPrincipalFrame<T> body_principal_frame(const Mat3<T>& I_body) {
   BodyPrincipalFrame<T> out;
@@ -90,18 +92,18 @@ template <Scalar T>
   return out;
 }
 
-// The torque-free flow over time t from body momentum M0: R(t) = R0 * rotation and
-// M(t) = rotation^T M0 (principal frame).
+/// The torque-free flow over time t from body momentum M0: R(t) = R0 * rotation and
+/// M(t) = rotation^T M0 (principal frame).
 template <Scalar T>
 struct TorqueFreeFlow {
-  Mat3<T> rotation;
-  Vec3<T> M;
+  Mat3<T> rotation;  ///< the principal frame at t relative to t = 0
+  Vec3<T> M;         ///< the angular momentum in the principal frame at t (kg m^2/s)
 };
 
 namespace detail {
 
-// A proper signed permutation P: canonical coordinate i is sign[i] * principal coordinate
-// index[i]; det P = +1 is kept by every construction below.
+/// A proper signed permutation P: canonical coordinate i is sign[i] * principal coordinate
+/// index[i]; det P = +1 is kept by every construction below.
 template <Scalar T>
 struct SignedPermutation {
   std::array<int, 3> index{0, 1, 2};
@@ -115,7 +117,7 @@ struct SignedPermutation {
     for (int i = 0; i < 3; ++i) v[index[i]] = sign[i] * c[i];
     return v;
   }
-  // P^T A P: the canonical-frame matrix A seen in the principal frame.
+  /// P^T A P: the canonical-frame matrix A seen in the principal frame.
   [[nodiscard]] Mat3<T> from_canonical(const Mat3<T>& A) const {
     Mat3<T> out;
     for (int i = 0; i < 3; ++i)
@@ -124,7 +126,7 @@ struct SignedPermutation {
   }
 };
 
-// Body to L frame, up to the precession angle: B M = |M| e_z (see the header comment).
+/// Body to L frame, up to the precession angle: B M = |M| e_z (see the header comment).
 template <Scalar T>
 [[nodiscard]] Mat3<T> momentum_frame(const Vec3<T>& mu) {
   const T rho = std::hypot(mu[0], mu[1]);
@@ -145,8 +147,8 @@ template <Scalar T>
 
 }  // namespace detail
 
-// The exact flow. J: principal moments (> 0), M0: body angular momentum in the principal
-// frame, t: any real time (negative runs the flow backwards).
+/// The exact flow. J: principal moments (> 0), M0: body angular momentum in the principal
+/// frame, t: any real time (negative runs the flow backwards).
 template <Scalar T>
 [[nodiscard]] TorqueFreeFlow<T> torque_free_flow(const Vec3<T>& J, const Vec3<T>& M0, T t) {
   // A few comparisons a call: the flow would otherwise return NaN, or throw a misleading
@@ -278,12 +280,12 @@ template <Scalar T>
   return {P.from_canonical(Dc), G * P.from_canonical(mu1)};
 }
 
-// The closed-form motion from given initial conditions, for use as an exact reference.
+/// The closed-form motion from given initial conditions, for use as an exact reference.
 template <Scalar T>
 class TorqueFreeSolution {
  public:
-  // principal_moments: I1, I2, I3 > 0 (the body axes are principal); w_body0: body-frame
-  // angular velocity at t = 0; R0: body to world at t = 0.
+  /// principal_moments: I1, I2, I3 > 0 (the body axes are principal); w_body0: body-frame
+  /// angular velocity at t = 0; R0: body to world at t = 0.
   TorqueFreeSolution(const Vec3<T>& principal_moments, const Vec3<T>& w_body0,
                      const Mat3<T>& R0 = Mat3<T>::Identity())
       : J_(principal_moments), M0_(principal_moments.cwiseProduct(w_body0)), R0_(R0) {
@@ -296,7 +298,7 @@ class TorqueFreeSolution {
       throw InvalidArgument(detail::concat("initial orientation must be a rotation, got\n", R0));
   }
 
-  // From a state and general mass properties: the motion of that state with no loads.
+  /// From a state and general mass properties: the motion of that state with no loads.
   template <OrientationRepresentation O>
     requires std::same_as<typename O::Scalar, T>
   static TorqueFreeSolution from_state(const MassProperties<T>& m, const State<O>& s) {
@@ -309,14 +311,19 @@ class TorqueFreeSolution {
     return out;
   }
 
+  /// The flow from time 0 to t (s), in the principal frame.
   [[nodiscard]] TorqueFreeFlow<T> flow(T t) const { return torque_free_flow(J_, M0_, t); }
-  // Body-frame quantities (body = the frame the solution was given in).
+  /// Body-frame quantities (body = the frame the solution was given in).
   [[nodiscard]] Vec3<T> angular_momentum_body(T t) const { return V_ * flow(t).M; }
+  /// The angular velocity in the body frame at t (rad/s).
   [[nodiscard]] Vec3<T> angular_velocity_body(T t) const { return V_ * flow(t).M.cwiseQuotient(J_); }
-  // Body to world at time t.
+  /// Body to world at time t.
   [[nodiscard]] Mat3<T> orientation(T t) const { return R0_ * flow(t).rotation * V_.transpose(); }
+  /// L in the world frame, constant (kg m^2/s).
   [[nodiscard]] Vec3<T> angular_momentum_world() const { return R0_ * M0_; }
+  /// The kinetic energy, constant (J).
   [[nodiscard]] T energy() const { return T(0.5) * M0_.dot(M0_.cwiseQuotient(J_)); }
+  /// The principal moments J1, J2, J3 (kg m^2).
   [[nodiscard]] const Vec3<T>& principal_moments() const { return J_; }
 
  private:

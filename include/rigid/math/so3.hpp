@@ -40,8 +40,8 @@ template <typename T>
 /// The rotation vector phi with so3_exp(phi) == R, |phi| in [0, pi].
 template <typename T>
 [[nodiscard]] Vec3<T> so3_log(const Mat3<T>& R) {
-  /// Through the quaternion: it is well conditioned at every angle, including near pi where
-  /// the trace formula loses all digits.
+  // Through the quaternion: it is well conditioned at every angle, including near pi where
+  // the trace formula loses all digits.
   Quat<T> q(R);
   if (q.w() < T(0)) q.coeffs() = -q.coeffs();
   const Vec3<T> v = q.vec();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "rigid/mesh/all.hpp"
 
@@ -20,9 +21,9 @@ TriangleMesh<T> unit_box() {
 
 // Runs validate_solid and returns the InvalidMesh it throws (fails the test if none).
 template <typename T>
-InvalidMesh rejection(const TriangleMesh<T>& mesh) {
+InvalidMesh rejection(const TriangleMesh<T>& mesh, const MeshCheckOptions& options = {}) {
   try {
-    (void)validate_solid(mesh);
+    (void)validate_solid(mesh, options);
   } catch (const InvalidMesh& e) {
     return e;
   }
@@ -63,21 +64,36 @@ TEMPLATE_TEST_CASE("each invalid mesh is rejected with its own defect and a mess
     CHECK(e.defect() == MeshDefect::non_finite_vertex);
     CHECK_THAT(e.what(), Contains("vertex 8 (used by no triangle)"));
   }
-  SECTION("degenerate: collinear corners") {
+  SECTION("degenerate: collinear corners, rejected on request") {
     auto m = unit_box<T>();
     m.vertices.emplace_back((m.vertices[0] + m.vertices[1]) / 2);  // midpoint of edge (0, 1)
     m.triangles.push_back({0, 8, 1});
-    const auto e = rejection(m);
+    MeshCheckOptions reject;
+    reject.degenerate = DegeneratePolicy::reject;
+    const auto e = rejection(m, reject);
     CHECK(e.defect() == MeshDefect::degenerate_triangle);
     CHECK(e.triangle() == 12);
-    CHECK_THAT(e.what(), Contains("triangle 12 (vertices 0, 8, 1) is degenerate"));
+    CHECK_THAT(e.what(), Contains("triangle 12 (vertices 0, 8, 1) is degenerate") && Contains("collinear"));
   }
-  SECTION("degenerate: repeated index") {
+  SECTION("degenerate: repeated index, rejected on request") {
+    auto m = unit_box<T>();
+    m.triangles[3] = {2, 2, 7};
+    MeshCheckOptions reject;
+    reject.degenerate = DegeneratePolicy::reject;
+    const auto e = rejection(m, reject);
+    CHECK(e.defect() == MeshDefect::degenerate_triangle);
+    CHECK(e.triangle() == 3);
+    CHECK_THAT(e.what(), Contains("the same vertex 2"));
+  }
+  SECTION("degenerate in place of a real triangle: the hole is named, and the drop") {
+    // Triangle 3 = (1, 7, 5) replaced by a sliver: dropping the sliver is not what opens the
+    // mesh (its edge (2, 7) is still paired), triangle 3's absence is. The hole's edges are
+    // (1, 7), (5, 7), (1, 5); (1, 7) is met first, in triangle 2 = (1, 3, 7).
     auto m = unit_box<T>();
     m.triangles[3] = {2, 2, 7};
     const auto e = rejection(m);
-    CHECK(e.defect() == MeshDefect::degenerate_triangle);
-    CHECK(e.triangle() == 3);
+    CHECK(e.defect() == MeshDefect::open_edge);
+    CHECK_THAT(e.what(), Contains("edge (1, 7) of triangle 2") && Contains("1 zero-area triangle left out: triangle 3"));
   }
   SECTION("open boundary") {
     auto m = unit_box<T>();
@@ -133,6 +149,105 @@ TEMPLATE_TEST_CASE("each invalid mesh is rejected with its own defect and a mess
   }
 }
 
+TEMPLATE_TEST_CASE("zero-area triangles are dropped only when the mesh stays closed without them",
+                   "[mesh][validation]", float, double, long double) {
+  using T = TestType;
+  const auto box = unit_box<T>();
+  // The box's own figures: the tests below compare bit for bit, since a kept mesh sums the
+  // box's 12 triangles in the box's order.
+  const auto reference = validate_solid(box);
+  REQUIRE(reference.dropped.empty());
+  MeshCheckOptions reject;
+  reject.degenerate = DegeneratePolicy::reject;
+
+  SECTION("a needle hanging on an edge") {
+    auto m = box;
+    m.vertices.emplace_back((m.vertices[0] + m.vertices[1]) / 2);
+    m.triangles.push_back({0, 8, 1});
+    const auto v = validate_solid(m);
+    CHECK(v.dropped == std::vector<std::size_t>{12});
+    CHECK(v.signed_volume == reference.signed_volume);
+  }
+  SECTION("two needles a fan triangulation leaves on both sides of an edge with a vertex on it") {
+    // (0, 8, 1) and (1, 8, 0) pair each other's edges: without both, the box.
+    auto m = box;
+    m.vertices.emplace_back((m.vertices[0] + m.vertices[1]) / 2);
+    m.triangles.push_back({0, 8, 1});
+    m.triangles.insert(m.triangles.begin() + 4, {1, 8, 0});
+    const auto v = validate_solid(m);
+    CHECK(v.dropped == std::vector<std::size_t>{4, 13});
+    CHECK(v.signed_volume == reference.signed_volume);
+    CHECK(rejection(m, reject).triangle() == 4);
+  }
+  SECTION("a sliver with a repeated corner") {
+    auto m = box;
+    m.triangles.insert(m.triangles.begin(), {0, 0, 1});
+    const auto v = validate_solid(m);
+    CHECK(v.dropped == std::vector<std::size_t>{0});
+    CHECK(v.signed_volume == reference.signed_volume);
+    const auto p = mesh_mass_properties(m);
+    CHECK(p.dropped == std::vector<std::size_t>{0});
+    CHECK(p.area == mesh_mass_properties(box).area);  // 2 (1*2 + 2*3 + 1*3) = 22, summed alike
+  }
+  SECTION("a needle filling a T-junction cannot be dropped") {
+    // The +z triangle (4, 5, 7) split at the midpoint 8 of its edge 4-5, while the -y face
+    // still uses the whole edge 5 -> 4: the needle (4, 5, 8) is all that joins them.
+    auto m = box;
+    m.vertices.emplace_back((m.vertices[4] + m.vertices[5]) / 2);
+    m.triangles[10] = {4, 8, 7};
+    m.triangles.push_back({8, 5, 7});
+    m.triangles.push_back({4, 5, 8});
+    REQUIRE(rejection(m, reject).triangle() == 13);  // closed with it: only its area is wrong
+    const auto e = rejection(m);
+    CHECK(e.defect() == MeshDefect::degenerate_triangle);
+    CHECK(e.triangle() == 13);
+    CHECK_THAT(e.what(), Contains("triangle 13 (vertices 4, 5, 8) is degenerate") && Contains("collinear") &&
+                             Contains("cannot be dropped") && Contains("T-junction"));
+  }
+  SECTION("a mesh of zero-area triangles only") {
+    const TriangleMesh<T> m{{Vec3<T>(0, 0, 0), Vec3<T>(1, 0, 0), Vec3<T>(2, 0, 0)}, {{{0, 1, 2}}, {{0, 2, 1}}}};
+    const auto e = rejection(m);
+    CHECK(e.defect() == MeshDefect::degenerate_triangle);
+    CHECK_THAT(e.what(), Contains("every triangle"));
+  }
+  SECTION("a sliver one float ulp thin is not degenerate") {
+    // The tetrahedron (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1) with its corner (1, 0, 0)
+    // split into (1, 0, 0) and (1, u, 0), u = 2^-23 (one float ulp at 1). The triangle
+    // (P, Q, Z) has the u-short edge; its doubled area u sqrt 2 is exact in float, yet below
+    // 4 eps times the longest edge squared (the criterion that called it degenerate). The
+    // solid is a pyramid of apex Z over the quadrilateral O P Q Y of area (1 + u) / 2:
+    // volume (1 + u) / 6.
+    const T u = T(std::ldexp(1.0, -23));
+    const TriangleMesh<T> m{{Vec3<T>(0, 0, 0), Vec3<T>(1, 0, 0), Vec3<T>(1, u, 0), Vec3<T>(0, 1, 0), Vec3<T>(0, 0, 1)},
+                            {{{0, 3, 2}}, {{0, 2, 1}}, {{0, 1, 4}}, {{0, 4, 3}}, {{1, 2, 4}}, {{2, 3, 4}}}};
+    const auto v = validate_solid(m, reject);
+    const T exact = (T(1) + u) / T(6);
+    CHECK(std::abs(v.signed_volume - exact) <= T(8) * std::numeric_limits<T>::epsilon() * exact);
+  }
+}
+
+TEMPLATE_TEST_CASE("messages name triangles and vertices by the numbering given", "[mesh][validation]", float,
+                   double) {
+  using T = TestType;
+  auto m = unit_box<T>();
+  std::swap(m.triangles[7][1], m.triangles[7][2]);
+  MeshNumbering numbering;  // as if the file listed the box backwards, from 101
+  numbering.triangle_noun = "facet";
+  for (std::uint32_t t = 0; t < 12; ++t) numbering.triangle.push_back(112 - t);
+  for (std::uint32_t v = 0; v < 8; ++v) numbering.vertex.push_back(208 - v);
+  MeshCheckOptions options;
+  options.numbering = &numbering;
+  const auto e = rejection(m, options);
+  CHECK(e.defect() == MeshDefect::inconsistent_winding);
+  CHECK(e.triangle() == 7);  // the mesh index, for programs
+  // box() triangle 2 = (1, 3, 7) and the flipped 7 = (2, 3, 7) both run 3 -> 7: mesh triangles
+  // 2 and 7 are facets 110 and 105, vertices 1, 2, 3, 7 are 207, 206, 205, 201.
+  CHECK_THAT(e.what(), Contains("facet 110 (vertices 207, 205, 201)") && Contains("facet 105 (vertices 206, 205, 201)") &&
+                           Contains("edge (205, 201)"));
+  numbering.vertex.pop_back();
+  CHECK_THROWS_WITH(validate_solid(m, options), Contains("numbering has 12 triangles and 7 vertices"));
+}
+
 TEMPLATE_TEST_CASE("flipping every triangle flips the signed volume, is reported, and can be undone",
                    "[mesh][validation]", float, double, long double) {
   using T = TestType;
@@ -176,8 +291,15 @@ TEMPLATE_TEST_CASE("welding merges STL-style duplicated corners within the state
   }
   CHECK_THROWS_AS(validate_solid(soup), InvalidMesh);  // 36 separate corners: all edges open
 
-  const auto exact = weld_vertices(soup, T(0));
+  std::vector<std::uint32_t> first;
+  const auto exact = weld_vertices(soup, T(0), &first);
   CHECK(exact.vertices.size() == 8);
+  // Each kept vertex is the first copy of its corner in the soup.
+  REQUIRE(first.size() == 8);
+  for (std::size_t k = 0; k < 8; ++k) {
+    CHECK(soup.vertices[first[k]] == exact.vertices[k]);
+    for (std::uint32_t i = 0; i < first[k]; ++i) CHECK(soup.vertices[i] != exact.vertices[k]);
+  }
   CHECK(exact.triangles.size() == 12);
   CHECK(validate_solid(exact).signed_volume == Approx(6).epsilon(1e-5));
 
@@ -191,5 +313,7 @@ TEMPLATE_TEST_CASE("welding merges STL-style duplicated corners within the state
   CHECK_THROWS_AS(weld_vertices(soup, T(-1)), InvalidArgument);
   // A tolerance that merges corners of a triangle leaves it for validation to report.
   const auto collapsed = weld_vertices(soup, T(1.5));
-  CHECK(rejection(collapsed).defect() == MeshDefect::degenerate_triangle);
+  MeshCheckOptions reject;
+  reject.degenerate = DegeneratePolicy::reject;
+  CHECK(rejection(collapsed, reject).defect() == MeshDefect::degenerate_triangle);
 }

@@ -4,6 +4,7 @@
 
 #include "rigid/mesh/integrals.hpp"
 #include "rigid/mesh/mass_properties.hpp"
+#include "rigid/mesh/numbering.hpp"
 #include "rigid/mesh/operations.hpp"
 #include "rigid/mesh/primitives/tessellation.hpp"
 #include "rigid/mesh/principal_axes.hpp"

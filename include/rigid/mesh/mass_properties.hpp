@@ -6,7 +6,10 @@
 // integrals.hpp for why).
 
 #include <cmath>
+#include <cstddef>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "rigid/body/mass_properties.hpp"
 #include "rigid/error.hpp"
@@ -29,6 +32,8 @@ struct MeshMassOptions {
   T density = T(1);  // kg/m^3 for a solid, kg/m^2 for a shell
   MassDistribution distribution = MassDistribution::solid;
   InwardPolicy inward = InwardPolicy::reject;
+  DegeneratePolicy degenerate = DegeneratePolicy::drop_if_closed;  // validation.hpp
+  const MeshNumbering* numbering = nullptr;  // names in messages (the readers give one); not owned
 };
 
 template <Scalar T>
@@ -40,6 +45,7 @@ struct MeshMassProperties {
   Mat3<T> inertia = Mat3<T>::Zero();     // about com, mesh axes
   T signed_volume{};                     // as the triangles wind: < 0 for an inward mesh
   bool flipped = false;                  // the mesh was inward and treated as flipped
+  std::vector<std::size_t> dropped;      // zero-area triangles left out (mesh indices, ascending)
 
   // The core's type: body frame = the mesh's axes, origin moved to the centre of mass.
   // Throws InvalidArgument if the tensor is not a valid inertia (cannot happen for a valid
@@ -75,12 +81,17 @@ void require_density(T density) {
 }  // namespace detail
 
 // Validates the mesh (validation.hpp; throws InvalidMesh) and integrates it. With
-// InwardPolicy::flip an inward mesh is treated as flipped and `flipped` says so.
+// InwardPolicy::flip an inward mesh is treated as flipped and `flipped` says so; zero-area
+// triangles that could be left out are, and `dropped` lists them.
 template <Scalar T>
 [[nodiscard]] MeshMassProperties<T> mesh_mass_properties(const TriangleMesh<T>& mesh,
                                                          const MeshMassOptions<T>& options = {}) {
   detail::require_density(options.density);
-  const MeshValidation<T> check = validate_solid(mesh, options.inward);
+  MeshCheckOptions check_options;
+  check_options.inward = options.inward;
+  check_options.degenerate = options.degenerate;
+  check_options.numbering = options.numbering;
+  MeshValidation<T> check = validate_solid(mesh, check_options);
   // The solid integrals are odd in the orientation, so an inward mesh is flipped by sign.
   const T sign = check.inward ? T(-1) : T(1);
 
@@ -88,7 +99,11 @@ template <Scalar T>
   out.signed_volume = check.signed_volume;
   out.volume = sign * check.signed_volume;
   out.flipped = check.inward;
-  const MeshIntegrals<T> shell = shell_integrals(mesh, check.integrals.reference);
+  // A dropped triangle has no area either, but its computed |cross| is round-off, not zero.
+  const MeshIntegrals<T> shell =
+      check.dropped.empty() ? shell_integrals(mesh, check.integrals.reference)
+                            : shell_integrals(detail::without_triangles(mesh, check.dropped), check.integrals.reference);
+  out.dropped = std::move(check.dropped);
   out.area = shell.measure;
   if (options.distribution == MassDistribution::solid)
     detail::fill_from_integrals(out, check.integrals, sign, options.density);

@@ -5,7 +5,9 @@
 // the result therefore depends only on the input order. A tolerance of 0 merges exact
 // duplicates only (-0 and +0 are equal). Non-finite vertices are never merged, so
 // validation still sees and names them. Triangles are kept as they are, even when welding
-// collapses one: validation then reports it as degenerate.
+// collapses one: validation then sees it as degenerate (validation.hpp decides whether it
+// can be dropped). Each kept vertex is a copy of the first input vertex of its group, which
+// `first_input` records, so that messages can name the vertex of the file.
 
 #include <array>
 #include <cmath>
@@ -14,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "rigid/error.hpp"
@@ -65,17 +68,23 @@ struct ExactKeyHash {
 
 }  // namespace detail
 
+// first_input, when given, receives for each output vertex the index of the input vertex
+// it is a copy of (the lowest-numbered one of those merged into it).
 template <Scalar T>
-[[nodiscard]] TriangleMesh<T> weld_vertices(const TriangleMesh<T>& mesh, T tolerance) {
+[[nodiscard]] TriangleMesh<T> weld_vertices(const TriangleMesh<T>& mesh, T tolerance,
+                                            std::vector<std::uint32_t>* first_input = nullptr) {
   if (!(tolerance >= T(0)) || !std::isfinite(tolerance))
     throw InvalidArgument(detail::concat("weld tolerance must be finite and >= 0, got ", tolerance));
   const std::size_t n = mesh.vertices.size();
   std::vector<std::uint32_t> remap(n);
   TriangleMesh<T> out;
   out.vertices.reserve(n);
+  std::vector<std::uint32_t> source;
+  source.reserve(n);
   const auto keep = [&](std::size_t i) {
     remap[i] = std::uint32_t(out.vertices.size());
     out.vertices.push_back(mesh.vertices[i]);
+    source.push_back(std::uint32_t(i));
   };
 
   if (tolerance == T(0)) {
@@ -152,6 +161,7 @@ template <Scalar T>
     }
     out.triangles.push_back(r);
   }
+  if (first_input) *first_input = std::move(source);
   return out;
 }
 

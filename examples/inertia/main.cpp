@@ -1,9 +1,17 @@
-// inertia FILE.obj|FILE.stl [--density RHO] [--shell] [--json]
+// inertia FILE.obj|FILE.stl [--density RHO] [--shell] [--json] [--weld TOL] [--flip]
+//                           [--degenerate drop|reject]
 //
 // Mass properties of the solid a triangle mesh bounds (or, with --shell, of a thin shell of
 // uniform surface density on it): volume, mass, centre of mass, inertia tensor about the
 // centre of mass in the file's axes, principal moments (ascending) and principal axes (the
 // columns of a rotation matrix). Units are the file's: metres give m^3, kg, kg m^2.
+//
+// Reading and checking (rigid/io/read_options.hpp, rigid/mesh/validation.hpp): corners with
+// identical coordinates are one vertex; --weld TOL also merges corners within TOL of each
+// other (file units). Zero-area triangles are left out when the mesh is closed without them
+// (--degenerate reject refuses them instead). A mesh wound inside out is refused unless
+// --flip, which takes it flipped. Messages number facets (STL), faces (OBJ) and vertices as
+// the file does, from 1, before welding; notes on what was dropped or flipped go to stderr.
 //
 // --gltf OUT.glb writes the mesh as a glTF 2.0 binary: one static node, in the file's axes and
 // units, no animation (there is no time here, so there is no --csv time series either).
@@ -12,6 +20,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -36,24 +45,50 @@ void print_matrix(const char* title, const rigid::Mat3<T>& M) {
   for (int i = 0; i < 3; ++i) std::printf("  [% .12e % .12e % .12e]\n", M(i, 0), M(i, 1), M(i, 2));
 }
 
+// "facet 3, facet 9" for the dropped triangles, as the file numbers them.
+std::string input_triangles(const std::vector<std::size_t>& mesh_triangles, const rigid::MeshNumbering& numbering) {
+  std::string out;
+  for (std::size_t k = 0; k < mesh_triangles.size(); ++k)
+    out += (k ? ", " : "") + rigid::detail::triangle_label(&numbering, mesh_triangles[k]);
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Mass properties of a closed triangle mesh (OBJ or STL)"};
+  app.footer(
+      "Facets (STL), faces (OBJ) and vertices are named as numbered in the file: from 1, in file order,\n"
+      "before welding (an STL's vertices are its corners in order: facet f has 3f-2, 3f-1, 3f).\n");
   std::string file;
-  T density = 1;
-  bool shell = false, json = false;
+  T density = 1, weld = 0;
+  bool shell = false, json = false, flip = false;
+  std::string degenerate = "drop";
   rigid::examples::RecordingOptions record;
   app.add_option("FILE", file, "mesh file, .obj or .stl")->required();
   app.add_option("--density", density, "density: kg/m^3, or kg/m^2 with --shell (default 1)");
   app.add_flag("--shell", shell, "thin shell of uniform surface density instead of a solid");
   app.add_flag("--json", json, "print one JSON object instead of text");
   app.add_option("--gltf", record.gltf, "write the mesh as a glTF 2.0 binary (.glb): one static node");
+  app.add_option("--weld", weld,
+                 "also merge corners closer than TOL (absolute, in the file's units, e.g. metres); default 0: "
+                 "only corners with identical coordinates are one vertex")
+      ->type_name("TOL");
+  app.add_flag("--flip", flip,
+               "accept a mesh wound inside out (negative signed volume) as if every triangle were flipped, and say "
+               "so; default: refuse it. An inconsistently wound mesh is refused either way");
+  app.add_option("--degenerate", degenerate,
+                 "zero-area triangles: drop (default) leaves them out when the mesh stays closed and "
+                 "consistently wound without them, else refuses it naming one; reject refuses any")
+      ->check(CLI::IsMember({"drop", "reject"}));
   CLI11_PARSE(app, argc, argv);
 
   try {
     rigid::examples::require_gltf_writable(record.gltf);
-    const rigid::TriangleMesh<T> mesh = rigid::io::read_mesh<T>(file);
+    rigid::io::ReadOptions<T> read;
+    read.weld_tolerance = weld;
+    const rigid::io::NumberedMesh<T> input = rigid::io::read_mesh_numbered<T>(file, read);
+    const rigid::TriangleMesh<T>& mesh = input.mesh;
     if (!record.gltf.empty()) {
       rigid::io::Recording rec;
       rec.add_body("mesh " + std::filesystem::path(file).filename().string(), rigid::BodyType::fixed, mesh,
@@ -63,8 +98,17 @@ int main(int argc, char** argv) {
     rigid::MeshMassOptions<T> options;
     options.density = density;
     options.distribution = shell ? rigid::MassDistribution::shell : rigid::MassDistribution::solid;
+    options.inward = flip ? rigid::InwardPolicy::flip : rigid::InwardPolicy::reject;
+    options.degenerate = degenerate == "reject" ? rigid::DegeneratePolicy::reject : rigid::DegeneratePolicy::drop_if_closed;
+    options.numbering = &input.numbering;
     const auto p = rigid::mesh_mass_properties(mesh, options);
     const auto principal = rigid::principal_axes(p.inertia);
+    if (!p.dropped.empty())
+      std::fprintf(stderr, "inertia: note: left out %zu zero-area triangle%s (%s); the mesh is closed without them\n",
+                   p.dropped.size(), p.dropped.size() > 1 ? "s" : "", input_triangles(p.dropped, input.numbering).c_str());
+    if (p.flipped)
+      std::fprintf(stderr, "inertia: note: the mesh is wound inside out (signed volume %.15e); it was taken flipped (--flip)\n",
+                   p.signed_volume);
 
     if (json) {
       nlohmann::json out;
@@ -74,6 +118,13 @@ int main(int argc, char** argv) {
       out["inertia"] = rows(p.inertia);
       out["principal_moments"] = {principal.moments[0], principal.moments[1], principal.moments[2]};
       out["principal_axes"] = rows(principal.axes);  // row i, column j: component i of axis j
+      out["vertices"] = mesh.vertices.size();        // after welding
+      out["triangles"] = mesh.triangles.size();
+      out["flipped"] = p.flipped;
+      out["signed_volume"] = p.signed_volume;  // as wound: -volume when flipped
+      nlohmann::json dropped = nlohmann::json::array();  // as the file numbers them
+      for (const std::size_t t : p.dropped) dropped.push_back(input.numbering.triangle[t]);
+      out["dropped_triangles"] = dropped;
       std::cout << out.dump(2) << '\n';
       return 0;
     }
@@ -91,8 +142,9 @@ int main(int argc, char** argv) {
     print_matrix("principal axes (columns, a rotation):", principal.axes);
     return 0;
   } catch (const rigid::InvalidMesh& e) {
-    std::fprintf(stderr, "inertia: invalid mesh in '%s' (%s): %s\n", file.c_str(),
-                 std::string(rigid::to_string(e.defect())).c_str(), e.what());
+    std::fprintf(stderr, "inertia: invalid mesh in '%s' (%s): %s%s\n", file.c_str(),
+                 std::string(rigid::to_string(e.defect())).c_str(), e.what(),
+                 e.defect() == rigid::MeshDefect::inward_orientation ? "; --flip takes it flipped" : "");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "inertia: %s\n", e.what());
   }

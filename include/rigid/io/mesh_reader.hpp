@@ -13,13 +13,18 @@
 namespace rigid::io {
 
 template <Scalar T>
-[[nodiscard]] TriangleMesh<T> read_mesh(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
+[[nodiscard]] NumberedMesh<T> read_mesh_numbered(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext == ".obj") return read_obj<T>(path, options);
-  if (ext == ".stl") return read_stl<T>(path, options);
+  if (ext == ".obj") return read_obj_numbered<T>(path, options);
+  if (ext == ".stl") return read_stl_numbered<T>(path, options);
   throw ReadError(rigid::detail::concat("cannot read '", path.string(), "': unknown extension '", ext,
                                         "' (expected .obj or .stl)"));
+}
+
+template <Scalar T>
+[[nodiscard]] TriangleMesh<T> read_mesh(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
+  return read_mesh_numbered<T>(path, options).mesh;
 }
 
 }  // namespace rigid::io

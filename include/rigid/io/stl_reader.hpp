@@ -7,6 +7,7 @@
 // Binary or ASCII: a file whose size is 84 + 50 n with n the count in bytes 80-83 is binary
 // (some binary files start with "solid" too); otherwise it must start with "solid".
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <charconv>
@@ -17,6 +18,8 @@
 #include <iterator>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "rigid/io/read_options.hpp"
 #include "rigid/mesh/triangle_mesh.hpp"
@@ -40,10 +43,36 @@ namespace detail {
   return v;
 }
 
+// Welds in.mesh as the options say; in.numbering numbers its vertices before welding, and
+// each welded vertex takes the number of the first input vertex merged into it.
 template <Scalar T>
-TriangleMesh<T> weld(TriangleMesh<T> soup, const ReadOptions<T>& options) {
-  if (options.weld_relative_tolerance < T(0)) return soup;
-  return weld_vertices(soup, relative_weld_tolerance(soup, options.weld_relative_tolerance));
+NumberedMesh<T> weld(NumberedMesh<T> in, const ReadOptions<T>& options) {
+  if (options.weld_relative_tolerance < T(0)) return in;
+  const T relative = options.weld_relative_tolerance > T(0)
+                         ? relative_weld_tolerance(in.mesh, options.weld_relative_tolerance)
+                         : T(0);
+  std::vector<std::uint32_t> first;
+  NumberedMesh<T> out;
+  out.mesh = weld_vertices(in.mesh, std::max(options.weld_tolerance, relative), &first);
+  out.numbering.triangle_noun = std::move(in.numbering.triangle_noun);
+  out.numbering.triangle = std::move(in.numbering.triangle);
+  out.numbering.vertex.reserve(first.size());
+  for (const std::uint32_t i : first) out.numbering.vertex.push_back(in.numbering.vertex[i]);
+  return out;
+}
+
+// STL numbering: facets in file order, and vertices as the corners appear in the file
+// (facet f has corners 3f - 2, 3f - 1, 3f), all from 1.
+template <Scalar T>
+NumberedMesh<T> numbered_soup(TriangleMesh<T> soup) {
+  NumberedMesh<T> out;
+  out.numbering.triangle_noun = "facet";
+  out.numbering.triangle.resize(soup.triangles.size());
+  for (std::size_t t = 0; t < soup.triangles.size(); ++t) out.numbering.triangle[t] = std::uint32_t(t + 1);
+  out.numbering.vertex.resize(soup.vertices.size());
+  for (std::size_t v = 0; v < soup.vertices.size(); ++v) out.numbering.vertex[v] = std::uint32_t(v + 1);
+  out.mesh = std::move(soup);
+  return out;
 }
 
 [[nodiscard]] inline bool is_binary_stl(std::string_view bytes) {
@@ -166,12 +195,13 @@ TriangleMesh<T> parse_ascii_stl(std::string_view text, std::string_view name) {
 
 }  // namespace detail
 
-// Parses STL already in memory; `name` only labels error messages.
+// Parses STL already in memory, with the file's numbering; `name` only labels error messages.
 template <Scalar T>
-[[nodiscard]] TriangleMesh<T> parse_stl(std::string_view bytes, const ReadOptions<T>& options = {},
-                                        std::string_view name = "<memory>") {
+[[nodiscard]] NumberedMesh<T> parse_stl_numbered(std::string_view bytes, const ReadOptions<T>& options = {},
+                                                 std::string_view name = "<memory>") {
   require_valid(options);
-  if (detail::is_binary_stl(bytes)) return detail::weld(detail::parse_binary_stl<T>(bytes, name), options);
+  if (detail::is_binary_stl(bytes))
+    return detail::weld(detail::numbered_soup(detail::parse_binary_stl<T>(bytes, name)), options);
   std::size_t start = 0;
   while (start < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[start]))) ++start;
   if (bytes.substr(start, 5) != "solid") {
@@ -183,14 +213,25 @@ template <Scalar T>
     throw ReadError(rigid::detail::concat("'", name, "' is not STL: ", bytes.size(),
                                           " bytes is too short for binary, and it does not start with 'solid'"));
   }
-  return detail::weld(detail::parse_ascii_stl<T>(bytes, name), options);
+  return detail::weld(detail::numbered_soup(detail::parse_ascii_stl<T>(bytes, name)), options);
+}
+
+template <Scalar T>
+[[nodiscard]] TriangleMesh<T> parse_stl(std::string_view bytes, const ReadOptions<T>& options = {},
+                                        std::string_view name = "<memory>") {
+  return parse_stl_numbered<T>(bytes, options, name).mesh;
+}
+
+template <Scalar T>
+[[nodiscard]] NumberedMesh<T> read_stl_numbered(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
+  require_valid(options);
+  const std::string bytes = detail::read_file_bytes(path);
+  return parse_stl_numbered<T>(bytes, options, path.string());
 }
 
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> read_stl(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
-  require_valid(options);
-  const std::string bytes = detail::read_file_bytes(path);
-  return parse_stl<T>(bytes, options, path.string());
+  return read_stl_numbered<T>(path, options).mesh;
 }
 
 }  // namespace rigid::io

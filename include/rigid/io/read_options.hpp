@@ -24,9 +24,10 @@ class ReadError : public InvalidArgument {
 // identical and nothing else. That is what STL needs: it repeats every corner of every facet,
 // and an exporter writes one vertex's copies with the same bits (binary) or the same text
 // (ASCII), so exact matching finds every shared corner. Any tolerance would also merge
-// distinct corners closer than it, and real files have them: CAD exports put corners one
-// float32 ulp apart (1.2e-7 at 1 m), within any tolerance of "about float precision", and
-// merging them collapses the triangles between them. A tolerance is therefore a repair the
+// distinct corners closer than it, and valid files have them: two corners one float32 ulp
+// apart (1.2e-7 at 1 m) are within any tolerance of "about float precision" (the former
+// default, 1e-7 of the diagonal), and merging them collapses the triangles between them
+// into slivers. A tolerance is therefore a repair the
 // caller asks for, for files whose copies of a corner disagree: an absolute one in the
 // file's units, or one relative to the mesh's size, whichever is larger.
 template <Scalar T>

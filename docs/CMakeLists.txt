@@ -21,8 +21,10 @@ set(RIGID_DOCUMENTED_HEADERS
   collision/time_of_impact.hpp collision/broad_phase.hpp collision/collider.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
 )
-# Not yet complete (documented in plain // comments, not yet as Doxygen comments):
-#   integrate/*, collision/* (but collision.hpp), debug/*, mesh/*, io/*, response/*, world/*
+# Not yet complete (their comments are plain //, so Doxygen would report their public API as
+# undocumented): collision/narrow_phase.hpp, collision/convex_hull.hpp, mesh/* (with
+# mesh/primitives/), io/*, response/*, world/*. They were being edited in the same session;
+# each joins the list above once its public types and functions have their /// line.
 
 set(RIGID_DOCS_OUTPUT ${CMAKE_CURRENT_BINARY_DIR})
 set(RIGID_DOCS_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/api.md ${CMAKE_CURRENT_SOURCE_DIR}/namespaces.dox")

@@ -30,16 +30,25 @@ function(rigid_consumer_test name mode)
   set(consumer_tests ${consumer_tests} "${test}" PARENT_SCOPE)
 endfunction()
 
+# The consumers are built without the sanitizers, so a sanitizer build (CI's second stage, the
+# one close to its time budget) runs only the core pair and the configure-only tests below.
+set(full_matrix ON)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(full_matrix OFF)
+  set(components core)
+endif()
 foreach(component IN LISTS components)
   rigid_consumer_test("find_package(rigid COMPONENTS ${component}) from the prefix" find_package -DCOMPONENTS=${component})
   rigid_consumer_test("add_subdirectory(rigid), rigid::${component}" add_subdirectory -DCOMPONENTS=${component})
 endforeach()
-rigid_consumer_test("find_package(rigid COMPONENTS ${all_components}) and rigid::rigid from the prefix" find_package
-                    -DCOMPONENTS=${all_components} -DALL=ON)
-# The World program (rigid::rigid, <rigid/rigid.hpp>) is the one slow compile (~30 s): once
-# from the prefix, once by hand below; the subproject builds the component programs only.
-rigid_consumer_test("add_subdirectory(rigid), every component" add_subdirectory -DCOMPONENTS=${all_components})
-rigid_consumer_test("find_package(rigid) with no components" find_package)
+if(full_matrix)
+  rigid_consumer_test("find_package(rigid COMPONENTS ${all_components}) and rigid::rigid from the prefix" find_package
+                      -DCOMPONENTS=${all_components} -DALL=ON)
+  # The World program (rigid::rigid, <rigid/rigid.hpp>) is the one slow compile (~30 s): once
+  # from the prefix, once by hand below; the subproject builds the component programs only.
+  rigid_consumer_test("add_subdirectory(rigid), every component" add_subdirectory -DCOMPONENTS=${all_components})
+  rigid_consumer_test("find_package(rigid) with no components" find_package)
+endif()
 
 # What a consumer is told. parallel is known but not built yet; a made-up name is unknown; a
 # dependency hidden from the consumer (CMAKE_DISABLE_FIND_PACKAGE_<dep>) is missing there.
@@ -47,21 +56,25 @@ rigid_consumer_test("find_package(rigid COMPONENTS parallel) says it is not buil
                     -DCOMPONENTS=parallel "-DEXPECT_FAILURE=component parallel is not built yet.*libtbb-dev")
 rigid_consumer_test("find_package(rigid COMPONENTS nonsense) names the known components" find_package
                     -DCOMPONENTS=nonsense "-DEXPECT_FAILURE=there is no component nonsense \\(rigid's components: core, collision, io, parallel\\)")
-rigid_consumer_test("find_package(rigid OPTIONAL_COMPONENTS parallel) still finds core" find_package
-                    -DCOMPONENTS=core -DOPTIONAL_COMPONENTS=parallel)
-if("collision" IN_LIST components)
+if(full_matrix)
+  rigid_consumer_test("find_package(rigid OPTIONAL_COMPONENTS parallel) still finds core" find_package
+                      -DCOMPONENTS=core -DOPTIONAL_COMPONENTS=parallel)
+endif()
+if("collision" IN_LIST RIGID_BUILT_COMPONENTS)
   rigid_consumer_test("find_package(rigid COMPONENTS collision) without FCL names libfcl-dev" find_package
                       -DCOMPONENTS=collision -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_fcl=ON
                       "-DEXPECT_FAILURE=component collision needs fcl, which was not found: install the Debian package libfcl-dev")
-  rigid_consumer_test("find_package(rigid OPTIONAL_COMPONENTS collision) without FCL builds core" find_package
-                      -DCOMPONENTS=core -DOPTIONAL_COMPONENTS=collision -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_fcl=ON)
+  if(full_matrix)
+    rigid_consumer_test("find_package(rigid OPTIONAL_COMPONENTS collision) without FCL builds core" find_package
+                        -DCOMPONENTS=core -DOPTIONAL_COMPONENTS=collision -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_fcl=ON)
+  endif()
 endif()
-if("collision" IN_LIST components AND TARGET Qhull::qhull_r)
+if("collision" IN_LIST RIGID_BUILT_COMPONENTS AND TARGET Qhull::qhull_r)
   rigid_consumer_test("find_package(rigid COMPONENTS collision) without Qhull names libqhull-dev" find_package
                       -DCOMPONENTS=collision -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_Qhull=ON
                       "-DEXPECT_FAILURE=component collision needs Qhull, which was not found: install the Debian package libqhull-dev")
 endif()
-if("io" IN_LIST components)
+if("io" IN_LIST RIGID_BUILT_COMPONENTS)
   rigid_consumer_test("find_package(rigid COMPONENTS io) without tinyobjloader names libtinyobjloader-dev" find_package
                       -DCOMPONENTS=io -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_tinyobjloader=ON
                       "-DEXPECT_FAILURE=component io needs tinyobjloader, which was not found: install the Debian package libtinyobjloader-dev")
@@ -85,7 +98,7 @@ set_tests_properties("package: rigid/version.hpp matches the CMake project versi
 
 # The umbrella header as someone without CMake uses it: -I include, Eigen's and FCL's include
 # directories, libfcl and libccd on the command line, no -D; rigid::CollisionWorld must be there.
-if(TARGET rigid::collision)
+if(TARGET rigid::collision AND full_matrix)
   set(by_hand_includes "")
   set(by_hand_libraries "")
   if(TARGET Qhull::qhull_r)  # convex hulls (collision/convex_hull.hpp)

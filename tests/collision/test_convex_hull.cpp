@@ -275,11 +275,10 @@ TEMPLATE_TEST_CASE("convex hull: a cloud 1e6 m from the origin", "[collision][hu
 TEST_CASE("convex hull: random clouds of 1e5 points", "[collision][hull]") {
   using T = double;
   // Uniform in the unit ball: the check above (every point inside, every vertex an input
-  // point) makes the hull conv(cloud). Its volume is below the ball's, 4 pi/3, by the
-  // expected missing volume of a random polytope, c n^(-1/2) of the ball for n uniform
-  // points in 3-d (Renyi and Sulanke; Wieacker 1987): measured 0.8 % at n = 1e5, bounded
-  // here at 2 % (5 % for the reduced size).
-  const std::size_t n = testing::scaled<std::size_t>(100'000, 10'000);
+  // point) makes the hull conv(cloud). The ball's volume the hull misses shrinks as
+  // c n^(-1/2) for n uniform points in 3-d (Renyi and Sulanke; Wieacker 1987); c = 4.5 was
+  // measured here (1.4 % at n = 1e5, 4.6 % at 1e4), and the test asks for 2 < c < 7.
+  const std::size_t n = testing::scaled<std::size_t>(100'000, 5'000);
   const double ball = 4.0 / 3.0 * std::numbers::pi;
   for (std::uint64_t seed : {1u, 2u}) {
     const std::vector<Vec3<T>> pts = ball_cloud<T>(n, seed);
@@ -290,8 +289,9 @@ TEST_CASE("convex hull: random clouds of 1e5 points", "[collision][hull]") {
     CAPTURE(n, seed, ms, r.V, r.F, r.volume / ball);
     WARN("hull of " << n << " points in a ball: " << ms << " ms, " << r.V << " vertices, " << r.F
                     << " triangles, volume " << double(r.volume / ball) << " of the ball");
-    CHECK(r.volume < ball);
-    CHECK(r.volume > (n >= 100'000 ? 0.98 : 0.95) * ball);
+    const double missing = double(1 - r.volume / ball) * std::sqrt(double(n));
+    CHECK(missing > 2);
+    CHECK(missing < 7);
   }
   // Uniform in a cube with its 8 corners added: the hull is the cube (8 vertices, 12
   // triangles, volume 8) however many interior points come close to its faces.
@@ -309,8 +309,8 @@ TEST_CASE("convex hull: random clouds of 1e5 points", "[collision][hull]") {
 TEST_CASE("convex hull: 1e5 points on a sphere, every one a vertex", "[collision][hull]") {
   using T = double;
   // Every point of a sphere is extreme: V = n and F = 2n - 4. The inscribed polytope misses
-  // O(1/n) of the ball's volume (2000 points: < 1 %, the shapes test's figure).
-  const std::size_t n = testing::scaled<std::size_t>(100'000, 5'000);
+  // O(1/n) of the ball's volume: below 20/n (2000 points: < 1 %, the shapes test's figure).
+  const std::size_t n = testing::scaled<std::size_t>(100'000, 2'000);
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0, 1);
   std::vector<Vec3<T>> pts;

@@ -215,6 +215,16 @@ inline void triangulate_polygon(const std::vector<std::uint32_t>& polygon, const
   std::vector<std::size_t> prev(k), next(k);
   std::vector<std::uint32_t> version(k, 0);
   for (std::size_t i = 0; i < k; ++i) prev[i] = (i + k - 1) % k, next[i] = (i + 1) % k;
+  // Measured along the polygon's own winding (Newell's normal), so that an ear's sign does
+  // not hang on which way round the caller's normal points.
+  double newell = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const double* a = xyz + 3 * std::size_t(polygon[i]);
+    const double* b = xyz + 3 * std::size_t(polygon[(i + 1) % k]);
+    newell += n[0] * (a[1] - b[1]) * (a[2] + b[2]) + n[1] * (a[2] - b[2]) * (a[0] + b[0]) +
+              n[2] * (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  const double side = newell < 0 ? -1.0 : 1.0;
   auto quality = [&](std::size_t i) {
     const double* a = xyz + 3 * std::size_t(polygon[prev[i]]);
     const double* v = xyz + 3 * std::size_t(polygon[i]);
@@ -226,7 +236,7 @@ inline void triangulate_polygon(const std::vector<std::uint32_t>& polygon, const
     const double twice_area = (va[1] * bv[2] - va[2] * bv[1]) * n[0] + (va[2] * bv[0] - va[0] * bv[2]) * n[1] +
                               (va[0] * bv[1] - va[1] * bv[0]) * n[2];
     const double chord2 = ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];
-    return chord2 > 0 ? twice_area / chord2 : -std::numeric_limits<double>::infinity();
+    return chord2 > 0 ? side * twice_area / chord2 : -std::numeric_limits<double>::infinity();
   };
   struct Ear {
     double quality;
@@ -255,7 +265,7 @@ inline void triangulate_polygon(const std::vector<std::uint32_t>& polygon, const
 }
 
 // Throws unless the triangles form a closed surface with every edge used once in each
-// direction; returns twice... six times the enclosed signed volume, for the winding's sign.
+// direction; returns six times the enclosed signed volume, whose sign is the winding's.
 inline double check_closed_and_volume(const std::vector<Triangle>& tris, const double* xyz) {
   std::vector<std::uint64_t> edges;
   edges.reserve(3 * tris.size());
@@ -293,16 +303,18 @@ inline std::string flatness(const std::vector<double>& xyz, double width) {
     return std::pair{best, best_v};
   };
   // Farthest from the centre, farthest from that, then from their line, then from that plane.
-  const auto [i0, r0] = argmax([](const Eigen::Vector3d& q) { return q.norm(); });
-  const auto [i1, d1] = argmax([&](const Eigen::Vector3d& q) { return (q - p(i0)).norm(); });
-  if (!(d1 > width)) return detail::concat("coincide (all within ", d1, " m of each other)");
-  const Eigen::Vector3d axis = (p(i1) - p(i0)) / d1;
-  const auto [i2, d2] = argmax([&](const Eigen::Vector3d& q) { return (q - p(i0)).cross(axis).norm(); });
-  if (!(d2 > width)) return detail::concat("are collinear (all within ", d2, " m of one line)");
-  const Eigen::Vector3d normal = axis.cross(p(i2) - p(i0)).normalized();
-  const auto [i3, d3] = argmax([&](const Eigen::Vector3d& q) { return std::abs((q - p(i0)).dot(normal)); });
-  if (!(d3 > width)) return detail::concat("are coplanar (all within ", d3, " m of one plane)");
-  (void)r0, (void)i3;
+  // (Plain copies, not structured bindings: clang 14 cannot capture those in a lambda.)
+  const Eigen::Vector3d a = p(argmax([](const Eigen::Vector3d& q) { return q.norm(); }).first);
+  const auto far = argmax([&](const Eigen::Vector3d& q) { return (q - a).norm(); });
+  if (!(far.second > width)) return detail::concat("coincide (all within ", far.second, " m of each other)");
+  const Eigen::Vector3d axis = (p(far.first) - a) / far.second;
+  const auto off_line = argmax([&](const Eigen::Vector3d& q) { return (q - a).cross(axis).norm(); });
+  if (!(off_line.second > width))
+    return detail::concat("are collinear (all within ", off_line.second, " m of one line)");
+  const Eigen::Vector3d normal = axis.cross(p(off_line.first) - a).normalized();
+  const auto off_plane = argmax([&](const Eigen::Vector3d& q) { return std::abs((q - a).dot(normal)); });
+  if (!(off_plane.second > width))
+    return detail::concat("are coplanar (all within ", off_plane.second, " m of one plane)");
   return {};
 }
 
@@ -363,7 +375,8 @@ template <Scalar T>
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
   for (q::facetT* f = qh->facet_list; f && f->next; f = f->next) {
     if (f->simplicial) {
-      // Qhull's orientation of a simplicial facet: its vertex set in order when toporient.
+      // Qhull lists a simplicial facet's vertices clockwise seen from outside when toporient
+      // (qh_ORIENTclock 0), counter-clockwise otherwise; the mesh winds counter-clockwise.
       std::array<std::uint32_t, 3> v{};
       std::size_t k = 0;
       detail::hull::for_each_in<q::vertexT>(f->vertices, [&](q::vertexT* vx) {
@@ -371,12 +384,13 @@ template <Scalar T>
         v[k++] = id(vx);
       });
       RIGID_CHECK(k == 3, "Qhull simplicial facet ", f->id, " has ", k, " vertices");
-      if (f->toporient) tris.push_back({v[0], v[1], v[2]});
-      else tris.push_back({v[1], v[0], v[2]});
+      if (f->toporient) tris.push_back({v[1], v[0], v[2]});
+      else tris.push_back({v[0], v[1], v[2]});
       continue;
     }
-    // A merged facet: its ridges are its edges, each run bottom-to-top or the reverse, and
-    // chain into the boundary polygon in the same winding as a simplicial facet's.
+    // A merged facet: its ridges are its edges. A ridge whose top facet this is runs from its
+    // second vertex to its first, counter-clockwise seen from outside, the other way for the
+    // bottom facet, so they chain into the boundary polygon in the mesh's winding.
     edges.clear();
     detail::hull::for_each_in<q::ridgeT>(f->ridges, [&](q::ridgeT* r) {
       std::array<std::uint32_t, 2> e{};
@@ -386,7 +400,7 @@ template <Scalar T>
         e[k++] = id(vx);
       });
       RIGID_CHECK(k == 2, "Qhull ridge ", r->id, " has ", k, " vertices");
-      edges.push_back(r->top == f ? std::pair{e[0], e[1]} : std::pair{e[1], e[0]});
+      edges.push_back(r->top == f ? std::pair{e[1], e[0]} : std::pair{e[0], e[1]});
     });
     RIGID_CHECK(edges.size() >= 3, "Qhull facet ", f->id, " has ", edges.size(), " ridges");
     std::sort(edges.begin(), edges.end());
@@ -404,9 +418,9 @@ template <Scalar T>
   }
 
   const double six_volume = detail::hull::check_closed_and_volume(tris, xyz.data());
-  RIGID_CHECK(six_volume != 0, "Qhull's hull of ", n, " points encloses no volume");
-  if (six_volume < 0)
-    for (auto& t : tris) std::swap(t[1], t[2]);
+  // Closed and consistent, so the sign of the volume is the winding's: outward is positive.
+  RIGID_CHECK(six_volume > 0, "Qhull's hull of ", n, " points winds inward or encloses no volume (6 V = ",
+              six_volume, ")");
 
   // The vertices the triangles use, in input order.
   constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();

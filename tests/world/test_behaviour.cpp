@@ -291,8 +291,10 @@ TEST_CASE("speculative contacts: a fast plastic sphere stops at the ground inste
   // its gap s and limits the approach to s / h, so the sphere arrives exactly at the surface:
   // the deepest penetration is round-off (1e-9 m allows for it), and before that step the
   // flight is untouched (the velocity follows v0 + g t exactly in semi-implicit Euler).
+  // Exact impact times are off (the fast settings): with them the sphere would meet the ground
+  // at its impact time either way, and the control case would show nothing.
   auto run = [](bool speculative, double& deepest, double& last_free_error) {
-    WorldSettings<double> s;
+    WorldSettings<double> s = WorldSettings<double>::fast();
     s.speculative_contacts = speculative;
     CollisionWorld<double> w(s);
     scenes::ground(w, 0.0, 0.0);

@@ -184,8 +184,12 @@ void capsule_capsule(const Capsule<T>& a, const Pose<T>& pa, const Capsule<T>& b
 // The points of a bounded shape that can be deepest below a plane with outward normal n
 // (world): the corners of a box, a hull's or mesh's vertices, the deepest points of the
 // spheres at a capsule's segment ends, and per cylinder cap its deepest rim point (exact)
-// plus a body-fixed regular polygon of rim points, so that a cap lying flat gives a
-// manifold (the merge removes coincidences). f(point) for each.
+// plus, while the cap faces the plane more than the side does (axis within 45 degrees of n),
+// a body-fixed regular polygon of rim points, so that a cap lying flat gives a manifold (the
+// merge removes coincidences). A cylinder on its side rolls: its rim points turn through the
+// contact, and as contacts of their own they braked the roll (a cylinder rolling at 2 m/s kept
+// 89 % of its speed over 2 s at h = 1/60); the deepest rim points alone are its exact line
+// contact. f(point) for each.
 template <Scalar T, typename F>
 void plane_candidates(const Shape<T>& a, const Pose<T>& pa, const Vec3<T>& n, int rim_points, F&& f) {
   std::visit(
@@ -209,6 +213,7 @@ void plane_candidates(const Shape<T>& a, const Pose<T>& pa, const Vec3<T>& n, in
           for (T side : {T(1), T(-1)}) {
             const Vec3<T> centre = pa.position + side * (s.height / T(2)) * axis;
             if (rlen > T(1e-9)) f(Vec3<T>(centre - (s.radius / rlen) * radial));
+            if (std::abs(n.dot(axis)) < std::numbers::sqrt2_v<T> / T(2)) continue;
             for (int i = 0; i < k; ++i) {
               const T ang = T(2) * std::numbers::pi_v<T> * T(i) / T(k);
               f(Vec3<T>(centre + s.radius * (std::cos(ang) * pa.rotation.col(0) + std::sin(ang) * pa.rotation.col(1))));

@@ -11,13 +11,13 @@
 // stacking", SIGGRAPH; collision and contact are separate steps):
 //   collisions    with the velocities BEFORE this step's forces, every contact that
 //                 approaches faster than the restitution threshold gets the impulse of
-//                 DESIGN.md §2 with its e (plus Coulomb friction within mu j), sweeping the
+//                 docs/conventions.md ("The collision impulse") with its e (plus Coulomb friction within mu j), sweeping the
 //                 contacts in order until none approaches that fast (or the sweep limit): a
 //                 row of touching balls passes an impact down the row (Newton's cradle), which
 //                 a single restitution bias per contact inside the contact solve cannot do.
 //   contacts      then (after the velocity update) the resting-contact solve below, e = 0:
 //                 the gravity kick of one step can never become a bounce.
-// Per contact (normal n from B towards A, DESIGN.md §2) in the contact solve:
+// Per contact (normal n from B towards A, docs/conventions.md "The contact convention") in the contact solve:
 //   normal row    target v_rel+ = 0: dlambda = -m_n v_rel; lambda_acc = max(lambda_acc + dlambda, 0).
 //   friction      two tangents t1, t2; the accumulated tangential impulse (2-vector) is
 //                 clamped to the disc |lambda_t| <= mu lambda_n (Coulomb cone). The target
@@ -49,6 +49,7 @@ struct SolverBody {
   ImpulseBody<T> dyn;                      // inverse mass / inertia, velocities
   Vec3<T> x = Vec3<T>::Zero();             // centre of mass (moved by the position pass)
   Mat3<T> R = Mat3<T>::Identity();         // orientation (moved by the position pass)
+  Vec3<T> L_correction = Vec3<T>::Zero();  // angular momentum the position pass moved (world)
 };
 
 // One velocity row of a contact: the relative velocity along a direction, v_row = J u with
@@ -121,8 +122,12 @@ struct ContactConstraint {
   // it the position pass would measure r (1 - cos(w h)) of lift that is not there and leave
   // that much penetration in place (a capsule rolling at 5 m/s at h = 1/60: 2.6 cm); the core
   // point stays under the contact (Box2D's circle manifolds keep the centre for this reason).
+  // A cylinder rolling on a cap's rim (its axis tilted against n) is round too: its anchor is
+  // the cap's centre, and the surface lies the radius from it along n projected onto the cap's
+  // plane (rim_a / rim_b); the axis is the body's z.
   Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();
   T round_a{}, round_b{};
+  bool rim_a = false, rim_b = false;
   T bias{};                                // target normal velocity (-gap / h for a speculative contact)
   T separation{};                          // at detection: -depth, or the gap of a speculative contact
   T friction{}, restitution{};
@@ -146,8 +151,20 @@ struct ContactConstraint {
   T bias_t1{}, bias_t2{};
 
   // Each side's surface point at a pose (x, R) of its body.
-  [[nodiscard]] Vec3<T> surface_a(const Vec3<T>& x, const Mat3<T>& R) const { return x + R * local_a - round_a * n; }
-  [[nodiscard]] Vec3<T> surface_b(const Vec3<T>& x, const Mat3<T>& R) const { return x + R * local_b + round_b * n; }
+  [[nodiscard]] Vec3<T> surface_a(const Vec3<T>& x, const Mat3<T>& R) const {
+    return x + R * local_a - round_a * (rim_a ? rim_direction(R) : n);
+  }
+  [[nodiscard]] Vec3<T> surface_b(const Vec3<T>& x, const Mat3<T>& R) const {
+    return x + R * local_b + round_b * (rim_b ? rim_direction(R) : n);
+  }
+  // n without its component along the body's z axis, unit: a cap's rim point most extreme
+  // along +n lies the radius from the cap's centre this way (along -n: the other way).
+  [[nodiscard]] Vec3<T> rim_direction(const Mat3<T>& R) const {
+    const Vec3<T> axis = R.col(2);
+    const Vec3<T> radial = n - n.dot(axis) * axis;
+    const T len = radial.norm();
+    return len > T(0) ? Vec3<T>(radial / len) : n;
+  }
 };
 
 template <Scalar T>
@@ -594,6 +611,19 @@ class ContactSolver {
     const T k = inverse_effective_mass(move_a ? A.dyn : frozen, ra, move_b ? B.dyn : frozen, rb, c.n);
     if (!(k > T(0))) return true;
     const Vec3<T> P = (-C / k) * c.n;
+    // Moving two dynamic bodies apart by P / m_a and -P / m_b keeps their centre of mass but
+    // changes their orbital angular momentum by P x (v_a - v_b): the correction acts as an
+    // impulse pair at one world point, P / tau and back after tau -> 0, whose two impulses
+    // conserve angular momentum, and over that tau the bodies' lever arms turn the orbital
+    // change into spin: L_a += (v_a - u) x P, L_b -= (v_b - u) x P, with u the pair's
+    // centre-of-mass velocity (the frame in which the pulses' point rests). A pair with a body
+    // that cannot move exchanges momentum with it anyway and gets no such term.
+    if (move_a && move_b) {
+      const T ma = T(1) / A.dyn.inv_mass, mb = T(1) / B.dyn.inv_mass;
+      const Vec3<T> u = (ma * A.dyn.v + mb * B.dyn.v) / (ma + mb);
+      A.L_correction += (A.dyn.v - u).cross(P);
+      B.L_correction -= (B.dyn.v - u).cross(P);
+    }
     if (move_a) {
       A.x += A.dyn.inv_mass * P;
       A.R = so3_cayley_left<T>(A.dyn.inv_inertia * ra.cross(P), A.R);

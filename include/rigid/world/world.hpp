@@ -17,7 +17,7 @@
 //   1. detect contacts at the positions x_n (broad phase, narrow phase); wake sleeping bodies
 //      hit by moving ones; match last step's contacts (warm starting)
 //   2. collisions, with the velocities v_n (before forces): every contact approaching faster
-//      than the restitution threshold gets the impulse of DESIGN.md §2 with its e, sweeping
+//      than the restitution threshold gets the collision impulse (docs/conventions.md, "The collision impulse") with its e, sweeping
 //      until none does (GBF 2003 §3: using the old velocities means the gravity kick of one
 //      step can never turn a resting contact into a bounce)
 //   3. velocity update v* = v + h (g + F/m), w* = w + h I^-1 tau, for bodies in contact
@@ -47,6 +47,7 @@
 #include "rigid/body/state.hpp"
 #include "rigid/collision/pose.hpp"
 #include "rigid/error.hpp"
+#include "rigid/integrate/exact_free.hpp"
 #include "rigid/integrate/integrator.hpp"
 #include "rigid/integrate/semi_implicit_euler.hpp"
 #include "rigid/math/so3.hpp"
@@ -87,18 +88,20 @@ struct WorldSettings {
   // also keeps every point of its touching features (faces, edges) within this gap, so a box
   // tilted by round-off on another keeps its whole face in the manifold, not the one edge
   // that touches (with only that edge, a 10-layer pyramid rocked on its edges and crept).
-  // An elastic pair must meet to bounce: it gets none. A pair with a triangle mesh keeps the
-  // touching margin above unless the other is a sphere (the mesh path has no clipped
-  // manifold for surfaces apart), and with exact_toi a pair of a body and a static half-space
-  // keeps the touching margin (its impact is left to the exact impact time); such a pair still
-  // reports a touching face's far points, through ContactOptions::manifold_reach. With
-  // exact_toi, a plastic body that is within this distance of a static body at the start of
-  // a step is in contact and lands through its speculative contacts, not by an impact time.
+  // An elastic pair gets them too, but a speculative point of one that approaches faster than
+  // the restitution threshold is not solved (it must meet, or reach its exact impact time, to
+  // bounce at the speed it had), nor one that cannot close its gap within the step; below the
+  // threshold every impact is plastic, so there a restitution of 0.01 rests as 0 does. A pair
+  // of a triangle mesh and a body other than a sphere or a half-space keeps the touching
+  // margin (the mesh path has no clipped manifold for surfaces apart); such a pair still
+  // reports a touching face's far points, through ContactOptions::manifold_reach. A body
+  // resting on a static one stays in contact through these contacts, with or without
+  // exact_toi, and a plastic body landing on a static one lands through them.
   bool speculative_contacts = true;
   T speculative_distance = T(0.02);  // m, at least; a fast sphere's reach in the step if larger
   // Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact). A dynamic body in free
   // flight this step (no contact at its start) is advanced to its first impact with a STATIC
-  // body, the impulse of DESIGN.md §2 is applied there, and the rest of the step is integrated,
+  // body, the collision impulse (docs/conventions.md) is applied there, and the rest of the step is integrated,
   // up to max_impacts_per_step times:
   //   - a sphere against a half-space: the root of its ballistic quadratic (analytic);
   //   - any bounded shape against any other static body (half-spaces included for non-spheres):
@@ -111,7 +114,7 @@ struct WorldSettings {
   // handles them at the start of the next step (plastic pairs get speculative contacts); a
   // second impact of the same pair within the step after a bounce (left to the
   // next step's contacts); and bodies already in contact at the step's start.
-  bool exact_toi = false;
+  bool exact_toi = true;
   int max_impacts_per_step = 8;
   // Sleeping (Box2D: b2_linearSleepTolerance, b2_angularSleepTolerance, b2_timeToSleep).
   bool sleeping = true;
@@ -120,6 +123,15 @@ struct WorldSettings {
   T time_to_sleep = T(0.5);         // s
   T sleep_max_penetration = T(1e-4);  // m: a body deeper than this in a contact stays awake
                                       // (the position projection is still removing it)
+
+  // The fast first-order settings: no exact impact times (a body meets a static one at the
+  // start of the step after it passed into it). Pair with FastCollisionWorld (semi-implicit
+  // Euler in free flight) for the cheapest step.
+  [[nodiscard]] static WorldSettings fast() {
+    WorldSettings s;
+    s.exact_toi = false;
+    return s;
+  }
 };
 
 template <Scalar T>
@@ -129,7 +141,12 @@ struct StepDiagnostics {
   T potential_energy{};     // - sum m g.x over dynamic bodies (zero at the origin)
   Vec3<T> linear_momentum = Vec3<T>::Zero();    // sum p over dynamic bodies
   Vec3<T> angular_momentum = Vec3<T>::Zero();   // sum x x p + L about the origin
-  std::size_t contact_count = 0;                // contacts detected at the start of the step
+  // Contacts at the start of the step that hold something: those whose surfaces touch, and
+  // the speculative ones (surfaces still apart) that carried a normal impulse in the solve,
+  // such as a box's far corners the solve keeps from falling onto its support.
+  std::size_t contact_count = 0;
+  std::size_t touching_contacts = 0;     // of those, surfaces touching (within the touching margin)
+  std::size_t speculative_contacts = 0;  // speculative contacts solved (loaded or not)
   T max_penetration{};      // deepest of those contacts (at x_n, before correction)
   T max_penetration_after{};  // deepest left at the same contacts after the step (x_{n+1})
   std::size_t awake_bodies = 0;     // dynamic bodies integrated
@@ -158,7 +175,11 @@ struct ConstantLoad {
 };
 }  // namespace detail
 
-template <Scalar T, typename I = SemiImplicitEuler, typename D = NoContacts<T>>
+// The default integrator is the exact one: ExactFreeKick moves a torque-free body along its
+// closed-form flow and a body under gravity along its parabola, both to round-off, and is
+// second order with bounded energy error under torques. SemiImplicitEuler is the fast
+// first-order choice (FastCollisionWorld, with WorldSettings::fast()).
+template <Scalar T, typename I = ExactFreeKick, typename D = NoContacts<T>>
   requires Integrator<I, MatrixOrientation<T>>
 class World {
  public:
@@ -491,26 +512,25 @@ class World {
   // other box of the pair may stay tight: one grown box suffices for the overlap test); a
   // mesh's box grows by the touching margin (see speculative_contacts).
   [[nodiscard]] T margin_of(BodyId i, T h) const {
-    if (!settings_.speculative_contacts || bodies_[i].mesh) return settings_.broad_phase_margin;
+    if (!settings_.speculative_contacts) return settings_.broad_phase_margin;
     return std::max({settings_.speculative_distance, settings_.broad_phase_margin, T(2) * reach(i, h)});
   }
-  // Whether a pair gets speculative contacts (WorldSettings::speculative_contacts). An elastic
-  // pair meets and bounces from the touching state (or at the exact time): a speculative
-  // contact would have to bounce it early, by up to a step.
+  // Whether a pair gets speculative contacts (WorldSettings::speculative_contacts): every pair
+  // but a triangle mesh against a body other than a sphere or a half-space (the mesh path has
+  // no clipped manifold for surfaces apart; against a half-space every vertex is tested). Which
+  // of an elastic pair's speculative points are solved: speculative_target.
   [[nodiscard]] bool speculative_pair(BodyId p, BodyId q) const {
     const Body& a = bodies_[p];
     const Body& b = bodies_[q];
-    if (!settings_.speculative_contacts || combine_restitution(a.material, b.material) > T(0)) return false;
-    return a.radius != T(0) || b.radius != T(0) || (!a.mesh && !b.mesh);
+    if (!settings_.speculative_contacts) return false;
+    return a.radius != T(0) || b.radius != T(0) || a.half_space || b.half_space || (!a.mesh && !b.mesh);
   }
+  // A body resting on a static one stays in contact through its speculative contacts, with or
+  // without exact impact times: were the pair left at the touching margin, a body lifted a few
+  // micrometres by the solve would fly the next step, strike by its exact impact time and be
+  // lifted again (a torus mesh on the ground kept that 4-step cycle and never slept).
   [[nodiscard]] T pair_margin(BodyId p, BodyId q, T h) const {
-    const Body& a = bodies_[p];
-    const Body& b = bodies_[q];
     if (!speculative_pair(p, q)) return settings_.broad_phase_margin;
-    if (settings_.exact_toi && (a.half_space || b.half_space)) {
-      const Body& other = a.half_space ? a : b;  // the half-space
-      if (other.type == BodyType::fixed) return settings_.broad_phase_margin;
-    }
     return std::max({settings_.speculative_distance, settings_.broad_phase_margin, reach(p, h) + reach(q, h)});
   }
 
@@ -551,8 +571,8 @@ class World {
       c.separation = sep;
       const Vec3<T> pa = k.point_world + T(0.5) * sep * k.normal_world;
       const Vec3<T> pb = k.point_world - T(0.5) * sep * k.normal_world;
-      anchor(c.a, pa, c.local_a, c.round_a);
-      anchor(c.b, pb, c.local_b, c.round_b);
+      anchor(c.a, pa, Vec3<T>(-k.normal_world), c.local_a, c.round_a, c.rim_a);
+      anchor(c.b, pb, k.normal_world, c.local_b, c.round_b, c.rim_b);
       c.friction = combine_friction(bodies_[c.a].material, bodies_[c.b].material);
       c.restitution = combine_restitution(bodies_[c.a].material, bodies_[c.b].material);
       if (settings_.warm_starting) {
@@ -616,8 +636,11 @@ class World {
       // turns speculative, the clipped polygon gains a vertex), so there only the offset
       // counts; a box that tips moves its anchor sideways and loses it that way.
       const T limit2 = settings_.friction_anchor_distance * settings_.friction_anchor_distance;
-      const bool rolled = !c.central && ((on_a - c.anchor_a).squaredNorm() > limit2 ||
-                                         (on_b - c.anchor_b).squaredNorm() > limit2);
+      // A round surface's manifold (a cylinder or a capsule lying on its side) rolls as a
+      // single point does.
+      const bool rolls = !c.central || c.round_a > T(0) || c.round_b > T(0);
+      const bool rolled = rolls && ((on_a - c.anchor_a).squaredNorm() > limit2 ||
+                                    (on_b - c.anchor_b).squaredNorm() > limit2);
       if (c.anchored && !rolled) {
         const Vec3<T> d = (A.x + A.R * c.anchor_a) - (B.x + B.R * c.anchor_b);
         const Vec3<T> dt = d - c.n.dot(d) * c.n;
@@ -642,14 +665,19 @@ class World {
   }
 
   // A contact's anchor on body i (see ContactConstraint::local_a): the surface point itself,
-  // or for a sphere or a capsule, every surface point of which is its radius from the core,
-  // the core point under it and the radius. A cylinder keeps its surface points: the narrow
-  // phase gives its side contacts as discrete rim points, not the round surface, and anchored
-  // on the axis a rolling cylinder ended 1.1 mm deep where the rim anchors leave it at the slop.
-  void anchor(BodyId i, const Vec3<T>& surface_world, Vec3<T>& local, T& round) const {
+  // or for a round surface, whose points under a rolling contact change every step, the core
+  // point under it and the radius: a sphere's centre, a capsule's axis point; a cylinder's axis
+  // point for a contact on its side (the outward normal `out`, from i towards the other body,
+  // orthogonal to the axis) and a cap's centre for one on a rim (out tilted against the axis;
+  // rim = true). A cap lying flat keeps its material points: a flat face does not roll.
+  // Anchored on its material rim points a rolling cylinder measured the lift of the point that
+  // had rolled up, r (1 - cos(w h)), and kept that much penetration under the point that had
+  // rolled down.
+  void anchor(BodyId i, const Vec3<T>& surface_world, const Vec3<T>& out, Vec3<T>& local, T& round, bool& rim) const {
     const BodyState& s = states_[i];
     local = s.orientation.transpose() * (surface_world - s.x_world);
     round = T(0);
+    rim = false;
     const auto& shape = bodies_[i].shape;
     if (!shape) return;
     if (const auto* sphere = std::get_if<Sphere<T>>(&*shape)) {
@@ -659,6 +687,29 @@ class World {
       const T half = T(0.5) * capsule->cylinder_height;  // the axis segment, body z
       local = Vec3<T>(T(0), T(0), std::clamp(local.z(), -half, half));
       round = capsule->radius;
+    } else if (const auto* cylinder = std::get_if<Cylinder<T>>(&*shape)) {
+      const Vec3<T> out_body = s.orientation.transpose() * out;
+      const T half = T(0.5) * cylinder->height;
+      const T radial = std::hypot(local.x(), local.y());
+      // Only points on the round surface (within round-off of the radius) are re-anchored.
+      const T tol = T(1e-6) * (cylinder->radius + half) + T(64) * std::numeric_limits<T>::epsilon() * s.x_world.norm();
+      if (!(std::abs(radial - cylinder->radius) <= tol)) return;
+      const T sin_tol = T(0.02);  // the narrow phase's feature tolerance (manifold.hpp)
+      const T along = std::abs(out_body.z());
+      const T out_radial = std::hypot(out_body.x(), out_body.y());
+      const T cos_tol = T(1) - sin_tol * sin_tol / T(2);
+      if (along >= cos_tol || !(out_radial > T(0))) return;  // a cap facing the other body
+      // A point of the rim polygon the narrow phase adds for a cap (manifold.hpp) is a material
+      // point of the cap: only the support point along `out` is the round surface's.
+      if ((local.x() * out_body.x() + local.y() * out_body.y()) / (radial * out_radial) < cos_tol) return;
+      if (along < sin_tol) {
+        local = Vec3<T>(T(0), T(0), std::clamp(local.z(), -half, half));
+        round = cylinder->radius;
+      } else if (std::abs(std::abs(local.z()) - half) <= tol) {
+        local = Vec3<T>(T(0), T(0), local.z() > T(0) ? half : -half);
+        round = cylinder->radius;
+        rim = true;
+      }
     }
   }
 
@@ -692,23 +743,20 @@ class World {
     solver_bodies_.clear();
     for (std::size_t i = 0; i < n; ++i) solver_bodies_.push_back(solver_body(i));
     build_constraints();
+    ContactSolver<T>::prepare(constraints_, solver_bodies_, settings_.solver);
     {
       std::size_t kept = 0;
       for (std::size_t i = 0; i < constraints_.size(); ++i) {
-        const auto& c = constraints_[i];
-        if (solver_bodies_[c.a].dyn.inv_mass > T(0) || solver_bodies_[c.b].dyn.inv_mass > T(0)) {
-          if (kept != i) constraints_[kept] = c;
-          ++kept;
-          bodies_[c.a].in_contact = bodies_[c.a].type == BodyType::dynamic || bodies_[c.a].in_contact;
-          bodies_[c.b].in_contact = bodies_[c.b].type == BodyType::dynamic || bodies_[c.b].in_contact;
-        }
+        auto& c = constraints_[i];
+        if (!(solver_bodies_[c.a].dyn.inv_mass > T(0) || solver_bodies_[c.b].dyn.inv_mass > T(0))) continue;
+        if (!speculative_target(c, h)) continue;
+        if (kept != i) constraints_[kept] = c;
+        ++kept;
+        bodies_[c.a].in_contact = bodies_[c.a].type == BodyType::dynamic || bodies_[c.a].in_contact;
+        bodies_[c.b].in_contact = bodies_[c.b].type == BodyType::dynamic || bodies_[c.b].in_contact;
       }
       constraints_.resize(kept);
     }
-    ContactSolver<T>::prepare(constraints_, solver_bodies_, settings_.solver);
-    // A speculative contact may close its gap within the step, no more; one within the
-    // touching margin is a contact (bias 0, and the collision pass may bounce it).
-    for (auto& c : constraints_) c.bias = c.separation > settings_.broad_phase_margin ? -c.separation / h : T(0);
     ContactSolver<T>::find_manifolds(constraints_, manifold_starts_);
     ContactSolver<T>::prepare_friction(constraints_, solver_bodies_, manifold_starts_);
     anchor_friction(h);
@@ -770,6 +818,7 @@ class World {
         shock ? &manifold_starts_ : nullptr);
     for (std::size_t i = 0; i < n; ++i) {
       if (!bodies_[i].in_contact || bodies_[i].sleeping) continue;
+      states_[i].L_world += solver_bodies_[i].L_correction;
       states_[i].x_world = solver_bodies_[i].x;
       states_[i].orientation = solver_bodies_[i].R;
       orthonormalize(states_[i].orientation);
@@ -786,6 +835,51 @@ class World {
     time_ = t0 + h;
     if (settings_.sleeping) update_sleep(h);
     fill_diagnostics();
+  }
+
+  // The normal target of a contact (bias: the solve keeps v_n >= bias), with the velocities
+  // before this step's forces; false for a speculative point the solve must not see.
+  //   - touching (within the touching margin): 0, and the collision pass may bounce it;
+  //   - speculative (surfaces gap > 0 apart): the point may close its gap within the step, no
+  //     more. Its gap after the step is predicted along the path the position update gives
+  //     the point (x += h v, R <- cay(h w) R), not along a straight line: gap + h v_n + c with
+  //     c = n.((cay(h w_a) - E - h [w_a]x) q_a) - the same for B, q the anchor (a core point
+  //     for a round surface). A point of a rolling rim turns towards the plane and away again
+  //     within the step; on a straight line it was predicted to pass through it, and the
+  //     impulse that stopped it braked the roll (a rolling cylinder lost 18 % of its speed in
+  //     2 s). The target is -(gap + c) / h, never above 0 (a contact is never made to push);
+  //   - an elastic pair's speculative point (combined restitution > 0) is dropped when it
+  //     approaches faster than the restitution threshold (it must meet, or reach its exact
+  //     impact time, to bounce at the speed it had) or when it cannot close its gap within
+  //     the step (predicted with this step's gravity and loads): then the body flies on with
+  //     the world's integrator. Below the threshold an impact is plastic for every pair, so
+  //     there the elastic pair gets the plastic pair's speculative contact: a restitution of
+  //     0.01 and one of 0 make the same resting contact.
+  bool speculative_target(ContactConstraint<T>& c, T h) const {
+    c.bias = T(0);
+    if (!(c.separation > settings_.broad_phase_margin)) return true;
+    const SolverBody<T>& A = solver_bodies_[c.a];
+    const SolverBody<T>& B = solver_bodies_[c.b];
+    const auto curvature = [h](const SolverBody<T>& body, const Vec3<T>& local) {
+      if (body.dyn.w == Vec3<T>::Zero()) return Vec3<T>::Zero().eval();
+      const Vec3<T> q = body.R * local;
+      const Vec3<T> hw = h * body.dyn.w;
+      return Vec3<T>(so3_cayley<T>(hw) * q - q - hw.cross(q));
+    };
+    const T bend = c.n.dot(curvature(A, c.local_a) - curvature(B, c.local_b));
+    const T gap = c.separation + bend;
+    if (c.restitution > T(0)) {
+      const T vn = row_velocity(c.row_n, A.dyn, B.dyn);
+      if (-vn > settings_.solver.restitution_threshold) return false;
+      const auto accel = [&](BodyId i) {
+        const Body& b = bodies_[i];
+        if (b.type != BodyType::dynamic || b.sleeping) return Vec3<T>::Zero().eval();
+        return Vec3<T>(settings_.gravity + b.mass.inverse_mass() * b.force);
+      };
+      if (gap + h * (vn + h * c.n.dot(accel(c.a) - accel(c.b))) > T(0)) return false;
+    }
+    c.bias = std::min(T(0), -gap / h);
+    return true;
   }
 
   // Contact levels for shock propagation: 0 for bodies the solver cannot move, then the
@@ -872,7 +966,7 @@ class World {
         }
         continue;
       }
-      // The impulse of DESIGN.md §2 (B static: 1/m_b = 0, I_b^-1 = 0) at the contact point.
+      // The collision impulse of docs/conventions.md (B static: 1/m_b = 0, I_b^-1 = 0) at the contact point.
       ImpulseBody<T> A, B;
       A.inv_mass = b.mass.inverse_mass();
       A.inv_inertia = inverse_inertia_world(b.mass, s);
@@ -1151,7 +1245,7 @@ class World {
   // that a face landing on a face reports its whole manifold, as FCL's box-box does only for
   // overlapping boxes, not the one nearest point of two faces apart by round-off; the lever arms
   // are those of the impact pose, since the centre and the points move together), then the
-  // impulse of DESIGN.md §2 with the pair's restitution and friction. One point: resolve_impact,
+  // collision impulse (docs/conventions.md) with the pair's restitution and friction. One point: resolve_impact,
   // as for the analytic impacts. Several (a box landing flat): sequential impulses over the
   // points, the accumulated normal impulse of each clamped >= 0, sweeping until every point
   // leaves at -e times its approach speed (or toi_impulse_sweeps), then each point's Coulomb
@@ -1309,11 +1403,17 @@ class World {
       d.angular_momentum += s.x_world.cross(s.p_world) + s.L_world;
       if (!b.sleeping) ++d.awake_bodies;
     }
-    d.contact_count = 0;
     for (const auto& c : contacts_) {
       d.max_penetration = std::max(d.max_penetration, c.depth);
-      d.contact_count += touching(c);
+      d.touching_contacts += touching(c);
     }
+    std::size_t loaded = 0;
+    for (const auto& c : cache_) {
+      if (!(c.separation > settings_.broad_phase_margin)) continue;
+      ++d.speculative_contacts;
+      loaded += c.impulse_n > T(0);
+    }
+    d.contact_count = d.touching_contacts + loaded;
     d.max_penetration_after = diagnostics_scratch_after_;
     d.impacts = impacts_.size();
     diagnostics_ = d;

@@ -19,12 +19,17 @@ set(RIGID_DOCUMENTED_HEADERS
   integrate/semi_implicit_euler.hpp integrate/splitting.hpp integrate/step_common.hpp integrate/torque_free_solution.hpp
   collision/contact.hpp collision/pose.hpp collision/shapes.hpp collision/mass.hpp collision/manifold.hpp
   collision/time_of_impact.hpp collision/broad_phase.hpp collision/collider.hpp
+  collision/narrow_phase.hpp collision/convex_hull.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
+  mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp
+  mesh/operations.hpp mesh/principal_axes.hpp mesh/principal_body.hpp mesh/validation.hpp mesh/weld.hpp
+  mesh/primitives/tessellation.hpp
+  io/mesh_reader.hpp io/obj_reader.hpp io/stl_reader.hpp io/read_options.hpp io/recording.hpp
+  io/gltf_writer.hpp io/write_error.hpp
 )
 # Not yet complete (their comments are plain //, so Doxygen would report their public API as
-# undocumented): collision/narrow_phase.hpp, collision/convex_hull.hpp, mesh/* (with
-# mesh/primitives/), io/*, response/*, world/*. They were being edited in the same session;
-# each joins the list above once its public types and functions have their /// line.
+# undocumented): response/*, world/*. They were being edited in the same session; each joins
+# the list above once its public types and functions have their /// line.
 
 set(RIGID_DOCS_OUTPUT ${CMAKE_CURRENT_BINARY_DIR})
 set(RIGID_DOCS_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/api.md ${CMAKE_CURRENT_SOURCE_DIR}/namespaces.dox")

@@ -1,36 +1,37 @@
 #pragma once
-// The convex hull of a point set, by Qhull (the reentrant C library, libqhull_r: Quickhull
-// with facet merging, Barber, Dobkin, Huhdanpaa 1996; O(n log n) expected). Near-coplanar
-// input is where a hull with one fixed tolerance goes wrong (faces found twice, or a face
-// list that never stops growing); Qhull's merging is what keeps the answer a convex polytope
-// at any precision, so the library relies on it rather than on a hull of its own.
-//
-// The result, for float, double and long double alike:
-//   - is a closed, consistently outward-wound triangle mesh of a convex polytope: every edge
-//     in exactly two triangles, once each way, V - E + F = 2;
-//   - has input points as vertices, copied bit for bit, and no unused vertex;
-//   - leaves no input point more than convex_hull_tolerance(points) in front of any face
-//     plane (twice convex_hull_width, below).
-// Qhull computes in double, on the points moved to their bounding-box centre first, so a
-// cloud 1e6 m from the origin loses nothing to its offset. Points closer to the hull being
-// built than the width are not made vertices (Qhull's 'W' option): a cluster of nearly
-// coincident points gives one vertex rather than a micro-hull of slivers whose planes
-// round-off would tilt. Facets coplanar to Qhull's round-off are merged (its default 'C-0'),
-// so faces stay flat to ~1e-14 of the diagonal, and each merged polygon is triangulated by
-// cutting off its best-shaped ear first, which never makes a triangle of three collinear
-// vertices. Input flat within the width (coincident, collinear or coplanar points) has no
-// solid hull and is refused, saying which.
-//
-// Qhull's headers are included inside namespace rigid::detail::qhull_c and every macro they
-// define is #undef'd at the end of this file, so a translation unit that includes rigid sees
-// none of Qhull's names (True, False, boolT, realT, qh, FORALLfacets, facetT, ...). Only its
-// include guards (qhDEFlibqhull, qhDEFuser, qhDEFmem, qhDEFset, qhDEFstat, DEFsetT, DEFqhT,
-// DEFqhstatT, DEFcountT) stay defined, so that Qhull cannot be declared twice. To use Qhull
-// directly as well, include <libqhull_r/libqhull_r.h> before any rigid header: this file then
-// uses those global declarations and leaves the macros alone (included after rigid, the
-// guards make it declare nothing).
-// Qhull writes diagnostics to a FILE*: it gets an in-memory stream, whose text goes into the
-// exception, so nothing reaches stderr.
+/// @file
+/// The convex hull of a point set, by Qhull (the reentrant C library, libqhull_r: Quickhull
+/// with facet merging, Barber, Dobkin, Huhdanpaa 1996; O(n log n) expected). Near-coplanar
+/// input is where a hull with one fixed tolerance goes wrong (faces found twice, or a face
+/// list that never stops growing); Qhull's merging is what keeps the answer a convex polytope
+/// at any precision, so the library relies on it rather than on a hull of its own.
+///
+/// The result, for float, double and long double alike:
+///   - is a closed, consistently outward-wound triangle mesh of a convex polytope: every edge
+///     in exactly two triangles, once each way, V - E + F = 2;
+///   - has input points as vertices, copied bit for bit, and no unused vertex;
+///   - leaves no input point more than convex_hull_tolerance(points) in front of any face
+///     plane (twice convex_hull_width, below).
+/// Qhull computes in double, on the points moved to their bounding-box centre first, so a
+/// cloud 1e6 m from the origin loses nothing to its offset. Points closer to the hull being
+/// built than the width are not made vertices (Qhull's 'W' option): a cluster of nearly
+/// coincident points gives one vertex rather than a micro-hull of slivers whose planes
+/// round-off would tilt. Facets coplanar to Qhull's round-off are merged (its default 'C-0'),
+/// so faces stay flat to ~1e-14 of the diagonal, and each merged polygon is triangulated by
+/// cutting off its best-shaped ear first, which never makes a triangle of three collinear
+/// vertices. Input flat within the width (coincident, collinear or coplanar points) has no
+/// solid hull and is refused, saying which.
+///
+/// Qhull's headers are included inside namespace rigid::detail::qhull_c and every macro they
+/// define is `#undef`'d at the end of this file, so a translation unit that includes rigid sees
+/// none of Qhull's names (True, False, boolT, realT, qh, FORALLfacets, facetT, ...). Only its
+/// include guards (qhDEFlibqhull, qhDEFuser, qhDEFmem, qhDEFset, qhDEFstat, DEFsetT, DEFqhT,
+/// DEFqhstatT, DEFcountT) stay defined, so that Qhull cannot be declared twice. To use Qhull
+/// directly as well, include `<libqhull_r/libqhull_r.h>` before any rigid header: this file then
+/// uses those global declarations and leaves the macros alone (included after rigid, the
+/// guards make it declare nothing).
+/// Qhull writes diagnostics to a FILE*: it gets an in-memory stream, whose text goes into the
+/// exception, so nothing reaches stderr.
 
 #include <algorithm>
 #include <array>
@@ -60,6 +61,9 @@
 
 #include "rigid/collision/shapes.hpp"
 
+// Qhull's declarations are the implementation's, not API: Doxygen skips this block (it would
+// otherwise look for Qhull's header, included inside a namespace, and warn that it is missing).
+/// @cond
 #if defined(qhDEFlibqhull)
 #define RIGID_QHULL_INCLUDED_FIRST 1
 namespace rigid::detail::qhull_c {
@@ -79,23 +83,24 @@ namespace rigid::detail::qhull_c {
 #include <libqhull_r/libqhull_r.h>
 }  // namespace rigid::detail::qhull_c
 #endif
+/// @endcond
 
 namespace rigid {
 
-// Points closer than convex_hull_width to the hull being built are not made vertices
-// (Qhull's 'W' option), and input thinner than it in every direction but two is refused as
-// flat. It is 1e-9 of the bounding-box diagonal D, which keeps near-coincident points
-// (1e-12 D apart) to one vertex while staying far above double round-off on centred
-// coordinates (~1e-16 D), or two units in the last place of T at the largest coordinate if
-// that is more: below it, the input's own rounding (6e-8 relative in float) would pass for
-// shape.
+/// Points closer than convex_hull_width to the hull being built are not made vertices
+/// (Qhull's 'W' option), and input thinner than it in every direction but two is refused as
+/// flat. It is 1e-9 of the bounding-box diagonal D, which keeps near-coincident points
+/// (1e-12 D apart) to one vertex while staying far above double round-off on centred
+/// coordinates (~1e-16 D), or two units in the last place of T at the largest coordinate if
+/// that is more: below it, the input's own rounding (6e-8 relative in float) would pass for
+/// shape. In m (the points' units); throws InvalidArgument for no points.
 template <Scalar T>
 [[nodiscard]] T convex_hull_width(const std::vector<Vec3<T>>& points);
 
-// How far an input point may lie in front of a face plane of make_convex_hull's result:
-// points left out by the width above sit at most that far outside, Qhull's facets are flat
-// to a few 1e-15 D, and a triangle cut from a merged face inherits that flatness tilted by
-// its shape. The measured worst cases are in tests/collision/test_convex_hull.cpp.
+/// How far (m) an input point may lie in front of a face plane of make_convex_hull's result:
+/// points left out by the width above sit at most that far outside, Qhull's facets are flat
+/// to a few 1e-15 D, and a triangle cut from a merged face inherits that flatness tilted by
+/// its shape. The measured worst cases are in tests/collision/test_convex_hull.cpp.
 template <Scalar T>
 [[nodiscard]] T convex_hull_tolerance(const std::vector<Vec3<T>>& points) {
   return T(2) * convex_hull_width(points);
@@ -326,6 +331,10 @@ template <Scalar T>
   return T(detail::hull::bounds(points).width);
 }
 
+/// The convex hull of points (body frame, m) as a collision shape, with the properties the
+/// file comment lists. Throws InvalidArgument for fewer than 4 points, a non-finite point or
+/// input flat within convex_hull_width (saying whether it is coincident, collinear or
+/// coplanar), NumericalError if Qhull fails otherwise.
 template <Scalar T>
 [[nodiscard]] ConvexHull<T> make_convex_hull(const std::vector<Vec3<T>>& points) {
   namespace q = detail::qhull_c;

@@ -1,35 +1,36 @@
 #pragma once
-// The narrow phase: the full contact set of two shapes at two poses, in the convention of
-// docs/conventions.md ("The contact convention"): unit normal from B towards A, depth >= 0.
-//
-// Where each pair goes:
-//   analytic here   sphere-sphere, sphere-box, sphere-capsule, capsule-capsule, sphere against
-//                   a hull or convex mesh, and every bounded shape against a half-space (FCL
-//                   gives one point for a box lying flat; here every corner / rim point /
-//                   vertex below the plane is a contact)
-//   FCL, GST_LIBCCD the other convex pairs (collider.hpp converts the convention, once).
-//                   Boxes, capsules, cylinders, hulls and convex meshes get a manifold clipped
-//                   around FCL's normal (manifold.hpp); box-box too, because FCL's own box-box
-//                   manifold keeps only the overlapping points: a box tilted by 1e-6 rad on
-//                   another then rests on one edge.
-//                   If FCL reports nothing but GJK puts them within the margin (or exactly
-//                   touching), one depth-0 contact from the nearest points, then clipped too.
-//   non-convex mesh FCL's BVH finds the triangles in contact; the contacts are then computed
-//                   here against each triangle's own plane (sphere: closest point on the
-//                   triangle; others: feature clipping), because FCL's per-triangle EPA gives
-//                   sideways normals and depths up to a triangle's size (measured). Known gap:
-//                   FCL's BVH does not report a round end (capsule tip) exactly touching a
-//                   triangle, so the margin is not honoured there.
-//
-// Where a contact point is: midway between the two surfaces along the normal, so it does not
-// depend on which body is A. Points closer than `merge_distance` are merged (the deepest
-// kept); FCL's mesh contacts otherwise repeat a corner once per triangle pair.
-//
-// Surfaces within `margin` of each other count as touching and give contacts of depth 0, so
-// that a body resting exactly on another is seen (and round-off does not make contacts
-// flicker). With a `manifold_reach`, a pair that touches also reports the other points of its
-// touching features (a face's corners, a clipped polygon's vertices) up to that far apart,
-// with their gap as the separation: the world's speculative contacts for resting faces.
+/// @file
+/// The narrow phase: the full contact set of two shapes at two poses, in the convention of
+/// docs/conventions.md ("The contact convention"): unit normal from B towards A, depth >= 0.
+///
+/// Where each pair goes:
+///   analytic here   sphere-sphere, sphere-box, sphere-capsule, capsule-capsule, sphere against
+///                   a hull or convex mesh, and every bounded shape against a half-space (FCL
+///                   gives one point for a box lying flat; here every corner / rim point /
+///                   vertex below the plane is a contact)
+///   FCL, GST_LIBCCD the other convex pairs (collider.hpp converts the convention, once).
+///                   Boxes, capsules, cylinders, hulls and convex meshes get a manifold clipped
+///                   around FCL's normal (manifold.hpp); box-box too, because FCL's own box-box
+///                   manifold keeps only the overlapping points: a box tilted by 1e-6 rad on
+///                   another then rests on one edge.
+///                   If FCL reports nothing but GJK puts them within the margin (or exactly
+///                   touching), one depth-0 contact from the nearest points, then clipped too.
+///   non-convex mesh FCL's BVH finds the triangles in contact; the contacts are then computed
+///                   here against each triangle's own plane (sphere: closest point on the
+///                   triangle; others: feature clipping), because FCL's per-triangle EPA gives
+///                   sideways normals and depths up to a triangle's size (measured). Known gap:
+///                   FCL's BVH does not report a round end (capsule tip) exactly touching a
+///                   triangle, so the margin is not honoured there.
+///
+/// Where a contact point is: midway between the two surfaces along the normal, so it does not
+/// depend on which body is A. Points closer than `merge_distance` are merged (the deepest
+/// kept); FCL's mesh contacts otherwise repeat a corner once per triangle pair.
+///
+/// Surfaces within `margin` of each other count as touching and give contacts of depth 0, so
+/// that a body resting exactly on another is seen (and round-off does not make contacts
+/// flicker). With a `manifold_reach`, a pair that touches also reports the other points of its
+/// touching features (a face's corners, a clipped polygon's vertices) up to that far apart,
+/// with their gap as the separation: the world's speculative contacts for resting faces.
 
 #include <algorithm>
 #include <cmath>
@@ -40,16 +41,17 @@
 
 namespace rigid {
 
+/// What the narrow phase reports as touching, and how it thins and widens a pair's contacts.
 template <Scalar T>
 struct ContactOptions {
-  T margin = T(1e-6);          // m: separations up to this are reported, with depth 0
-  T merge_distance = T(1e-6);  // m: contacts of one pair closer than this are one contact
-  int cylinder_rim_points = 8; // a cylinder cap in contact is this regular polygon (3..32)
-  T manifold_reach = T(0);     // m: points of touching features this far apart are reported too
+  T margin = T(1e-6);          ///< m: separations up to this are reported, with depth 0
+  T merge_distance = T(1e-6);  ///< m: contacts of one pair closer than this are one contact
+  int cylinder_rim_points = 8; ///< a cylinder cap in contact is this regular polygon (3..32)
+  T manifold_reach = T(0);     ///< m: points of touching features this far apart are reported too
 };
 
-// Throws InvalidArgument naming a distance that is negative or not finite. (The rim point
-// count is clamped into 3..32 where it is used.)
+/// Throws InvalidArgument naming a distance that is negative or not finite. (The rim point
+/// count is clamped into 3..32 where it is used.)
 template <Scalar T>
 void require_valid(const ContactOptions<T>& options) {
   if (!(options.margin >= T(0)) || !std::isfinite(options.margin))
@@ -524,9 +526,9 @@ bool analytic(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pos
 
 }  // namespace detail
 
-// append_contacts for a caller whose poses are valid by construction (the world's: its states
-// are checked when set and after every step): the two pose checks, 5 % of a 1 000-sphere pile's
-// step, become debug asserts. Ids and options are still checked.
+/// append_contacts for a caller whose poses are valid by construction (the world's: its states
+/// are checked when set and after every step): the two pose checks, 5 % of a 1 000-sphere pile's
+/// step, become debug asserts. Ids and options are still checked.
 template <Scalar T>
 std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
                                            const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
@@ -617,10 +619,11 @@ std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& 
   return out.size() - first;
 }
 
-// Appends the contacts of body A (collider a at pose pa) with body B to `out` and returns how
-// many it appended. `out` is the caller's, reused across calls: nothing is allocated once it
-// has grown. Throws InvalidArgument for A == B, a non-finite or non-rotation pose, or a
-// negative or non-finite margin or merge distance, before anything is appended.
+/// Appends the contacts of body A (collider a at pose pa, world frame) with body B to `out`
+/// (normal_world from B towards A, depth >= 0) and returns how many it appended. `out` is the
+/// caller's, reused across calls: nothing is allocated once it has grown. Throws
+/// InvalidArgument for A == B, a non-finite or non-rotation pose, or a negative or non-finite
+/// margin or merge distance, before anything is appended.
 template <Scalar T>
 std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
                             const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
@@ -631,7 +634,7 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
   return append_contacts_at_valid_poses(a, pa, id_a, b, pb, id_b, out, options);
 }
 
-// Convenience: the contact set as a new vector (allocates; for tests and one-off queries).
+/// Convenience: the contact set as a new vector (allocates; for tests and one-off queries).
 template <Scalar T>
 [[nodiscard]] std::vector<Contact<T>> contacts(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b,
                                                const Pose<T>& pb, BodyId id_a = 0, BodyId id_b = 1,

@@ -1,23 +1,24 @@
 #pragma once
-// write_glb(recording, path): a Recording (rigid/io/recording.hpp) as an animated glTF 2.0
-// binary (.glb), through tinygltf (target rigid::io, built when libtinygltf-dev is found).
-//
-// What the file holds (glTF 2.0 specification, Khronos 2021):
-// - Units are metres. glTF is y-up, rigid is z-up: one root node "world (z up)" turns z up
-//   into y up (-90 degrees about x), and each body is a child node of it, so every body node's
-//   translation and rotation are exactly the world's x_world and R_wb (in float).
-// - One node per body, named as recorded, extras {"rigid_body_id", "rigid_body_type"} (and
-//   "rigid_half_space": true on a half-space's), with
-//   its mesh (bodies with one shared mesh share its accessors; no normals, so viewers shade it
-//   flat as the specification asks). A shapeless body is a node without a mesh.
-// - A half-space is a double-sided square in its plane, centred on the plane point nearest the
-//   body origin, with side max(min_plane_size, 3 x the largest distance, within the plane,
-//   from that centre to any recorded body position plus that body's bounding radius): every
-//   recorded body stays over it.
-// - One animation "simulation" with LINEAR translation and rotation channels for every body
-//   that is not static, keyed at the recorded times (one shared time accessor). Static bodies
-//   are placed by their node's translation and rotation alone. Node transforms hold the first
-//   frame, so a viewer that ignores the animation shows the initial state.
+/// @file
+/// write_glb(recording, path): a Recording (rigid/io/recording.hpp) as an animated glTF 2.0
+/// binary (.glb), through tinygltf (target rigid::io, built when libtinygltf-dev is found).
+///
+/// What the file holds (glTF 2.0 specification, Khronos 2021):
+/// - Units are metres. glTF is y-up, rigid is z-up: one root node "world (z up)" turns z up
+///   into y up (-90 degrees about x), and each body is a child node of it, so every body node's
+///   translation and rotation are exactly the world's x_world and R_wb (in float).
+/// - One node per body, named as recorded, extras {"rigid_body_id", "rigid_body_type"} (and
+///   "rigid_half_space": true on a half-space's), with
+///   its mesh (bodies with one shared mesh share its accessors; no normals, so viewers shade it
+///   flat as the specification asks). A shapeless body is a node without a mesh.
+/// - A half-space is a double-sided square in its plane, centred on the plane point nearest the
+///   body origin, with side max(min_plane_size, 3 x the largest distance, within the plane,
+///   from that centre to any recorded body position plus that body's bounding radius): every
+///   recorded body stays over it.
+/// - One animation "simulation" with LINEAR translation and rotation channels for every body
+///   that is not static, keyed at the recorded times (one shared time accessor). Static bodies
+///   are placed by their node's translation and rotation alone. Node transforms hold the first
+///   frame, so a viewer that ignores the animation shows the initial state.
 
 #include <algorithm>
 #include <array>
@@ -39,8 +40,9 @@
 
 namespace rigid::io {
 
+/// How write_glb() draws what has no finite mesh.
 struct GltfWriteOptions {
-  double min_plane_size = 10.0;  // m: the smallest square a half-space is drawn as
+  double min_plane_size = 10.0;  ///< m: the smallest square a half-space is drawn as
 };
 
 namespace detail {
@@ -299,8 +301,8 @@ inline tinygltf::Model gltf_model(const Recording& rec, const GltfWriteOptions& 
 
 }  // namespace detail
 
-// Writes the recording to `path` as a .glb. Throws WriteError if the file cannot be written
-// (nothing else is touched), InvalidArgument if two keyframe times round to one float.
+/// Writes the recording to `path` as a .glb. Throws WriteError if the file cannot be written
+/// (nothing else is touched), InvalidArgument if two keyframe times round to one float.
 inline void write_glb(const Recording& recording, const std::filesystem::path& path,
                       const GltfWriteOptions& options = {}) {
   if (!(options.min_plane_size > 0) || !std::isfinite(options.min_plane_size))

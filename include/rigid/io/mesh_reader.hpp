@@ -1,5 +1,6 @@
 #pragma once
-// One entry point for mesh files, by extension (case-insensitive): .obj or .stl.
+/// @file
+/// One entry point for mesh files, by extension (case-insensitive): .obj or .stl.
 
 #include <algorithm>
 #include <cctype>
@@ -12,6 +13,8 @@
 
 namespace rigid::io {
 
+/// The mesh in an .obj or .stl file, with the file's numbering; throws ReadError for any
+/// other extension, or a file that cannot be read.
 template <Scalar T>
 [[nodiscard]] NumberedMesh<T> read_mesh_numbered(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   std::string ext = path.extension().string();
@@ -22,6 +25,7 @@ template <Scalar T>
                                         "' (expected .obj or .stl)"));
 }
 
+/// The mesh in an .obj or .stl file (read_mesh_numbered() without the numbering).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> read_mesh(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   return read_mesh_numbered<T>(path, options).mesh;

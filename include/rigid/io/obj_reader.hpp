@@ -1,25 +1,26 @@
 #pragma once
-// Wavefront OBJ through tinyobjloader (the double-precision build, target
-// tinyobjloader::tinyobjloader_double, so no digit of the file is lost). All shapes ('o' and
-// 'g' groups) go into one mesh; lines, points, normals, texture coordinates and materials
-// are ignored. Vertices are welded (ReadOptions: exact copies only, by default) since some
-// exporters duplicate them per face.
-//
-// Polygons are triangulated by tinyobjloader (2.0.0rc10, its `triangulate` option), not
-// fanned: a quad v0 v1 v2 v3 is split along its shorter diagonal, into (v0, v1, v2),
-// (v0, v2, v3) when |v2 - v0| < |v3 - v1| and into (v0, v1, v3), (v1, v2, v3) otherwise (ties
-// included); a polygon of five or more corners is ear-clipped in the coordinate plane its
-// first non-collinear corner picks (mapbox earcut instead, in a build of tinyobjloader with
-// TINYOBJLOADER_USE_MAPBOX_EARCUT). For a planar convex polygon any of these is exact. A
-// non-planar quad's two splits are different solids, so the diagonal matters. When the ear
-// clipping finds no ear (a self-overlapping polygon) it stops and leaves the rest of the
-// polygon out, without an error: the mesh is then open, and validation says where.
-//
-// Numbering for messages (NumberedMesh): vertices as the file's 'v' lines, faces as its 'f'
-// lines with three or more corners, both from 1; every triangle of a polygon is named by
-// its face. tinyobjloader does not say which face a triangle came from, so the faces are
-// read a second time without triangulation: each face's triangles are the next ones (at
-// most corners - 2) that use only its vertices.
+/// @file
+/// Wavefront OBJ through tinyobjloader (the double-precision build, target
+/// tinyobjloader::tinyobjloader_double, so no digit of the file is lost). All shapes ('o' and
+/// 'g' groups) go into one mesh; lines, points, normals, texture coordinates and materials
+/// are ignored. Vertices are welded (ReadOptions: exact copies only, by default) since some
+/// exporters duplicate them per face.
+///
+/// Polygons are triangulated by tinyobjloader (2.0.0rc10, its `triangulate` option), not
+/// fanned: a quad v0 v1 v2 v3 is split along its shorter diagonal, into (v0, v1, v2),
+/// (v0, v2, v3) when |v2 - v0| < |v3 - v1| and into (v0, v1, v3), (v1, v2, v3) otherwise (ties
+/// included); a polygon of five or more corners is ear-clipped in the coordinate plane its
+/// first non-collinear corner picks (mapbox earcut instead, in a build of tinyobjloader with
+/// TINYOBJLOADER_USE_MAPBOX_EARCUT). For a planar convex polygon any of these is exact. A
+/// non-planar quad's two splits are different solids, so the diagonal matters. When the ear
+/// clipping finds no ear (a self-overlapping polygon) it stops and leaves the rest of the
+/// polygon out, without an error: the mesh is then open, and validation says where.
+///
+/// Numbering for messages (NumberedMesh): vertices as the file's 'v' lines, faces as its 'f'
+/// lines with three or more corners, both from 1; every triangle of a polygon is named by
+/// its face. tinyobjloader does not say which face a triangle came from, so the faces are
+/// read a second time without triangulation: each face's triangles are the next ones (at
+/// most corners - 2) that use only its vertices.
 
 #include <algorithm>
 #include <array>
@@ -139,6 +140,8 @@ NumberedMesh<T> from_tinyobj(const tinyobj::ObjReader& reader, const tinyobj::Ob
 
 }  // namespace detail
 
+/// The mesh in an OBJ file, with the file's numbering (faces and 'v' lines from 1); throws
+/// ReadError for a file that cannot be opened or parsed.
 template <Scalar T>
 [[nodiscard]] NumberedMesh<T> read_obj_numbered(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   require_valid(options);
@@ -150,12 +153,14 @@ template <Scalar T>
   return detail::from_tinyobj<T>(reader, polygons, path.string(), options);
 }
 
+/// The mesh in an OBJ file (read_obj_numbered() without the numbering).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> read_obj(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   return read_obj_numbered<T>(path, options).mesh;
 }
 
-// OBJ text already in memory (materials are not looked up).
+/// OBJ text already in memory (materials are not looked up), with its numbering; `name` only
+/// labels error messages.
 template <Scalar T>
 [[nodiscard]] NumberedMesh<T> parse_obj_numbered(const std::string& text, const ReadOptions<T>& options = {},
                                                  std::string_view name = "<memory>") {
@@ -166,6 +171,7 @@ template <Scalar T>
   return detail::from_tinyobj<T>(reader, polygons, name, options);
 }
 
+/// OBJ text already in memory (parse_obj_numbered() without the numbering).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> parse_obj(const std::string& text, const ReadOptions<T>& options = {},
                                         std::string_view name = "<memory>") {

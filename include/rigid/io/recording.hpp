@@ -1,14 +1,15 @@
 #pragma once
-// A recording of a simulation for playback: the bodies (a name, the motion type, a triangle
-// mesh in body coordinates) and keyframes (a time and every body's pose), subsampled to a
-// frame rate. Eigen only, no file format: rigid/io/gltf_writer.hpp writes it as an animated
-// glTF 2.0 binary. Meshes and poses are kept in float for meshes (what glTF stores) and in
-// double for poses and times (so the writer rounds once).
-//
-// Frame rate: the first frame is always kept; after it, a frame is due at the first state at
-// or past each multiple of 1/fps after the first frame's time. The keyframe times are the
-// simulated times of the states themselves (no interpolation), so a decoded keyframe is the
-// simulated pose to float round-off. With steps longer than 1/fps every state is kept.
+/// @file
+/// A recording of a simulation for playback: the bodies (a name, the motion type, a triangle
+/// mesh in body coordinates) and keyframes (a time and every body's pose), subsampled to a
+/// frame rate. Eigen only, no file format: rigid/io/gltf_writer.hpp writes it as an animated
+/// glTF 2.0 binary. Meshes and poses are kept in float for meshes (what glTF stores) and in
+/// double for poses and times (so the writer rounds once).
+///
+/// Frame rate: the first frame is always kept; after it, a frame is due at the first state at
+/// or past each multiple of 1/fps after the first frame's time. The keyframe times are the
+/// simulated times of the states themselves (no interpolation), so a decoded keyframe is the
+/// simulated pose to float round-off. With steps longer than 1/fps every state is kept.
 
 #include <algorithm>
 #include <cmath>
@@ -26,30 +27,36 @@
 
 namespace rigid::io {
 
+/// One body of a Recording: its name, motion type and what it is drawn as.
 struct RecordedBody {
+  /// The mesh index of a body without a mesh.
   static constexpr std::uint32_t no_mesh = std::numeric_limits<std::uint32_t>::max();
-  std::string name;
-  BodyType type = BodyType::dynamic;
-  std::uint32_t mesh = no_mesh;  // index into Recording::meshes(), no_mesh for a shapeless body
-  // A half-space has no finite mesh: the writer draws a square in this plane (body frame) large
-  // enough to hold everything recorded, so its mesh is made then.
+  std::string name;                   ///< as given to add_body (the glTF node's name)
+  BodyType type = BodyType::dynamic;  ///< dynamic, kinematic or fixed (static)
+  std::uint32_t mesh = no_mesh;  ///< index into Recording::meshes(), no_mesh for a shapeless body
+  /// A half-space has no finite mesh: the writer draws a square in this plane (body frame) large
+  /// enough to hold everything recorded, so its mesh is made then.
   std::optional<HalfSpace<double>> half_space;
-  double bounding_radius = 0;  // of the mesh about the body origin (0 without one)
-  Vec3<double> initial_position = Vec3<double>::Zero();
-  Quat<double> initial_rotation = Quat<double>::Identity();
+  double bounding_radius = 0;  ///< m: of the mesh about the body origin (0 without one)
+  Vec3<double> initial_position = Vec3<double>::Zero();  ///< x_world (m) given to add_body
+  Quat<double> initial_rotation = Quat<double>::Identity();  ///< R_wb given to add_body, unit
 };
 
+/// Bodies and keyframes of a simulation, subsampled to a frame rate (the file comment says how).
 class Recording {
  public:
+  /// An empty recording at fps frames per second (finite, > 0).
   explicit Recording(double fps = 60.0) : fps_(fps) {
     if (!(fps > 0) || !std::isfinite(fps)) throw InvalidArgument(rigid::detail::concat("frame rate must be finite and > 0, got ", fps));
   }
 
+  /// Frames per second (1/s).
   [[nodiscard]] double fps() const { return fps_; }
 
   // ---- bodies (all of them before the first frame) ------------------------------------
 
-  // A body with a collision shape (or none: shape == nullptr); returns its index.
+  /// A body with a collision shape (or none: shape == nullptr), drawn as shape_mesh() makes it
+  /// at `detail`, at the initial pose (world frame); returns its index.
   template <Scalar T>
   std::size_t add_body(std::string name, BodyType type, const Shape<T>* shape, const Pose<T>& initial = {},
                        const ShapeMeshDetail<T>& detail = {}) {
@@ -65,7 +72,7 @@ class Recording {
     return bodies_.size() - 1;
   }
 
-  // A body drawn as a given closed or open triangle mesh (body coordinates).
+  /// A body drawn as a given closed or open triangle mesh (body coordinates, m); returns its index.
   template <Scalar T>
   std::size_t add_body(std::string name, BodyType type, const TriangleMesh<T>& mesh, const Pose<T>& initial = {}) {
     require_no_frames("add_body");
@@ -77,24 +84,25 @@ class Recording {
 
   // ---- frames -------------------------------------------------------------------------
 
-  // Whether a state at time t is due under the frame rate (and later than the last frame in
-  // float, the precision glTF stores times in).
+  /// Whether a state at time t (s) is due under the frame rate (and later than the last frame
+  /// in float, the precision glTF stores times in).
   [[nodiscard]] bool due(double t) const {
     if (times_.empty()) return true;
     if (!(float(t) > float(times_.back()))) return false;
     return (t - times_.front()) * fps_ >= double(next_frame_) - 1e-9;
   }
 
-  // One pose per body, in the order they were added. Throws (and records nothing) if the count
-  // is wrong, a pose is not finite, or t does not come after the last frame in float.
+  /// A frame at time t (s): one pose per body (world frame), in the order they were added.
+  /// Throws (and records nothing) if the count is wrong, a pose is not finite, or t does not
+  /// come after the last frame in float.
   template <Scalar T>
   void add_frame(double t, const std::vector<Pose<T>>& poses) {
     check_frame(t, poses);
     push_frame(t, poses);
   }
 
-  // The frame at t (also when not due), replacing the last one if t is not later in float:
-  // the recording then ends on this state. For the final state of a run.
+  /// The frame at t (also when not due), replacing the last one if t is not later in float:
+  /// the recording then ends on this state. For the final state of a run.
   template <Scalar T>
   void add_final_frame(double t, const std::vector<Pose<T>>& poses) {
     if (!times_.empty() && std::isfinite(t) && t >= times_.back() && !(float(t) > float(times_.back()))) {
@@ -110,7 +118,7 @@ class Recording {
 
   // ---- a rigid::World -----------------------------------------------------------------
 
-  // Every body of the world, named "body <id>: <type> <shape>".
+  /// Every body of the world, named `body <id>: <type> <shape>`.
   template <typename W>
   void add_bodies(const W& world, const ShapeMeshDetail<typename W::Scalar>& detail = {}) {
     using T = typename W::Scalar;
@@ -127,7 +135,7 @@ class Recording {
     debug_draw(world, describe, DebugDrawOptions{true, false, false, true});
   }
 
-  // A frame of the world's poses if one is due; returns whether it was taken.
+  /// A frame of the world's poses if one is due; returns whether it was taken.
   template <typename W>
   bool record(const W& world) {
     if (!due(double(world.time()))) return false;
@@ -135,7 +143,7 @@ class Recording {
     return true;
   }
 
-  // The world's current state as the last frame (see add_final_frame).
+  /// The world's current state as the last frame (see add_final_frame).
   template <typename W>
   void record_final(const W& world) {
     add_final_frame(double(world.time()), poses_of(world));
@@ -143,15 +151,21 @@ class Recording {
 
   // ---- what was recorded --------------------------------------------------------------
 
+  /// The bodies, in the order they were added.
   [[nodiscard]] const std::vector<RecordedBody>& bodies() const { return bodies_; }
+  /// The distinct meshes (body coordinates, m, in float); RecordedBody::mesh indexes them.
   [[nodiscard]] const std::vector<TriangleMesh<float>>& meshes() const { return meshes_; }
+  /// The keyframe times (s), increasing.
   [[nodiscard]] const std::vector<double>& times() const { return times_; }
+  /// How many keyframes there are.
   [[nodiscard]] std::size_t frame_count() const { return times_.size(); }
+  /// A body's position x_world (m, its body frame's origin) at a keyframe.
   [[nodiscard]] const Vec3<double>& position(std::size_t frame, std::size_t body) const {
     return positions_[frame * bodies_.size() + body];
   }
-  // Unit, and on the same side as the previous frame's (q and -q are one rotation; keeping
-  // consecutive ones within 90 degrees of each other in R^4 makes interpolation take the short way).
+  /// A body's orientation R_wb at a keyframe, as a quaternion.
+  /// Unit, and on the same side as the previous frame's (q and -q are one rotation; keeping
+  /// consecutive ones within 90 degrees of each other in R^4 makes interpolation take the short way).
   [[nodiscard]] const Quat<double>& rotation(std::size_t frame, std::size_t body) const {
     return rotations_[frame * bodies_.size() + body];
   }

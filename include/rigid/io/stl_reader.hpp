@@ -1,11 +1,12 @@
 #pragma once
-// STL, binary and ASCII, read by rigid itself (the format is a list of triangles; no library
-// is needed). STL stores every triangle's corners separately, so the corners are welded
-// (ReadOptions). The stored facet normals are ignored: orientation comes from the corner
-// order, which validation checks. Attribute bytes of binary files are ignored.
-//
-// Binary or ASCII: a file whose size is 84 + 50 n with n the count in bytes 80-83 is binary
-// (some binary files start with "solid" too); otherwise it must start with "solid".
+/// @file
+/// STL, binary and ASCII, read by rigid itself (the format is a list of triangles; no library
+/// is needed). STL stores every triangle's corners separately, so the corners are welded
+/// (ReadOptions). The stored facet normals are ignored: orientation comes from the corner
+/// order, which validation checks. Attribute bytes of binary files are ignored.
+///
+/// Binary or ASCII: a file whose size is 84 + 50 n with n the count in bytes 80-83 is binary
+/// (some binary files start with "solid" too); otherwise it must start with "solid".
 
 #include <algorithm>
 #include <bit>
@@ -195,7 +196,7 @@ TriangleMesh<T> parse_ascii_stl(std::string_view text, std::string_view name) {
 
 }  // namespace detail
 
-// Parses STL already in memory, with the file's numbering; `name` only labels error messages.
+/// Parses STL already in memory, with the file's numbering; `name` only labels error messages.
 template <Scalar T>
 [[nodiscard]] NumberedMesh<T> parse_stl_numbered(std::string_view bytes, const ReadOptions<T>& options = {},
                                                  std::string_view name = "<memory>") {
@@ -216,12 +217,15 @@ template <Scalar T>
   return detail::weld(detail::numbered_soup(detail::parse_ascii_stl<T>(bytes, name)), options);
 }
 
+/// Parses STL already in memory (parse_stl_numbered() without the numbering).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> parse_stl(std::string_view bytes, const ReadOptions<T>& options = {},
                                         std::string_view name = "<memory>") {
   return parse_stl_numbered<T>(bytes, options, name).mesh;
 }
 
+/// The mesh in an STL file, binary or ASCII, with the file's numbering (facets and corners
+/// from 1); throws ReadError for a file that cannot be opened or parsed.
 template <Scalar T>
 [[nodiscard]] NumberedMesh<T> read_stl_numbered(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   require_valid(options);
@@ -229,6 +233,7 @@ template <Scalar T>
   return parse_stl_numbered<T>(bytes, options, path.string());
 }
 
+/// The mesh in an STL file (read_stl_numbered() without the numbering).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> read_stl(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   return read_stl_numbered<T>(path, options).mesh;

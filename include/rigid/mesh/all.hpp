@@ -1,6 +1,7 @@
 #pragma once
-// The mesh module's Eigen-only part: mesh type, welding, validation, mass properties,
-// principal frame and test shapes. File readers live in rigid/io/ (target rigid::io).
+/// @file
+/// The mesh module's Eigen-only part: mesh type, welding, validation, mass properties,
+/// principal frame and test shapes. File readers live in rigid/io/ (target rigid::io).
 
 #include "rigid/mesh/integrals.hpp"
 #include "rigid/mesh/mass_properties.hpp"

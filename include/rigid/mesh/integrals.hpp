@@ -1,23 +1,24 @@
 #pragma once
-// The raw volume and surface integrals of a triangle mesh about a reference point o, with no
-// validation: the building block of validation (signed volume) and of mass properties.
-//
-// Solid (divergence theorem): for a closed surface, the integral over the enclosed volume of
-// a polynomial equals a sum over the triangles of the same integral over the signed
-// tetrahedron (o, a, b, c); this is the surface-integral method of Mirtich 1996 ("Fast and
-// accurate computation of polyhedral mass properties") and Eberly ("Polyhedral Mass
-// Properties (Revisited)") written per tetrahedron. With a, b, c relative to o:
-//   V_t         = a . (b x c) / 6
-//   int r dV    = V_t (a + b + c) / 4
-//   int r r^T dV = V_t / 20 (a a^T + b b^T + c c^T + s s^T),   s = a + b + c
-// (the tetrahedron is the image of the unit one under [a b c], whose second moments are
-// int x^2 = 1/60, int x y = 1/120 by direct integration).
-// Shell: a triangle of area A has int r dA = A s / 3 and int r r^T dA = A / 12 (a a^T + b b^T
-// + c c^T + s s^T) (the image of the unit triangle, int x^2 = 1/12, int x y = 1/24).
-//
-// Taking o near the centroid matters: the terms grow with |o - mesh|^3 while the result does
-// not, so far from the origin raw sums cancel catastrophically. The sums run in blocks of
-// kBlock triangles, so the round-off grows like (kBlock + n / kBlock) eps instead of n eps.
+/// @file
+/// The raw volume and surface integrals of a triangle mesh about a reference point o, with no
+/// validation: the building block of validation (signed volume) and of mass properties.
+///
+/// Solid (divergence theorem): for a closed surface, the integral over the enclosed volume of
+/// a polynomial equals a sum over the triangles of the same integral over the signed
+/// tetrahedron (o, a, b, c); this is the surface-integral method of Mirtich 1996 ("Fast and
+/// accurate computation of polyhedral mass properties") and Eberly ("Polyhedral Mass
+/// Properties (Revisited)") written per tetrahedron. With a, b, c relative to o:
+///   V_t         = a . (b x c) / 6
+///   int r dV    = V_t (a + b + c) / 4
+///   int r r^T dV = V_t / 20 (a a^T + b b^T + c c^T + s s^T),   s = a + b + c
+/// (the tetrahedron is the image of the unit one under [a b c], whose second moments are
+/// int x^2 = 1/60, int x y = 1/120 by direct integration).
+/// Shell: a triangle of area A has int r dA = A s / 3 and int r r^T dA = A / 12 (a a^T + b b^T +
+/// c c^T + s s^T) (the image of the unit triangle, int x^2 = 1/12, int x y = 1/24).
+///
+/// Taking o near the centroid matters: the terms grow with |o - mesh|^3 while the result does
+/// not, so far from the origin raw sums cancel catastrophically. The sums run in blocks of
+/// kBlock triangles, so the round-off grows like (kBlock + n / kBlock) eps instead of n eps.
 
 #include <cmath>
 #include <cstddef>
@@ -27,14 +28,15 @@
 
 namespace rigid {
 
+/// The raw integrals of a mesh about a reference point o, in the mesh's coordinates (unit density).
 template <Scalar T>
 struct MeshIntegrals {
-  Vec3<T> reference = Vec3<T>::Zero();  // o: every moment below is about this point
-  T measure = T(0);                     // signed volume (solid) or area (shell)
-  T magnitude = T(0);                   // sum of |per-triangle measure|: the scale of its round-off
-  Vec3<T> first = Vec3<T>::Zero();      // integral of (r - o)
-  Mat3<T> second = Mat3<T>::Zero();     // integral of (r - o)(r - o)^T
-  std::size_t terms = 0;                // triangles summed
+  Vec3<T> reference = Vec3<T>::Zero();  ///< o (m): every moment below is about this point
+  T measure = T(0);                     ///< signed volume (m^3, solid) or area (m^2, shell)
+  T magnitude = T(0);                   ///< sum of |per-triangle measure|: the scale of its round-off
+  Vec3<T> first = Vec3<T>::Zero();      ///< integral of (r - o) (m^4 solid, m^3 shell)
+  Mat3<T> second = Mat3<T>::Zero();     ///< integral of (r - o)(r - o)^T (m^5 solid, m^4 shell)
+  std::size_t terms = 0;                ///< triangles summed
 };
 
 namespace detail {
@@ -99,7 +101,7 @@ MeshIntegrals<T> integrate(const TriangleMesh<T>& mesh, const Vec3<T>& o, Weight
 
 }  // namespace detail
 
-// Signed-volume integrals about o. Indices must be in range (validate first).
+/// Signed-volume integrals about o (m, mesh coordinates). Indices must be in range (validate first).
 template <Scalar T>
 [[nodiscard]] MeshIntegrals<T> solid_integrals(const TriangleMesh<T>& mesh, const std::type_identity_t<Vec3<T>>& o) {
   // Weight 6 V_t = a . (b x c): V = sum / 6, first = sum s / 24, second = sum (...) / 120.
@@ -108,7 +110,7 @@ template <Scalar T>
       T(1) / T(6), T(1) / T(24), T(1) / T(120));
 }
 
-// Surface integrals (unit surface density) about o; orientation does not enter.
+/// Surface integrals (unit surface density) about o (m, mesh coordinates); orientation does not enter.
 template <Scalar T>
 [[nodiscard]] MeshIntegrals<T> shell_integrals(const TriangleMesh<T>& mesh, const std::type_identity_t<Vec3<T>>& o) {
   // Weight 2 A_t = |(b - a) x (c - a)|: A = sum / 2, first = sum s / 6, second = sum (...) / 24.

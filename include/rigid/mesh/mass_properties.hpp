@@ -1,9 +1,10 @@
 #pragma once
-// Exact mass properties of a uniform solid bounded by a closed triangle mesh, or of a thin
-// shell of uniform surface density on that mesh: volume, mass, centre of mass and inertia
-// about the centre of mass in the mesh's own axes. The integrals are taken about the
-// bounding-box centre and moved to the centre of mass by the parallel-axis theorem (see
-// integrals.hpp for why).
+/// @file
+/// Exact mass properties of a uniform solid bounded by a closed triangle mesh, or of a thin
+/// shell of uniform surface density on that mesh: volume, mass, centre of mass and inertia
+/// about the centre of mass in the mesh's own axes. The integrals are taken about the
+/// bounding-box centre and moved to the centre of mass by the parallel-axis theorem (see
+/// integrals.hpp for why).
 
 #include <cmath>
 #include <cstddef>
@@ -19,37 +20,41 @@
 
 namespace rigid {
 
+/// Where the mass of a mesh body is.
+///
+/// A shell is the skin of the solid the mesh bounds, so it is validated exactly like a solid
+/// (closed, manifold, consistently wound, non-zero volume); its orientation does not change
+/// the shell integrals, but an inward mesh is still reported (or rejected) the same way.
 enum class MassDistribution {
-  solid,  // uniform volume density (kg/m^3)
-  shell,  // uniform surface density (kg/m^2) on the triangles, hollow inside
+  solid,  ///< uniform volume density (kg/m^3)
+  shell,  ///< uniform surface density (kg/m^2) on the triangles, hollow inside
 };
-// A shell is the skin of the solid the mesh bounds, so it is validated exactly like a solid
-// (closed, manifold, consistently wound, non-zero volume); its orientation does not change
-// the shell integrals, but an inward mesh is still reported (or rejected) the same way.
 
+/// How mesh_mass_properties() weighs and validates a mesh.
 template <Scalar T>
 struct MeshMassOptions {
-  T density = T(1);  // kg/m^3 for a solid, kg/m^2 for a shell
-  MassDistribution distribution = MassDistribution::solid;
-  InwardPolicy inward = InwardPolicy::reject;
-  DegeneratePolicy degenerate = DegeneratePolicy::drop_if_closed;  // validation.hpp
-  const MeshNumbering* numbering = nullptr;  // names in messages (the readers give one); not owned
+  T density = T(1);  ///< kg/m^3 for a solid, kg/m^2 for a shell; finite and > 0
+  MassDistribution distribution = MassDistribution::solid;  ///< solid or thin shell
+  InwardPolicy inward = InwardPolicy::reject;  ///< an inside-out mesh: refused or taken flipped
+  DegeneratePolicy degenerate = DegeneratePolicy::drop_if_closed;  ///< zero-area triangles (validation.hpp)
+  const MeshNumbering* numbering = nullptr;  ///< names in messages (the readers give one); not owned, may be null
 };
 
+/// The mass properties of a mesh, in the mesh's own coordinates (not yet the principal frame).
 template <Scalar T>
 struct MeshMassProperties {
-  T volume{};                            // enclosed volume, > 0 (after any flip)
-  T area{};                              // surface area
-  T mass{};                              // density * volume, or density * area for a shell
-  Vec3<T> com = Vec3<T>::Zero();         // centre of mass, mesh coordinates
-  Mat3<T> inertia = Mat3<T>::Zero();     // about com, mesh axes
-  T signed_volume{};                     // as the triangles wind: < 0 for an inward mesh
-  bool flipped = false;                  // the mesh was inward and treated as flipped
-  std::vector<std::size_t> dropped;      // zero-area triangles left out (mesh indices, ascending)
+  T volume{};                            ///< enclosed volume (m^3), > 0 (after any flip)
+  T area{};                              ///< surface area (m^2)
+  T mass{};                              ///< kg: density * volume, or density * area for a shell
+  Vec3<T> com = Vec3<T>::Zero();         ///< centre of mass (m), mesh coordinates
+  Mat3<T> inertia = Mat3<T>::Zero();     ///< inertia tensor (kg m^2) about com, mesh axes
+  T signed_volume{};                     ///< as the triangles wind (m^3): < 0 for an inward mesh
+  bool flipped = false;                  ///< the mesh was inward and treated as flipped
+  std::vector<std::size_t> dropped;      ///< zero-area triangles left out (mesh indices, ascending)
 
-  // The core's type: body frame = the mesh's axes, origin moved to the centre of mass.
-  // Throws InvalidArgument if the tensor is not a valid inertia (cannot happen for a valid
-  // mesh except through round-off on a degenerate shape).
+  /// The core's type: body frame = the mesh's axes, origin moved to the centre of mass.
+  /// Throws InvalidArgument if the tensor is not a valid inertia (cannot happen for a valid
+  /// mesh except through round-off on a degenerate shape).
   [[nodiscard]] MassProperties<T> mass_properties() const { return MassProperties<T>(mass, inertia); }
 };
 
@@ -80,9 +85,9 @@ void require_density(T density) {
 
 }  // namespace detail
 
-// Validates the mesh (validation.hpp; throws InvalidMesh) and integrates it. With
-// InwardPolicy::flip an inward mesh is treated as flipped and `flipped` says so; zero-area
-// triangles that could be left out are, and `dropped` lists them.
+/// Validates the mesh (validation.hpp; throws InvalidMesh) and integrates it. With
+/// InwardPolicy::flip an inward mesh is treated as flipped and `flipped` says so; zero-area
+/// triangles that could be left out are, and `dropped` lists them.
 template <Scalar T>
 [[nodiscard]] MeshMassProperties<T> mesh_mass_properties(const TriangleMesh<T>& mesh,
                                                          const MeshMassOptions<T>& options = {}) {
@@ -112,7 +117,7 @@ template <Scalar T>
   return out;
 }
 
-// The surface area of the triangles; no validation beyond index range.
+/// The surface area of the triangles (m^2); no validation beyond index range.
 template <Scalar T>
 [[nodiscard]] T surface_area(const TriangleMesh<T>& mesh) {
   return shell_integrals(mesh, bounding_box_centre(mesh)).measure;

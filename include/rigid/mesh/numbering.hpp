@@ -1,9 +1,10 @@
 #pragma once
-// How the file a mesh came from numbers its triangles and vertices, so that validation can
-// name them as the user will look for them: 1-based, in file order, before welding. Welding
-// makes one mesh vertex of several input vertices; it is named by the first of them. Without
-// a numbering, messages use the mesh's own 0-based indices, which is what a program holding
-// the TriangleMesh sees.
+/// @file
+/// How the file a mesh came from numbers its triangles and vertices, so that validation can
+/// name them as the user will look for them: 1-based, in file order, before welding. Welding
+/// makes one mesh vertex of several input vertices; it is named by the first of them. Without
+/// a numbering, messages use the mesh's own 0-based indices, which is what a program holding
+/// the TriangleMesh sees.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,10 +15,11 @@
 
 namespace rigid {
 
+/// The names validation messages give a mesh's triangles and vertices: the file's numbers.
 struct MeshNumbering {
-  std::string triangle_noun = "triangle";  // what the format calls one: "facet" (STL), "face" (OBJ)
-  std::vector<std::uint32_t> triangle;     // input number of each mesh triangle
-  std::vector<std::uint32_t> vertex;       // input number of each mesh vertex
+  std::string triangle_noun = "triangle";  ///< what the format calls one: "facet" (STL), "face" (OBJ)
+  std::vector<std::uint32_t> triangle;     ///< input number of each mesh triangle
+  std::vector<std::uint32_t> vertex;       ///< input number of each mesh vertex
 };
 
 namespace detail {

@@ -1,7 +1,8 @@
 #pragma once
-// Whole-mesh edits that keep the TriangleMesh layout: reversing the winding and moving a
-// mesh rigidly. Both are used to re-express a mesh in another frame, and by the tests to
-// build inside-out and far-from-origin copies of a mesh.
+/// @file
+/// Whole-mesh edits that keep the TriangleMesh layout: reversing the winding and moving a
+/// mesh rigidly. Both are used to re-express a mesh in another frame, and by the tests to
+/// build inside-out and far-from-origin copies of a mesh.
 
 #include <type_traits>
 #include <utility>
@@ -10,21 +11,23 @@
 
 namespace rigid {
 
-// Reverses every triangle's winding, turning outward normals inward and vice versa; the
-// signed volume changes sign and nothing else about the geometry changes.
+/// Reverses every triangle's winding, turning outward normals inward and vice versa; the
+/// signed volume changes sign and nothing else about the geometry changes.
 template <Scalar T>
 void flip_orientation(TriangleMesh<T>& mesh) {
   for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
 }
 
+/// A copy of mesh with every triangle's winding reversed (flip_orientation()).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> flipped(TriangleMesh<T> mesh) {
   flip_orientation(mesh);
   return mesh;
 }
 
-// Every vertex v becomes R v + t. R is expected to be a rotation: a reflection would turn
-// the mesh inside out, which flip_orientation() then undoes.
+/// A copy of mesh in which every vertex v becomes R v + t (t in m, the mesh's units). R is
+/// expected to be a rotation: a reflection would turn the mesh inside out, which
+/// flip_orientation() then undoes.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> transformed(TriangleMesh<T> mesh, const std::type_identity_t<Mat3<T>>& R,
                                          const std::type_identity_t<Vec3<T>>& t) {
@@ -32,9 +35,10 @@ template <Scalar T>
   return mesh;
 }
 
-// The centre of the axis-aligned bounding box of the vertices (zero for an empty mesh). It
-// is computed without any sum, so it carries no accumulated round-off, and it lies within
-// half a diagonal of every vertex: the point the mass-property integrals are taken about.
+/// The centre of the axis-aligned bounding box of the vertices (m, mesh coordinates; zero for
+/// an empty mesh). It is computed without any sum, so it carries no accumulated round-off, and
+/// it lies within half a diagonal of every vertex: the point the mass-property integrals are
+/// taken about.
 template <Scalar T>
 [[nodiscard]] Vec3<T> bounding_box_centre(const TriangleMesh<T>& mesh) {
   if (mesh.vertices.empty()) return Vec3<T>::Zero();

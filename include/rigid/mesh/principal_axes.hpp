@@ -1,19 +1,20 @@
 #pragma once
-// Principal moments and axes of an inertia tensor: I = axes diag(moments) axes^T with the
-// moments ascending and axes a rotation (columns right-handed, det +1).
-//
-// The eigenvectors of a repeated moment are any basis of its eigenspace, and which one
-// Eigen's solver returns depends on round-off. So moments closer than sqrt(eps) of the
-// largest count as repeated and their axes are fixed by a rule that depends only on the
-// distinct axis: below that gap the solver's vectors are uncertain by more than sqrt(eps)
-// anyway (their error is eps |I| / gap), while the canonical axes diagonalise I to within the
-// gap, which is also below sqrt(eps) |I|.
-//   all three repeated: the mesh's own axes (identity);
-//   two repeated: the distinct axis v, then the mesh axis e_k least aligned with v (lowest k
-//     on ties) projected onto the plane normal to v, then their cross product;
-//   all distinct: the solver's axes.
-// Every distinct axis is signed so its largest-magnitude component is positive (lowest index
-// on ties), and the last axis is the cross product of the first two.
+/// @file
+/// Principal moments and axes of an inertia tensor: I = axes diag(moments) axes^T with the
+/// moments ascending and axes a rotation (columns right-handed, det +1).
+///
+/// The eigenvectors of a repeated moment are any basis of its eigenspace, and which one
+/// Eigen's solver returns depends on round-off. So moments closer than sqrt(eps) of the
+/// largest count as repeated and their axes are fixed by a rule that depends only on the
+/// distinct axis: below that gap the solver's vectors are uncertain by more than sqrt(eps)
+/// anyway (their error is eps |I| / gap), while the canonical axes diagonalise I to within the
+/// gap, which is also below sqrt(eps) |I|.
+///   all three repeated: the mesh's own axes (identity);
+///   two repeated: the distinct axis v, then the mesh axis e_k least aligned with v (lowest k
+///     on ties) projected onto the plane normal to v, then their cross product;
+///   all distinct: the solver's axes.
+/// Every distinct axis is signed so its largest-magnitude component is positive (lowest index
+/// on ties), and the last axis is the cross product of the first two.
 
 #include <algorithm>
 #include <cmath>
@@ -25,10 +26,11 @@
 
 namespace rigid {
 
+/// I = axes diag(moments) axes^T: the principal decomposition of an inertia tensor.
 template <Scalar T>
 struct PrincipalAxes {
-  Vec3<T> moments = Vec3<T>::Zero();  // ascending
-  Mat3<T> axes = Mat3<T>::Identity();   // columns: the principal axes, a rotation
+  Vec3<T> moments = Vec3<T>::Zero();  ///< principal moments (kg m^2), ascending
+  Mat3<T> axes = Mat3<T>::Identity();   ///< columns: the principal axes in the tensor's frame, a rotation (det +1)
 };
 
 namespace detail {
@@ -54,6 +56,8 @@ template <Scalar T>
 
 }  // namespace detail
 
+/// The principal moments (ascending) and axes (canonical, as the file comment says) of an
+/// inertia tensor (kg m^2); throws InvalidArgument for a non-finite entry.
 template <Scalar T>
 [[nodiscard]] PrincipalAxes<T> principal_axes(const Mat3<T>& inertia) {
   if (!inertia.allFinite())

@@ -1,8 +1,9 @@
 #pragma once
-// A mesh body in its principal frame: the body frame (docs/conventions.md) has its origin at the
-// centre of mass, and choosing its axes along the principal axes makes I0 diagonal. The mesh
-// is re-expressed in that frame, so collision geometry and inertia describe the same body.
-// The pose that puts the body back where the file had it is kept alongside.
+/// @file
+/// A mesh body in its principal frame: the body frame (docs/conventions.md) has its origin at the
+/// centre of mass, and choosing its axes along the principal axes makes I0 diagonal. The mesh
+/// is re-expressed in that frame, so collision geometry and inertia describe the same body.
+/// The pose that puts the body back where the file had it is kept alongside.
 
 #include <utility>
 
@@ -14,15 +15,16 @@
 
 namespace rigid {
 
+/// A mesh body in its principal frame, with the pose that puts it back where the file had it.
 template <Scalar T>
 struct PrincipalBody {
-  MassProperties<T> mass_properties;   // I_body = diag(principal moments), ascending
-  TriangleMesh<T> mesh;                // body coordinates: r_body = R_file_body^T (r_file - com_file)
-  Vec3<T> com_file;                    // centre of mass in the mesh's original coordinates
-  Mat3<T> R_file_body;                 // columns: the principal axes in original coordinates
-  MeshMassProperties<T> file_frame;    // the same properties in the original axes
+  MassProperties<T> mass_properties;   ///< I_body = diag(principal moments) (kg m^2), ascending
+  TriangleMesh<T> mesh;                ///< body coordinates (m): r_body = R_file_body^T (r_file - com_file)
+  Vec3<T> com_file;                    ///< centre of mass in the mesh's original coordinates (m)
+  Mat3<T> R_file_body;                 ///< columns: the principal axes in original coordinates
+  MeshMassProperties<T> file_frame;    ///< the same properties in the original axes
 
-  // x = com_file, R = R_file_body: the body sits exactly where the original mesh was, at rest.
+  /// x = com_file, R = R_file_body: the body sits exactly where the original mesh was, at rest.
   [[nodiscard]] MatrixState<T> state_at_file_pose() const {
     MatrixState<T> s;
     s.x_world = com_file;
@@ -31,9 +33,9 @@ struct PrincipalBody {
   }
 };
 
-// Validates and integrates (mesh_mass_properties), diagonalises (principal_axes) and moves
-// the mesh into the principal frame. An inward mesh accepted with InwardPolicy::flip comes
-// out flipped, so the body's mesh always winds outward.
+/// Validates and integrates (mesh_mass_properties), diagonalises (principal_axes) and moves
+/// the mesh into the principal frame. An inward mesh accepted with InwardPolicy::flip comes
+/// out flipped, so the body's mesh always winds outward.
 template <Scalar T>
 [[nodiscard]] PrincipalBody<T> make_principal_body(const TriangleMesh<T>& mesh,
                                                    const MeshMassOptions<T>& options = {}) {

@@ -1,32 +1,33 @@
 #pragma once
-// Is this triangle mesh the boundary of a solid? Checked before any mass property is
-// computed, in this order, each error naming the first offending triangle, edge or vertex:
-//   1. per triangle, in triangle order: indices in range, finite coordinates; zero-area
-//      triangles are set aside (or rejected, as the caller asks);
-//   2. vertices no triangle uses: finite coordinates;
-//   3. per undirected edge of the remaining triangles: exactly two triangles use it (else
-//      open boundary, or non-manifold), and they traverse it in opposite directions (else
-//      inconsistent winding). Among defective edges the one met first in (triangle, corner)
-//      order is named;
-//   4. the signed volume: zero (within its round-off) is an error; negative means the
-//      triangles wind clockwise seen from outside (inward normals), which is rejected or
-//      reported, as the caller asks.
-// A mesh of several closed components passes if each is closed; its volume is their signed
-// sum, so a cavity is an inner component wound inward.
-//
-// Zero-area triangles. One adds nothing to the volume or surface integrals, so leaving it
-// out changes no mass property; what it can change is the topology. Without it the mesh is
-// still closed exactly when the other triangles pair its edges among themselves, which is
-// what check 3 on the remaining triangles tests, so DegeneratePolicy::drop_if_closed drops
-// all of them together and accepts the mesh only if that holds. Two shapes occur:
-//   - a sliver with two corners on one vertex (i, i, j): its edges i->j and j->i cancel, so
-//     the neighbours across them meet each other and dropping it is safe;
-//   - a needle with three distinct collinear corners a, m, b: its long edge b->a pairs with
-//     one neighbour, its short edges a->m, m->b with others. Unless something else joins
-//     them (a second needle the other way round, as the fan triangulation of a face with a
-//     vertex on an edge makes), removing it leaves a T-junction: the neighbour's edge a-b
-//     against the edges a-m, m-b, which no longer share vertices. That is an open mesh, so
-//     the needle is kept and the mesh rejected, naming it and the edge it would open.
+/// @file
+/// Is this triangle mesh the boundary of a solid? Checked before any mass property is
+/// computed, in this order, each error naming the first offending triangle, edge or vertex:
+///   1. per triangle, in triangle order: indices in range, finite coordinates; zero-area
+///      triangles are set aside (or rejected, as the caller asks);
+///   2. vertices no triangle uses: finite coordinates;
+///   3. per undirected edge of the remaining triangles: exactly two triangles use it (else
+///      open boundary, or non-manifold), and they traverse it in opposite directions (else
+///      inconsistent winding). Among defective edges the one met first in (triangle, corner)
+///      order is named;
+///   4. the signed volume: zero (within its round-off) is an error; negative means the
+///      triangles wind clockwise seen from outside (inward normals), which is rejected or
+///      reported, as the caller asks.
+/// A mesh of several closed components passes if each is closed; its volume is their signed
+/// sum, so a cavity is an inner component wound inward.
+///
+/// Zero-area triangles. One adds nothing to the volume or surface integrals, so leaving it
+/// out changes no mass property; what it can change is the topology. Without it the mesh is
+/// still closed exactly when the other triangles pair its edges among themselves, which is
+/// what check 3 on the remaining triangles tests, so DegeneratePolicy::drop_if_closed drops
+/// all of them together and accepts the mesh only if that holds. Two shapes occur:
+///   - a sliver with two corners on one vertex (i, i, j): its edges i->j and j->i cancel, so
+///     the neighbours across them meet each other and dropping it is safe;
+///   - a needle with three distinct collinear corners a, m, b: its long edge b->a pairs with
+///     one neighbour, its short edges a->m, m->b with others. Unless something else joins
+///     them (a second needle the other way round, as the fan triangulation of a face with a
+///     vertex on an edge makes), removing it leaves a T-junction: the neighbour's edge a-b
+///     against the edges a-m, m-b, which no longer share vertices. That is an open mesh, so
+///     the needle is kept and the mesh rejected, naming it and the edge it would open.
 
 #include <algorithm>
 #include <cmath>
@@ -46,18 +47,20 @@
 
 namespace rigid {
 
+/// Which check a mesh failed (InvalidMesh::defect()).
 enum class MeshDefect {
-  empty,
-  index_out_of_range,
-  non_finite_vertex,
-  degenerate_triangle,
-  open_edge,
-  non_manifold_edge,
-  inconsistent_winding,
-  zero_volume,
-  inward_orientation,
+  empty,                 ///< the mesh has no triangles
+  index_out_of_range,    ///< a triangle refers to a vertex the mesh does not have
+  non_finite_vertex,     ///< a vertex coordinate is NaN or infinite
+  degenerate_triangle,   ///< a zero-area triangle that is refused, or cannot be left out
+  open_edge,             ///< an edge only one triangle uses: the surface is not closed
+  non_manifold_edge,     ///< an edge more than two triangles use
+  inconsistent_winding,  ///< two triangles traverse their shared edge in the same direction
+  zero_volume,           ///< the signed volume is zero within its round-off
+  inward_orientation,    ///< negative signed volume: the triangles wind clockwise seen from outside
 };
 
+/// The defect's name in messages ("open boundary edge", ...).
 [[nodiscard]] constexpr std::string_view to_string(MeshDefect d) {
   switch (d) {
     case MeshDefect::empty: return "empty mesh";
@@ -73,17 +76,20 @@ enum class MeshDefect {
   return "unknown mesh defect";
 }
 
-// What validation throws: an InvalidArgument that also says which check failed and where,
-// so a caller can react to, say, an inside-out mesh without parsing the message.
+/// What validation throws: an InvalidArgument that also says which check failed and where,
+/// so a caller can react to, say, an inside-out mesh without parsing the message.
 class InvalidMesh : public InvalidArgument {
  public:
+  /// triangle() when the defect is not about one triangle.
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 
+  /// The defect, the first offending triangle (mesh index, or npos) and the full message.
   InvalidMesh(MeshDefect defect, std::size_t triangle, const std::string& message)
       : InvalidArgument(message), defect_(defect), triangle_(triangle) {}
 
+  /// Which check failed.
   [[nodiscard]] MeshDefect defect() const noexcept { return defect_; }
-  // The first offending triangle, or npos when the defect is not about one triangle.
+  /// The first offending triangle, or npos when the defect is not about one triangle.
   [[nodiscard]] std::size_t triangle() const noexcept { return triangle_; }
 
  private:
@@ -91,34 +97,36 @@ class InvalidMesh : public InvalidArgument {
   std::size_t triangle_;
 };
 
-// What to do with a mesh whose triangles wind inward (negative signed volume).
+/// What to do with a mesh whose triangles wind inward (negative signed volume).
 enum class InwardPolicy {
-  reject,  // throw InvalidMesh(inward_orientation)
-  flip,    // accept it as if every triangle were flipped, and report that it was
+  reject,  ///< throw InvalidMesh(inward_orientation)
+  flip,    ///< accept it as if every triangle were flipped, and report that it was
 };
 
-// What to do with a triangle of zero area (collinear or coincident corners).
+/// What to do with a triangle of zero area (collinear or coincident corners).
 enum class DegeneratePolicy {
-  drop_if_closed,  // leave it out if the mesh is closed and consistently wound without it
-                   // (the header comment says why that is the condition), else reject
-  reject,          // throw InvalidMesh(degenerate_triangle) for the first one
+  drop_if_closed,  ///< leave it out if the mesh is closed and consistently wound without it
+                   ///< (the header comment says why that is the condition), else reject
+  reject,          ///< throw InvalidMesh(degenerate_triangle) for the first one
 };
 
+/// How validation treats an inward mesh and zero-area triangles, and how it names them.
 struct MeshCheckOptions {
-  InwardPolicy inward = InwardPolicy::reject;
-  DegeneratePolicy degenerate = DegeneratePolicy::drop_if_closed;
-  // Names for messages (numbering.hpp); the readers provide one. Not owned; may be null.
+  InwardPolicy inward = InwardPolicy::reject;  ///< an inside-out mesh: refused or taken flipped
+  DegeneratePolicy degenerate = DegeneratePolicy::drop_if_closed;  ///< zero-area triangles: dropped or refused
+  /// Names for messages (numbering.hpp); the readers provide one. Not owned; may be null.
   const MeshNumbering* numbering = nullptr;
 };
 
+/// What validate_solid() found about a mesh that passed.
 template <Scalar T>
 struct MeshValidation {
-  T signed_volume{};                  // as the triangles wind: < 0 for an inward mesh
-  T volume_tolerance{};               // |signed_volume| below this counts as zero
-  bool inward = false;                // signed_volume < 0 (only with InwardPolicy::flip)
-  MeshIntegrals<T> integrals;         // solid integrals about the bounding-box centre, as wound,
-                                      // over the triangles that were kept
-  std::vector<std::size_t> dropped;   // zero-area triangles left out, ascending mesh indices
+  T signed_volume{};                  ///< as the triangles wind (m^3): < 0 for an inward mesh
+  T volume_tolerance{};               ///< |signed_volume| below this (m^3) counts as zero
+  bool inward = false;                ///< signed_volume < 0 (only with InwardPolicy::flip)
+  MeshIntegrals<T> integrals;         ///< solid integrals about the bounding-box centre, as wound,
+                                      ///< over the triangles that were kept
+  std::vector<std::size_t> dropped;   ///< zero-area triangles left out, ascending mesh indices
 };
 
 namespace detail {
@@ -440,9 +448,9 @@ template <Scalar T>
 
 }  // namespace detail
 
-// Checks 1-3 of the header comment: the mesh is a closed, consistently wound, manifold
-// surface once its zero-area triangles are left out (or, with DegeneratePolicy::reject, has
-// none). Throws InvalidMesh naming the first defect; returns the triangles left out.
+/// Checks 1-3 of the header comment: the mesh is a closed, consistently wound, manifold
+/// surface once its zero-area triangles are left out (or, with DegeneratePolicy::reject, has
+/// none). Throws InvalidMesh naming the first defect; returns the triangles left out.
 template <Scalar T>
 std::vector<std::size_t> validate_closed_surface(const TriangleMesh<T>& mesh, const MeshCheckOptions& options = {}) {
   std::vector<std::size_t> dropped = detail::check_triangles(mesh, options);
@@ -450,7 +458,7 @@ std::vector<std::size_t> validate_closed_surface(const TriangleMesh<T>& mesh, co
   return dropped;
 }
 
-// All four checks. With InwardPolicy::flip an inward mesh passes with inward = true.
+/// All four checks. With InwardPolicy::flip an inward mesh passes with inward = true.
 template <Scalar T>
 MeshValidation<T> validate_solid(const TriangleMesh<T>& mesh, const MeshCheckOptions& options) {
   std::vector<std::size_t> dropped = validate_closed_surface(mesh, options);
@@ -459,6 +467,7 @@ MeshValidation<T> validate_solid(const TriangleMesh<T>& mesh, const MeshCheckOpt
   return out;
 }
 
+/// All four checks with only the inward policy chosen (zero-area triangles dropped if the mesh stays closed).
 template <Scalar T>
 MeshValidation<T> validate_solid(const TriangleMesh<T>& mesh, InwardPolicy policy = InwardPolicy::reject) {
   MeshCheckOptions options;
@@ -466,9 +475,9 @@ MeshValidation<T> validate_solid(const TriangleMesh<T>& mesh, InwardPolicy polic
   return validate_solid(mesh, options);
 }
 
-// The signed volume as the triangles wind, about the bounding-box centre (so accurate far
-// from the origin), with the surface checks but without the sign checks: a diagnostic for
-// orientation. Throws InvalidMesh for checks 1-3.
+/// The signed volume as the triangles wind (m^3), about the bounding-box centre (so accurate
+/// far from the origin), with the surface checks but without the sign checks: a diagnostic for
+/// orientation. Throws InvalidMesh for checks 1-3.
 template <Scalar T>
 [[nodiscard]] T signed_volume(const TriangleMesh<T>& mesh, const MeshCheckOptions& options = {}) {
   return detail::kept_solid_integrals(mesh, validate_closed_surface(mesh, options)).measure;

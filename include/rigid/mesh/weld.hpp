@@ -1,13 +1,14 @@
 #pragma once
-// Vertex welding: STL stores every triangle's corners separately, so shared corners must be
-// merged before the mesh has any topology. Vertex i is merged into the lowest-numbered
-// earlier kept vertex within `tolerance` of it (Euclidean distance, inclusive), else kept;
-// the result therefore depends only on the input order. A tolerance of 0 merges exact
-// duplicates only (-0 and +0 are equal). Non-finite vertices are never merged, so
-// validation still sees and names them. Triangles are kept as they are, even when welding
-// collapses one: validation then sees it as degenerate (validation.hpp decides whether it
-// can be dropped). Each kept vertex is a copy of the first input vertex of its group, which
-// `first_input` records, so that messages can name the vertex of the file.
+/// @file
+/// Vertex welding: STL stores every triangle's corners separately, so shared corners must be
+/// merged before the mesh has any topology. Vertex i is merged into the lowest-numbered
+/// earlier kept vertex within `tolerance` of it (Euclidean distance, inclusive), else kept;
+/// the result therefore depends only on the input order. A tolerance of 0 merges exact
+/// duplicates only (-0 and +0 are equal). Non-finite vertices are never merged, so
+/// validation still sees and names them. Triangles are kept as they are, even when welding
+/// collapses one: validation then sees it as degenerate (validation.hpp decides whether it
+/// can be dropped). Each kept vertex is a copy of the first input vertex of its group, which
+/// `first_input` records, so that messages can name the vertex of the file.
 
 #include <array>
 #include <cmath>
@@ -24,7 +25,8 @@
 
 namespace rigid {
 
-// tolerance = relative * (diagonal of the finite vertices' bounding box).
+/// tolerance = relative * (diagonal of the finite vertices' bounding box), in the mesh's
+/// units (m); throws InvalidArgument unless relative is finite and >= 0.
 template <Scalar T>
 [[nodiscard]] T relative_weld_tolerance(const TriangleMesh<T>& mesh, T relative) {
   if (!(relative >= T(0)) || !std::isfinite(relative))
@@ -68,8 +70,10 @@ struct ExactKeyHash {
 
 }  // namespace detail
 
-// first_input, when given, receives for each output vertex the index of the input vertex
-// it is a copy of (the lowest-numbered one of those merged into it).
+/// The mesh with every vertex within `tolerance` (m, the mesh's units; >= 0) of an earlier
+/// kept one merged into it, as the file comment says. first_input, when given, receives for
+/// each output vertex the index of the input vertex it is a copy of (the lowest-numbered one
+/// of those merged into it).
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> weld_vertices(const TriangleMesh<T>& mesh, T tolerance,
                                             std::vector<std::uint32_t>* first_input = nullptr) {

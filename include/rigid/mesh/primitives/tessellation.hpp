@@ -1,7 +1,8 @@
 #pragma once
-// Closed, outward-wound triangle meshes of simple solids, for tests, benchmarks and quick
-// scenes. Curved surfaces are inscribed: every vertex lies on the exact surface, so volumes
-// converge from below with the square of the segment angle.
+/// @file
+/// Closed, outward-wound triangle meshes of simple solids, for tests, benchmarks and quick
+/// scenes. Curved surfaces are inscribed: every vertex lies on the exact surface, so volumes
+/// converge from below with the square of the segment angle.
 
 #include <cmath>
 #include <cstdint>
@@ -29,7 +30,7 @@ inline void require_count(int value, int minimum, const char* what) {
 }
 }  // namespace detail
 
-// Axis-aligned box centred on the origin; sides are the full edge lengths. 12 triangles.
+/// Axis-aligned box centred on the origin; sides are the full edge lengths (m). 12 triangles.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> box(const Vec3<T>& sides) {
   for (int k = 0; k < 3; ++k) detail::require_positive(sides[k], "box side length");
@@ -48,8 +49,8 @@ template <Scalar T>
   return m;
 }
 
-// Latitude-longitude sphere centred on the origin: `slices` segments around z, `stacks`
-// bands from pole to pole. 2 slices (stacks - 1) triangles.
+/// Latitude-longitude sphere centred on the origin, radius in m: `slices` segments around z,
+/// `stacks` bands from pole to pole. 2 slices (stacks - 1) triangles.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> uv_sphere(T radius, int slices, int stacks) {
   detail::require_positive(radius, "sphere radius");
@@ -78,8 +79,8 @@ template <Scalar T>
   return m;
 }
 
-// Regular-polygon prism with its axis along z, centred on the origin; height is the full
-// length. 4 segments triangles.
+/// Regular-polygon prism with its axis along z, centred on the origin; radius and height (the
+/// full length) in m. 4 segments triangles.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> cylinder(T radius, T height, int segments) {
   detail::require_positive(radius, "cylinder radius");
@@ -107,8 +108,8 @@ template <Scalar T>
   return m;
 }
 
-// Torus around z centred on the origin: tube centre-line radius `major`, tube radius
-// `minor` < major. 2 major_segments minor_segments triangles.
+/// Torus around z centred on the origin: tube centre-line radius `major`, tube radius
+/// `minor` < major (m). 2 major_segments minor_segments triangles.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> torus(T major, T minor, int major_segments, int minor_segments) {
   detail::require_positive(major, "torus major radius");
@@ -138,9 +139,9 @@ template <Scalar T>
   return m;
 }
 
-// A non-convex test surface: an n x n grid of size x size metres with bumps of height
-// 0.05 sin(3x) cos(2y), closed underneath by triangles from each boundary edge down to one
-// vertex at z = -1, so it is a valid closed, outward mesh.
+/// A non-convex test surface: an n x n grid of size x size metres with bumps of height
+/// 0.05 sin(3x) cos(2y), closed underneath by triangles from each boundary edge down to one
+/// vertex at z = -1, so it is a valid closed, outward mesh.
 template <Scalar T>
 [[nodiscard]] TriangleMesh<T> bumpy_terrain(int n, T size) {
   TriangleMesh<T> m;

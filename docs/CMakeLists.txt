@@ -26,10 +26,11 @@ set(RIGID_DOCUMENTED_HEADERS
   mesh/primitives/tessellation.hpp
   io/mesh_reader.hpp io/obj_reader.hpp io/stl_reader.hpp io/read_options.hpp io/recording.hpp
   io/gltf_writer.hpp io/write_error.hpp
+  response/impulse.hpp response/material.hpp response/contact_solver.hpp
+  world/all.hpp world/body.hpp world/broad_phase.hpp world/no_contacts.hpp world/fcl_detector.hpp
+  world/collision_world.hpp world/world.hpp
 )
-# Not yet complete (their comments are plain //, so Doxygen would report their public API as
-# undocumented): response/*, world/*. They were being edited in the same session; each joins
-# the list above once its public types and functions have their /// line.
+# Every public header is in the list above; a new one joins it with its /// lines.
 
 set(RIGID_DOCS_OUTPUT ${CMAKE_CURRENT_BINARY_DIR})
 set(RIGID_DOCS_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/api.md ${CMAKE_CURRENT_SOURCE_DIR}/namespaces.dox")

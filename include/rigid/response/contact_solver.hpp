@@ -1,36 +1,37 @@
 #pragma once
-// Sequential impulses with accumulated-impulse clamping and warm starting (Catto, "Iterative
-// Dynamics with Temporal Coherence", GDC 2005; "Fast and Simple Physics using Sequential
-// Impulses", GDC 2006; "Modeling and Solving Constraints", GDC 2009), plus a nonlinear
-// Gauss-Seidel position projection (Catto, "Solver2D", 2024 blog / Box2D v2
-// b2ContactSolver::SolvePositionConstraints) that removes penetration by moving positions
-// only, so it cannot add kinetic energy (unlike a Baumgarte velocity bias, which turns the
-// penetration into a spring that pumps energy into resting stacks).
-//
-// Two passes, after Guendelman, Bridson and Fedkiw 2003 ("Nonconvex rigid bodies with
-// stacking", SIGGRAPH; collision and contact are separate steps):
-//   collisions    with the velocities BEFORE this step's forces, every contact that
-//                 approaches faster than the restitution threshold gets the impulse of
-//                 docs/conventions.md ("The collision impulse") with its e (plus Coulomb friction within mu j), sweeping the
-//                 contacts in order until none approaches that fast (or the sweep limit): a
-//                 row of touching balls passes an impact down the row (Newton's cradle), which
-//                 a single restitution bias per contact inside the contact solve cannot do.
-//   contacts      then (after the velocity update) the resting-contact solve below, e = 0:
-//                 the gravity kick of one step can never become a bounce.
-// Per contact (normal n from B towards A, docs/conventions.md "The contact convention") in the contact solve:
-//   normal row    target v_rel+ = 0: dlambda = -m_n v_rel; lambda_acc = max(lambda_acc + dlambda, 0).
-//   friction      two tangents t1, t2; the accumulated tangential impulse (2-vector) is
-//                 clamped to the disc |lambda_t| <= mu lambda_n (Coulomb cone). The target
-//                 tangential velocity is 0, or, for a pair the world has anchored (static
-//                 friction anchors), the velocity that closes a fraction of the anchors'
-//                 offset: the one velocity bias here, micrometres per second where it acts.
-//   warm start    the accumulated impulses of the matching contact of the last step are
-//                 applied first, so a resting stack starts each step already converged.
-//   positions     after the position update: separation s = n.(pA - pB) at the contact's
-//                 body-fixed anchors; C = clamp(beta (s + slop), -max_correction, 0);
-//                 lambda = -C / K moves the two bodies apart along n (positions, orientations).
-//
-// Every loop runs in the constraints' order, which the world builds deterministically.
+/// @file
+/// Sequential impulses with accumulated-impulse clamping and warm starting (Catto, "Iterative
+/// Dynamics with Temporal Coherence", GDC 2005; "Fast and Simple Physics using Sequential
+/// Impulses", GDC 2006; "Modeling and Solving Constraints", GDC 2009), plus a nonlinear
+/// Gauss-Seidel position projection (Catto, "Solver2D", 2024 blog / Box2D v2
+/// b2ContactSolver::SolvePositionConstraints) that removes penetration by moving positions
+/// only, so it cannot add kinetic energy (unlike a Baumgarte velocity bias, which turns the
+/// penetration into a spring that pumps energy into resting stacks).
+///
+/// Two passes, after Guendelman, Bridson and Fedkiw 2003 ("Nonconvex rigid bodies with
+/// stacking", SIGGRAPH; collision and contact are separate steps):
+///   collisions    with the velocities BEFORE this step's forces, every contact that
+///                 approaches faster than the restitution threshold gets the impulse of
+///                 docs/conventions.md ("The collision impulse") with its e (plus Coulomb friction within mu j), sweeping the
+///                 contacts in order until none approaches that fast (or the sweep limit): a
+///                 row of touching balls passes an impact down the row (Newton's cradle), which
+///                 a single restitution bias per contact inside the contact solve cannot do.
+///   contacts      then (after the velocity update) the resting-contact solve below, e = 0:
+///                 the gravity kick of one step can never become a bounce.
+/// Per contact (normal n from B towards A, docs/conventions.md "The contact convention") in the contact solve:
+///   normal row    target v_rel+ = 0: dlambda = -m_n v_rel; lambda_acc = max(lambda_acc + dlambda, 0).
+///   friction      two tangents t1, t2; the accumulated tangential impulse (2-vector) is
+///                 clamped to the disc |lambda_t| <= mu lambda_n (Coulomb cone). The target
+///                 tangential velocity is 0, or, for a pair the world has anchored (static
+///                 friction anchors), the velocity that closes a fraction of the anchors'
+///                 offset: the one velocity bias here, micrometres per second where it acts.
+///   warm start    the accumulated impulses of the matching contact of the last step are
+///                 applied first, so a resting stack starts each step already converged.
+///   positions     after the position update: separation s = n.(pA - pB) at the contact's
+///                 body-fixed anchors; C = clamp(beta (s + slop), -max_correction, 0);
+///                 lambda = -C / K moves the two bodies apart along n (positions, orientations).
+///
+/// Every loop runs in the constraints' order, which the world builds deterministically.
 
 #include <algorithm>
 #include <cmath>
@@ -44,28 +45,37 @@
 
 namespace rigid {
 
+/// One body as the solver sees it: what the impulses need and the pose the position pass moves.
 template <Scalar T>
 struct SolverBody {
-  ImpulseBody<T> dyn;                      // inverse mass / inertia, velocities
-  Vec3<T> x = Vec3<T>::Zero();             // centre of mass (moved by the position pass)
-  Mat3<T> R = Mat3<T>::Identity();         // orientation (moved by the position pass)
-  Vec3<T> L_correction = Vec3<T>::Zero();  // angular momentum the position pass moved (world)
+  ImpulseBody<T> dyn;                      ///< inverse mass / inertia, velocities
+  Vec3<T> x = Vec3<T>::Zero();             ///< centre of mass, world frame (m; moved by the position pass)
+  Mat3<T> R = Mat3<T>::Identity();         ///< orientation R_wb, body to world (moved by the position pass)
+  Vec3<T> L_correction = Vec3<T>::Zero();  ///< angular momentum the position pass moved (world, kg m^2/s)
 };
 
-// One velocity row of a contact: the relative velocity along a direction, v_row = J u with
-// u = (vA, wA, vB, wB), J = (d, ra x d, -d, -(rb x d)), and the images M^-1 J^T that an
-// impulse along the row applies. Computed once a step, so an iteration of the solver is a few
-// dot products and axpys, with no cross product or 3x3 product left in it (the layout of
-// Bullet's btSolverConstraint and of Box2D's contact points; Catto, GDC 2009).
+/// One velocity row of a contact: the relative velocity along a direction, v_row = J u with
+/// u = (vA, wA, vB, wB), J = (d, ra x d, -d, -(rb x d)), and the images M^-1 J^T that an
+/// impulse along the row applies. Computed once a step, so an iteration of the solver is a few
+/// dot products and axpys, with no cross product or 3x3 product left in it (the layout of
+/// Bullet's btSolverConstraint and of Box2D's contact points; Catto, GDC 2009). All world frame.
 template <Scalar T>
 struct VelocityRow {
-  Vec3<T> lin = Vec3<T>::Zero();              // d (zero for the twist row)
-  Vec3<T> ang_a = Vec3<T>::Zero(), ang_b = Vec3<T>::Zero();          // ra x d, rb x d (n, n for twist)
-  Vec3<T> inv_ang_a = Vec3<T>::Zero(), inv_ang_b = Vec3<T>::Zero();  // IA^-1 (ra x d), IB^-1 (rb x d)
-  T k_a{}, k_b{};                            // each body's share of J M^-1 J^T
-  T mass{};                                  // 1 / (k_a + k_b), 0 if no body can respond
+  Vec3<T> lin = Vec3<T>::Zero();              ///< d, a unit direction (zero for the twist row)
+  ///@{
+  Vec3<T> ang_a = Vec3<T>::Zero(), ang_b = Vec3<T>::Zero();          ///< ra x d, rb x d in m (n, n for twist)
+  ///@}
+  ///@{
+  Vec3<T> inv_ang_a = Vec3<T>::Zero(), inv_ang_b = Vec3<T>::Zero();  ///< IA^-1 (ra x d), IB^-1 (rb x d)
+  ///@}
+  ///@{
+  T k_a{}, k_b{};                            ///< each body's share of J M^-1 J^T (1/kg; 1/(kg m^2) for twist)
+  ///@}
+  T mass{};                                  ///< 1 / (k_a + k_b), 0 if no body can respond (the row's effective mass)
 };
 
+/// The row along the unit direction d (world) of a contact at ra from A's centre of mass and rb
+/// from B's (world, m).
 template <Scalar T>
 [[nodiscard]] VelocityRow<T> make_row(const ImpulseBody<T>& A, const Vec3<T>& ra, const ImpulseBody<T>& B,
                                       const Vec3<T>& rb, const Vec3<T>& d) {
@@ -82,7 +92,7 @@ template <Scalar T>
   return r;
 }
 
-// The twist row of a manifold: relative spin about n.
+/// The twist row of a manifold: relative spin about the unit normal n (world).
 template <Scalar T>
 [[nodiscard]] VelocityRow<T> make_twist_row(const ImpulseBody<T>& A, const ImpulseBody<T>& B, const Vec3<T>& n) {
   VelocityRow<T> r;
@@ -96,12 +106,13 @@ template <Scalar T>
   return r;
 }
 
+/// The row's relative velocity J u of A and B (m/s; rad/s for a twist row).
 template <Scalar T>
 [[nodiscard]] inline T row_velocity(const VelocityRow<T>& r, const ImpulseBody<T>& A, const ImpulseBody<T>& B) {
   return r.lin.dot(A.v - B.v) + r.ang_a.dot(A.w) - r.ang_b.dot(B.w);
 }
 
-// An impulse `lambda` along the row: +lambda d on A, -lambda d on B.
+/// An impulse `lambda` along the row (N s; N m s for a twist row): +lambda d on A, -lambda d on B.
 template <Scalar T>
 inline void apply_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>& B, T lambda) {
   A.v += (A.inv_mass * lambda) * r.lin;
@@ -110,55 +121,85 @@ inline void apply_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>
   B.w -= lambda * r.inv_ang_b;
 }
 
+/// One contact point as the solver sees it: the pair, its geometry and material, the velocity
+/// rows and the accumulated impulses (kept for the next step's warm start).
 template <Scalar T>
 struct ContactConstraint {
-  BodyId a{}, b{};                         // body indices, n from b towards a
-  Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  // world unit vectors
-  Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  // contact point minus centres of mass (world)
-  // Each side's anchor in its body's frame and how far behind it the surface lies along n:
-  // a material surface point and 0, or, for a round surface (sphere, capsule), the point of
-  // its core (centre, axis) under the contact and the radius. A
-  // rolling body's surface point turns away from the contact within the step, so anchored on
-  // it the position pass would measure r (1 - cos(w h)) of lift that is not there and leave
-  // that much penetration in place (a capsule rolling at 5 m/s at h = 1/60: 2.6 cm); the core
-  // point stays under the contact (Box2D's circle manifolds keep the centre for this reason).
-  // A cylinder rolling on a cap's rim (its axis tilted against n) is round too: its anchor is
-  // the cap's centre, and the surface lies the radius from it along n projected onto the cap's
-  // plane (rim_a / rim_b); the axis is the body's z.
+  ///@{
+  BodyId a{}, b{};                         ///< body indices, n from b towards a
+  ///@}
+  ///@{
+  Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  ///< world unit vectors: the normal, two tangents
+  ///@}
+  ///@{
+  Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  ///< contact point minus centres of mass (world, m)
+  ///@}
+  /// Each side's anchor in its body's frame and how far behind it the surface lies along n:
+  /// a material surface point and 0, or, for a round surface (sphere, capsule), the point of
+  /// its core (centre, axis) under the contact and the radius. A
+  /// rolling body's surface point turns away from the contact within the step, so anchored on
+  /// it the position pass would measure r (1 - cos(w h)) of lift that is not there and leave
+  /// that much penetration in place (a capsule rolling at 5 m/s at h = 1/60: 2.6 cm); the core
+  /// point stays under the contact (Box2D's circle manifolds keep the centre for this reason).
+  /// A cylinder rolling on a cap's rim (its axis tilted against n) is round too: its anchor is
+  /// the cap's centre, and the surface lies the radius from it along n projected onto the cap's
+  /// plane (rim_a / rim_b); the axis is the body's z.
+  ///@{
   Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();
-  T round_a{}, round_b{};
-  bool rim_a = false, rim_b = false;
-  T bias{};                                // target normal velocity (-gap / h for a speculative contact)
-  T separation{};                          // at detection: -depth, or the gap of a speculative contact
-  T friction{}, restitution{};
-  T impulse_n{}, impulse_t1{}, impulse_t2{};  // accumulated
-  // Friction of a manifold (2+ points of one pair) acts once, at the centroid of its points,
-  // on the first constraint of the run: two tangential rows and a twist row about n, bounded
-  // by mu times the manifold's total normal impulse (and mu * that * twist_radius). Per-point
-  // friction on a flat face fights itself in Gauss-Seidel (the corners' tangential impulses
-  // twist against each other and use up the Coulomb disc: a box on a slope then slid 2.5 %
-  // too fast); the central form is the one of Catto's and Gregorius' manifold solvers.
-  bool central = false;                    // this row carries its manifold's friction
-  bool point_friction = true;              // false for the other rows of a manifold
-  Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  // centroid minus centres of mass
-  T twist_radius{}, impulse_twist{};
-  VelocityRow<T> row_n, row_t1, row_t2, row_twist;  // set by prepare() / prepare_friction()
-  // Static friction anchor: the material points of A and B (body frames) that were together
-  // when the pair began to stick; the friction rows then aim at closing their tangential
-  // offset (bias_t1, bias_t2) instead of at zero relative velocity.
+  ///@}
+  ///@{
+  T round_a{}, round_b{};  ///< how far behind the anchor each surface lies (m): 0, or the round surface's radius
+  ///@}
+  ///@{
+  bool rim_a = false, rim_b = false;  ///< a cylinder's cap rim: the radius lies along rim_direction(), not along n
+  ///@}
+  T bias{};                                ///< target normal velocity, m/s (-gap / h for a speculative contact)
+  T separation{};                          ///< at detection: -depth, or the gap of a speculative contact (m)
+  ///@{
+  T friction{}, restitution{};  ///< the pair's combined Coulomb mu and restitution e (combine_friction, combine_restitution)
+  ///@}
+  ///@{
+  T impulse_n{}, impulse_t1{}, impulse_t2{};  ///< accumulated impulses along n, t1, t2 (N s)
+  ///@}
+  /// Friction of a manifold (2+ points of one pair) acts once, at the centroid of its points,
+  /// on the first constraint of the run: two tangential rows and a twist row about n, bounded
+  /// by mu times the manifold's total normal impulse (and mu * that * twist_radius). Per-point
+  /// friction on a flat face fights itself in Gauss-Seidel (the corners' tangential impulses
+  /// twist against each other and use up the Coulomb disc: a box on a slope then slid 2.5 %
+  /// too fast); the central form is the one of Catto's and Gregorius' manifold solvers.
+  /// Set on the row that carries its manifold's friction.
+  bool central = false;
+  bool point_friction = true;              ///< false for the other rows of a manifold
+  ///@{
+  Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  ///< centroid minus centres of mass (world, m)
+  ///@}
+  ///@{
+  T twist_radius{}, impulse_twist{};  ///< mean distance of the points from the centroid (m, the twist bound's lever); accumulated twist impulse about n (N m s)
+  ///@}
+  ///@{
+  VelocityRow<T> row_n, row_t1, row_t2, row_twist;  ///< set by prepare() / prepare_friction()
+  ///@}
+  /// Static friction anchor: the material points of A and B (body frames) that were together
+  /// when the pair began to stick; the friction rows then aim at closing their tangential
+  /// offset (bias_t1, bias_t2) instead of at zero relative velocity. Set while the pair has one.
   bool anchored = false;
-  Vec3<T> anchor_a = Vec3<T>::Zero(), anchor_b = Vec3<T>::Zero();
-  T bias_t1{}, bias_t2{};
+  ///@{
+  Vec3<T> anchor_a = Vec3<T>::Zero(), anchor_b = Vec3<T>::Zero();  ///< the anchor points, each in its body's frame (m)
+  ///@}
+  ///@{
+  T bias_t1{}, bias_t2{};  ///< target tangential velocities along t1, t2 that close the anchors' offset (m/s)
+  ///@}
 
-  // Each side's surface point at a pose (x, R) of its body.
+  /// Each side's surface point at a pose (x, R) of its body (world, m).
   [[nodiscard]] Vec3<T> surface_a(const Vec3<T>& x, const Mat3<T>& R) const {
     return x + R * local_a - round_a * (rim_a ? rim_direction(R) : n);
   }
+  /// The same for side b.
   [[nodiscard]] Vec3<T> surface_b(const Vec3<T>& x, const Mat3<T>& R) const {
     return x + R * local_b + round_b * (rim_b ? rim_direction(R) : n);
   }
-  // n without its component along the body's z axis, unit: a cap's rim point most extreme
-  // along +n lies the radius from the cap's centre this way (along -n: the other way).
+  /// n without its component along the body's z axis, unit: a cap's rim point most extreme
+  /// along +n lies the radius from the cap's centre this way (along -n: the other way).
   [[nodiscard]] Vec3<T> rim_direction(const Mat3<T>& R) const {
     const Vec3<T> axis = R.col(2);
     const Vec3<T> radial = n - n.dot(axis) * axis;
@@ -167,21 +208,22 @@ struct ContactConstraint {
   }
 };
 
+/// The contact solver's iteration counts and tolerances.
 template <Scalar T>
 struct SolverSettings {
-  int velocity_iterations = 10;
-  int position_iterations = 4;
-  T restitution_threshold = T(0.1);  // m/s: slower impacts are plastic (resting contact)
-  int collision_sweeps = 16;
-  int shock_iterations = 4;          // per level of the shock-propagation pass (0: off)         // collision pass: sweeps over the contacts at most
-  T baumgarte = T(0.2);              // fraction of the penetration removed per position iteration
-  T linear_slop = std::max(T(2e-6), T(256) * std::numeric_limits<T>::epsilon());  // m
-  T max_correction = T(0.2);         // m per position iteration
-  T shock_mass_ratio = T(4);         // position shock pass where the upper body is this much heavier
+  int velocity_iterations = 10;      ///< Gauss-Seidel sweeps of the contact velocity solve
+  int position_iterations = 4;       ///< sweeps of the position projection at most
+  T restitution_threshold = T(0.1);  ///< m/s: slower impacts are plastic (resting contact)
+  int collision_sweeps = 16;         ///< collision pass: sweeps over the contacts at most
+  int shock_iterations = 4;          ///< per level of the shock-propagation pass (0: off)
+  T baumgarte = T(0.2);              ///< fraction of the penetration removed per position iteration
+  T linear_slop = std::max(T(2e-6), T(256) * std::numeric_limits<T>::epsilon());  ///< m: penetration left in place
+  T max_correction = T(0.2);         ///< m per position iteration
+  T shock_mass_ratio = T(4);         ///< position shock pass where the upper body is this much heavier
 };
 
-// An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone
-// (so the same normal always gets the same tangents: warm-started friction stays meaningful).
+/// An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone
+/// (so the same normal always gets the same tangents: warm-started friction stays meaningful).
 template <Scalar T>
 void tangent_basis(const Vec3<T>& n, Vec3<T>& t1, Vec3<T>& t2) {
   if (std::abs(n.x()) < T(0.57735)) t1 = Vec3<T>(T(0), n.z(), -n.y());  // n x e_x
@@ -190,12 +232,15 @@ void tangent_basis(const Vec3<T>& n, Vec3<T>& t1, Vec3<T>& t2) {
   t2 = n.cross(t1);
 }
 
+/// Sequential impulses over a list of ContactConstraint (the file comment has the passes and the
+/// order the world calls them in). Stateless: every member is static, the state is in the
+/// constraints and the bodies.
 template <Scalar T>
 class ContactSolver {
  public:
-  // Fills in the geometry-dependent parts (ra, rb, tangents, the velocity rows; bias reset to
-  // 0) of constraints whose a, b, n, local anchors, friction, restitution, separation and warm
-  // impulses are set. Velocities must be those before this step's forces.
+  /// Fills in the geometry-dependent parts (ra, rb, tangents, the velocity rows; bias reset to
+  /// 0) of constraints whose a, b, n, local anchors, friction, restitution, separation and warm
+  /// impulses are set. Velocities must be those before this step's forces.
   static void prepare(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                       const SolverSettings<T>& s) {
     for (auto& c : cs) {
@@ -214,7 +259,7 @@ class ContactSolver {
     (void)s;
   }
 
-  // The collision pass (see the header comment); returns the number of impulses applied.
+  /// The collision pass (see the header comment); returns the number of impulses applied.
   static std::size_t resolve_collisions(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                                         const SolverSettings<T>& s) {
     std::size_t applied = 0;
@@ -236,6 +281,7 @@ class ContactSolver {
     return applied;
   }
 
+  /// Applies each constraint's accumulated impulses of the last step (the warm start).
   static void warm_start(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies) {
     for (const auto& c : cs) {
       ImpulseBody<T>& A = bodies[c.a].dyn;
@@ -249,9 +295,9 @@ class ContactSolver {
     }
   }
 
-  // Marks manifolds (runs of one pair) and sets up their central friction rows; impulses of
-  // rows that no longer carry friction are dropped. Call after prepare() and after the biases
-  // are set (speculative points do not count in the friction point), before warm_start().
+  /// Marks manifolds (runs of one pair) and sets up their central friction rows; impulses of
+  /// rows that no longer carry friction are dropped. Call after prepare() and after the biases
+  /// are set (speculative points do not count in the friction point), before warm_start().
   static void prepare_friction(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                                const std::vector<std::uint32_t>& starts) {
     for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
@@ -299,17 +345,20 @@ class ContactSolver {
     }
   }
 
-  // Which bodies an update may move: the shock pass freezes the lower side of a contact.
+  /// Which bodies an update may move: the shock pass freezes the lower side of a contact.
   struct Movable {
-    bool a = true, b = true;
+    ///@{
+    bool a = true, b = true;  ///< body a, body b may move
+    ///@}
   };
 
-  // 1 / (the row's J M^-1 J^T over the bodies that move), 0 if neither can.
+  /// 1 / (the row's J M^-1 J^T over the bodies that move), 0 if neither can (kg).
   static T row_mass(const VelocityRow<T>& r, Movable mv) {
     if (mv.a && mv.b) return r.mass;
     return inverse_mass_of((mv.a ? r.k_a : T(0)) + (mv.b ? r.k_b : T(0)));
   }
 
+  /// apply_row on the bodies that move only.
   static void push_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>& B, T lambda, Movable mv) {
     if (mv.a) {
       A.v += (A.inv_mass * lambda) * r.lin;
@@ -321,8 +370,8 @@ class ContactSolver {
     }
   }
 
-  // The friction rows of one manifold (central) or one point, bounded by mu * normal_sum: both
-  // tangents from the same relative velocity, then the 2-vector clamped to the Coulomb disc.
+  /// The friction rows of one manifold (central) or one point, bounded by mu * normal_sum: both
+  /// tangents from the same relative velocity, then the 2-vector clamped to the Coulomb disc.
   static void solve_manifold_friction(ContactConstraint<T>& c, ImpulseBody<T>& A, ImpulseBody<T>& B, T normal_sum,
                                       Movable mv) {
     if (!(c.friction > T(0))) return;
@@ -350,21 +399,21 @@ class ContactSolver {
     }
   }
 
-  using Mat4 = Eigen::Matrix<T, 4, 4>;
-  using Vec4 = Eigen::Matrix<T, 4, 1>;
-  static constexpr int max_block = 4;
+  using Mat4 = Eigen::Matrix<T, 4, 4>;  ///< a manifold's normal-row block (up to max_block points)
+  using Vec4 = Eigen::Matrix<T, 4, 1>;  ///< one value per point of a block
+  static constexpr int max_block = 4;   ///< manifolds of 2 to this many points are solved as one block
 
-  // The normal rows' coupling K_ij = J_i M^-1 J_j^T of one manifold (2 to 4 points of one pair)
-  // over the bodies that move, inverted in regularised form (K + eps_K E)^-1 and padded with
-  // zeros. Four coplanar points on a rigid pair constrain only 3 motions, so K is singular. The
-  // residual v_n = J u the block acts on lies in the range of K (the rows of J span it), where
-  // the regularised inverse is the pseudo-inverse to a relative O(eps_K / lambda_min): the
-  // least-norm impulses, symmetric for a symmetric manifold (a box lying flat gets four equal
-  // corner impulses). eps_K = sqrt(machine eps) times the mean diagonal balances that error
-  // against the round-off the inverse amplifies along the null direction (both ~1e-8 in double),
-  // and the solver's iterations remove what is left. This is Box2D's two-point block solver
-  // (b2ContactSolver, by enumeration) carried to four points, the all-points-active case only;
-  // K + eps_K E is positive definite, so a Cholesky factor does (no eigen-decomposition).
+  /// The normal rows' coupling K_ij = J_i M^-1 J_j^T of one manifold (2 to 4 points of one pair)
+  /// over the bodies that move, inverted in regularised form (K + eps_K E)^-1 and padded with
+  /// zeros. Four coplanar points on a rigid pair constrain only 3 motions, so K is singular. The
+  /// residual v_n = J u the block acts on lies in the range of K (the rows of J span it), where
+  /// the regularised inverse is the pseudo-inverse to a relative O(eps_K / lambda_min): the
+  /// least-norm impulses, symmetric for a symmetric manifold (a box lying flat gets four equal
+  /// corner impulses). eps_K = sqrt(machine eps) times the mean diagonal balances that error
+  /// against the round-off the inverse amplifies along the null direction (both ~1e-8 in double),
+  /// and the solver's iterations remove what is left. This is Box2D's two-point block solver
+  /// (b2ContactSolver, by enumeration) carried to four points, the all-points-active case only;
+  /// K + eps_K E is positive definite, so a Cholesky factor does (no eigen-decomposition).
   static Mat4 block_inverse(const ContactConstraint<T>* c, int count, const ImpulseBody<T>& A,
                             const ImpulseBody<T>& B, Movable mv) {
     const T inv_mass = (mv.a ? A.inv_mass : T(0)) + (mv.b ? B.inv_mass : T(0));
@@ -411,8 +460,8 @@ class ContactSolver {
     return inv;
   }
 
-  // One block update of the normal impulses acc(i) of a manifold; false (nothing changed) if
-  // the least-norm solution would make an impulse negative (the caller then goes point by point).
+  /// One block update of the normal impulses acc(i) of a manifold; false (nothing changed) if
+  /// the least-norm solution would make an impulse negative (the caller then goes point by point).
   template <typename Acc>
   static bool block_normal(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& inv,
                            Movable mv, Acc&& acc) {
@@ -428,11 +477,11 @@ class ContactSolver {
     return true;
   }
 
-  // Whether a manifold's normal targets are those of one rigid motion, as the block solve
-  // assumes: all touching (target 0) or all speculative (-gap / h, affine across a flat face).
-  // A face touching along one edge with its far edge speculative mixes the two; its targets
-  // then leave the range of K, whose regularised inverse would amplify that part by 1 / eps_K,
-  // so such a manifold is solved point by point.
+  /// Whether a manifold's normal targets are those of one rigid motion, as the block solve
+  /// assumes: all touching (target 0) or all speculative (-gap / h, affine across a flat face).
+  /// A face touching along one edge with its far edge speculative mixes the two; its targets
+  /// then leave the range of K, whose regularised inverse would amplify that part by 1 / eps_K,
+  /// so such a manifold is solved point by point.
   static bool one_target_kind(const ContactConstraint<T>* c, int count) {
     const bool speculative = c[0].bias < T(0);
     for (int i = 1; i < count; ++i)
@@ -440,7 +489,7 @@ class ContactSolver {
     return true;
   }
 
-  // Manifolds: runs of constraints of the same pair (the world keeps them contiguous).
+  /// Manifolds: runs of constraints of the same pair (the world keeps them contiguous).
   static void find_manifolds(const std::vector<ContactConstraint<T>>& cs, std::vector<std::uint32_t>& starts) {
     starts.clear();
     for (std::uint32_t i = 0; i < cs.size(); ++i)
@@ -448,6 +497,8 @@ class ContactSolver {
     starts.push_back(static_cast<std::uint32_t>(cs.size()));
   }
 
+  /// Inverts the normal block (block_inverse) of every manifold of 2 to max_block points into
+  /// blocks, one per manifold of starts.
   static void prepare_blocks(const std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                              const std::vector<std::uint32_t>& starts, std::vector<Mat4>& blocks) {
     blocks.resize(starts.empty() ? 0 : starts.size() - 1);
@@ -459,6 +510,8 @@ class ContactSolver {
     }
   }
 
+  /// The contact solve: `iterations` sweeps over the manifolds of starts, each its friction
+  /// then its normal rows (as one block where blocks has one and its targets allow).
   static void solve_velocities(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                                int iterations, const std::vector<std::uint32_t>& starts, const std::vector<Mat4>& blocks) {
     for (int it = 0; it < iterations; ++it) {
@@ -484,15 +537,15 @@ class ContactSolver {
     }
   }
 
-  // Shock propagation (Guendelman, Bridson, Fedkiw 2003, §7), a last contact pass: bodies are
-  // ranked by their contact distance from immovable ones (level 0: static, kinematic, asleep;
-  // `level` of a body not connected to any is -1 and it is left out), and level by level,
-  // lowest first, each level's contacts are solved with the bodies of lower levels frozen
-  // (infinite mass). A body then cannot sink into the one under it whatever the iteration
-  // count left over in the stack below, which is what lets a tall stack stand still: plain
-  // Gauss-Seidel needs O(levels^2) iterations from a cold start. The pass continues the
-  // accumulated impulses (total normal impulse >= 0, friction within mu times it), so the
-  // next step warm-starts from what the stack needed. `order` and `blocks` are scratch.
+  /// Shock propagation (Guendelman, Bridson, Fedkiw 2003, §7), a last contact pass: bodies are
+  /// ranked by their contact distance from immovable ones (level 0: static, kinematic, asleep;
+  /// `level` of a body not connected to any is -1 and it is left out), and level by level,
+  /// lowest first, each level's contacts are solved with the bodies of lower levels frozen
+  /// (infinite mass). A body then cannot sink into the one under it whatever the iteration
+  /// count left over in the stack below, which is what lets a tall stack stand still: plain
+  /// Gauss-Seidel needs O(levels^2) iterations from a cold start. The pass continues the
+  /// accumulated impulses (total normal impulse >= 0, friction within mu times it), so the
+  /// next step warm-starts from what the stack needed. `order` and `blocks` are scratch.
   static void shock_propagation(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                                 const std::vector<int>& level, int iterations, const std::vector<std::uint32_t>& starts,
                                 std::vector<std::uint32_t>& order, std::vector<Mat4>& blocks) {
@@ -544,19 +597,19 @@ class ContactSolver {
     }
   }
 
-  // Nonlinear Gauss-Seidel on positions; returns the largest penetration left (>= 0).
-  //
-  // With `level` (compute_levels' ranks), `order` (the level-sorted manifolds shock_propagation
-  // left in its scratch) and `starts`, a last pass does for positions what that pass does for
-  // velocities, where Gauss-Seidel is slow: a contact whose upper body is more than
-  // `shock_mass_ratio` times heavier than its lower one is corrected with the lower body
-  // frozen, level by level, lowest first.
-  // Gauss-Seidel moves the two bodies in inverse proportion to their masses, so a heavy box
-  // pressed into a light one mostly pushes the light one into the ground, which pushes it
-  // back: at 1000:1 the penetration takes ~1000 sweeps to leave; frozen from below, one.
-  // Between comparable masses Gauss-Seidel converges, and freezing the lower body only
-  // biases it (measured: a 10-layer pyramid of equal cubes creeps 0.65 m in 30 s with the
-  // pass on every contact, 2.3 cm without).
+  /// Nonlinear Gauss-Seidel on positions; returns the largest penetration left (>= 0).
+  ///
+  /// With `level` (compute_levels' ranks), `order` (the level-sorted manifolds shock_propagation
+  /// left in its scratch) and `starts`, a last pass does for positions what that pass does for
+  /// velocities, where Gauss-Seidel is slow: a contact whose upper body is more than
+  /// `shock_mass_ratio` times heavier than its lower one is corrected with the lower body
+  /// frozen, level by level, lowest first.
+  /// Gauss-Seidel moves the two bodies in inverse proportion to their masses, so a heavy box
+  /// pressed into a light one mostly pushes the light one into the ground, which pushes it
+  /// back: at 1000:1 the penetration takes ~1000 sweeps to leave; frozen from below, one.
+  /// Between comparable masses Gauss-Seidel converges, and freezing the lower body only
+  /// biases it (measured: a 10-layer pyramid of equal cubes creeps 0.65 m in 30 s with the
+  /// pass on every contact, 2.3 cm without).
   static T solve_positions(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                            const SolverSettings<T>& s, const std::vector<int>* level = nullptr,
                            const std::vector<std::uint32_t>* order = nullptr,

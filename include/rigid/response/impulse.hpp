@@ -1,14 +1,15 @@
 #pragma once
-// The single collision impulse, derived in docs/conventions.md ("The collision impulse"; Baraff,
-// "An Introduction to Physically Based Modeling: Rigid Body Simulation II", 1997; Mirtich 1996,
-// impulse-based simulation):
-//
-//   j = -(1 + e) v_rel- / ( 1/m_a + 1/m_b + n.((Ia^-1 (ra x n)) x ra) + n.((Ib^-1 (rb x n)) x rb) )
-//
-// with n from B towards A and v_rel = n . (xdot_a - xdot_b). Used directly for an impact at
-// its exact time of impact (world/), and by the sequential-impulse solver (contact_solver.hpp)
-// as the normal row's effective mass. A static or kinematic body enters with 1/m = 0 and
-// I^-1 = 0.
+/// @file
+/// The single collision impulse, derived in docs/conventions.md ("The collision impulse"; Baraff,
+/// "An Introduction to Physically Based Modeling: Rigid Body Simulation II", 1997; Mirtich 1996,
+/// impulse-based simulation):
+///
+///     j = -(1 + e) v_rel- / ( 1/m_a + 1/m_b + n.((Ia^-1 (ra x n)) x ra) + n.((Ib^-1 (rb x n)) x rb) )
+///
+/// with n from B towards A and v_rel = n . (xdot_a - xdot_b). Used directly for an impact at
+/// its exact time of impact (world/), and by the sequential-impulse solver (contact_solver.hpp)
+/// as the normal row's effective mass. A static or kinematic body enters with 1/m = 0 and
+/// I^-1 = 0.
 
 #include <algorithm>
 
@@ -16,17 +17,18 @@
 
 namespace rigid {
 
-// What the impulse formula needs of one body: inverse mass, world inverse inertia, velocities.
+/// What the impulse formula needs of one body: inverse mass, world inverse inertia, velocities.
 template <Scalar T>
 struct ImpulseBody {
-  T inv_mass = T(0);
-  Mat3<T> inv_inertia = Mat3<T>::Zero();  // world frame
-  Vec3<T> v = Vec3<T>::Zero();
-  Vec3<T> w = Vec3<T>::Zero();
+  T inv_mass = T(0);                      ///< 1/m (1/kg); 0 for a body that cannot move
+  Mat3<T> inv_inertia = Mat3<T>::Zero();  ///< world frame: R_wb I_body^-1 R_wb^T (1/(kg m^2)); 0 for a body that cannot move
+  Vec3<T> v = Vec3<T>::Zero();            ///< velocity of the centre of mass, world frame (m/s)
+  Vec3<T> w = Vec3<T>::Zero();            ///< angular velocity, world frame (rad/s)
 };
 
-// 1/m_a + 1/m_b + (ra x d).Ia^-1 (ra x d) + (rb x d).Ib^-1 (rb x d): the inverse of the
-// effective mass along the unit direction d (n.((I^-1 (r x n)) x r) = (r x n).I^-1 (r x n)).
+/// 1/m_a + 1/m_b + (ra x d).Ia^-1 (ra x d) + (rb x d).Ib^-1 (rb x d): the inverse of the
+/// effective mass along the unit direction d (n.((I^-1 (r x n)) x r) = (r x n).I^-1 (r x n)),
+/// in 1/kg; ra and rb are the contact point minus each centre of mass, world frame (m).
 template <Scalar T>
 [[nodiscard]] T inverse_effective_mass(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
                                        const Vec3<T>& rb, const Vec3<T>& d) {
@@ -34,14 +36,14 @@ template <Scalar T>
   return a.inv_mass + b.inv_mass + ca.dot(a.inv_inertia * ca) + cb.dot(b.inv_inertia * cb);
 }
 
-// Velocity of A's material point at A's offset ra minus B's at rb.
+/// Velocity of A's material point at A's offset ra minus B's at rb (world frame, m/s).
 template <Scalar T>
 [[nodiscard]] Vec3<T> relative_velocity(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
                                         const Vec3<T>& rb) {
   return a.v + a.w.cross(ra) - b.v - b.w.cross(rb);
 }
 
-// Applies the impulse P to A at ra and -P to B at rb (velocities: p += P, L += r x P).
+/// Applies the impulse P (N s, world) to A at ra and -P to B at rb (velocities: p += P, L += r x P).
 template <Scalar T>
 void apply_impulse(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, const Vec3<T>& rb, const Vec3<T>& P) {
   a.v += a.inv_mass * P;
@@ -50,8 +52,8 @@ void apply_impulse(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, cons
   b.w -= b.inv_inertia * rb.cross(P);
 }
 
-// The impulse magnitude j (the formula above) for a colliding contact (v_rel- < 0); 0 when the
-// contact is separating or resting (v_rel- >= 0) or both bodies are immovable.
+/// The impulse magnitude j (N s; the formula above) for a colliding contact (v_rel- < 0); 0 when the
+/// contact is separating or resting (v_rel- >= 0) or both bodies are immovable.
 template <Scalar T>
 [[nodiscard]] T collision_impulse(const ImpulseBody<T>& a, const Vec3<T>& ra, const ImpulseBody<T>& b,
                                   const Vec3<T>& rb, const Vec3<T>& n, T restitution) {
@@ -62,9 +64,9 @@ template <Scalar T>
   return -(T(1) + restitution) * v_rel / k;
 }
 
-// The impact (the formula above) plus Coulomb friction in the same impulse: the normal impulse j
-// makes v_rel+ = -e v_rel-, then a tangential impulse opposes the tangential slip, at most
-// mu j (sticking if that suffices, sliding otherwise). Returns j.
+/// The impact (the formula above) plus Coulomb friction in the same impulse: the normal impulse j
+/// makes v_rel+ = -e v_rel-, then a tangential impulse opposes the tangential slip, at most
+/// mu j (sticking if that suffices, sliding otherwise). Returns j (N s).
 template <Scalar T>
 T resolve_impact(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, const Vec3<T>& rb, const Vec3<T>& n,
                  T restitution, T friction) {

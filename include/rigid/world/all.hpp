@@ -1,7 +1,8 @@
 #pragma once
-// The world: bodies, the step loop, contacts, sleeping, diagnostics. Without collision (the
-// default detector) it needs only rigid::core; include rigid/world/fcl_detector.hpp (target
-// rigid::collision) and use World<T, I, FclDetector<T>> for contacts.
+/// @file
+/// The world: bodies, the step loop, contacts, sleeping, diagnostics. Without collision (the
+/// default detector) it needs only rigid::core; include rigid/world/fcl_detector.hpp (target
+/// rigid::collision) and use `World<T, I, FclDetector<T>>` for contacts.
 
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/response/impulse.hpp"

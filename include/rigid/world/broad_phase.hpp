@@ -1,11 +1,13 @@
 #pragma once
-// The world's broad phase: sweep and prune (Baraff 1992, "Dynamic simulation of non-penetrating
-// rigid bodies", §7; Cohen et al. 1995, I-COLLIDE) on the x extent of world bounding boxes,
-// then the other two extents. Half-spaces (unbounded) are tested against each box by their
-// support point instead. Eigen only, deterministic: the sweep order is sorted by (min x, id),
-// and the pairs come out sorted by (a, b), so the narrow phase and the solver see contacts in
-// an order that depends on the scene alone. All buffers are reused (no allocation per step
-// once they have grown).
+/// @file
+/// The world's broad phase: sweep and prune (Baraff 1992, "Dynamic simulation of non-penetrating
+/// rigid bodies", §7; Cohen et al. 1995, I-COLLIDE) on one extent of world bounding boxes (the
+/// axis along which their centres spread most, SweepAndPrune::pairs), then the other two
+/// extents. Half-spaces (unbounded) are tested against each box by their support point instead.
+/// Eigen only, deterministic: the sweep order is sorted by (min on that axis, id), and the pairs
+/// come out sorted by (a, b), so the narrow phase and the solver see contacts in an order that
+/// depends on the scene alone. All buffers are reused (no allocation per step once they have
+/// grown).
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +19,15 @@
 
 namespace rigid {
 
+/// An axis-aligned box in the world frame.
 template <Scalar T>
 struct Aabb {
-  Vec3<T> lo, hi;
+  ///@{
+  Vec3<T> lo, hi;  ///< the lowest and highest corner (world, m)
+  ///@}
 };
 
-// The world box of a bounded shape at a pose, grown by margin.
+/// The world box of a bounded shape at a pose, grown by margin (m).
 template <Scalar T>
 [[nodiscard]] Aabb<T> world_aabb(const Shape<T>& shape, const Pose<T>& pose, T margin) {
   Vec3<T> half;
@@ -46,22 +51,29 @@ template <Scalar T>
   return {centre - half, centre + half};
 }
 
+/// A pair of body ids whose boxes overlap.
 struct CandidatePair {
-  BodyId a, b;  // a < b
+  ///@{
+  BodyId a, b;  ///< a < b
+  ///@}
+  /// Equal ids.
   friend bool operator==(const CandidatePair&, const CandidatePair&) = default;
+  /// Ordered by a, then b.
   friend auto operator<=>(const CandidatePair&, const CandidatePair&) = default;
 };
 
+/// The world's broad phase (the file comment): the candidate pairs of a set of world boxes.
 template <Scalar T>
 class SweepAndPrune {
  public:
+  /// Room for n boxes, so that pairs() does not allocate.
   void reserve(std::size_t n) { sweep_.reserve(n); }
 
-  // boxes[i] for i in `bounded` (ids); keep(i, j) filters a pair that overlaps. Replaces `out`.
-  // The sweep runs along the axis on which the box centres spread most (Bullet's and
-  // PhysX's choice): along x, a pile's columns would put a tenth of the bodies in every
-  // body's interval. The boxes are copied into one array in sweep order, so the inner loop
-  // reads memory in sequence.
+  /// boxes[i] for i in `bounded` (ids); keep(i, j) filters a pair that overlaps. Replaces `out`.
+  /// The sweep runs along the axis on which the box centres spread most (Bullet's and
+  /// PhysX's choice): along x, a pile's columns would put a tenth of the bodies in every
+  /// body's interval. The boxes are copied into one array in sweep order, so the inner loop
+  /// reads memory in sequence.
   template <typename Keep>
   void pairs(const std::vector<Aabb<T>>& boxes, const std::vector<BodyId>& bounded, Keep&& keep,
              std::vector<CandidatePair>& out) {
@@ -102,8 +114,8 @@ class SweepAndPrune {
   std::vector<Entry> sweep_;
 };
 
-// Whether a box can touch the half-space {n.r <= offset} (world), within the margin already
-// in the box: its lowest corner along n.
+/// Whether a box can touch the half-space {n.r <= offset} (world; offset in m), within the margin
+/// already in the box: its lowest corner along n.
 template <Scalar T>
 [[nodiscard]] bool touches_half_space(const Aabb<T>& box, const Vec3<T>& n, T offset) {
   Vec3<T> corner;

@@ -1,5 +1,6 @@
 #pragma once
-// A world with contacts (needs rigid::collision): World<T, I, FclDetector<T>>.
+/// @file
+/// A world with contacts (needs rigid::collision): `World<T, I, FclDetector<T>>`.
 
 #include "rigid/integrate/exact_free.hpp"
 #include "rigid/integrate/semi_implicit_euler.hpp"
@@ -8,13 +9,13 @@
 
 namespace rigid {
 
-// The accurate default: free flight along the exact flow (ExactFreeKick) and exact impact
-// times against static bodies (WorldSettings::exact_toi).
+/// The accurate default: free flight along the exact flow (ExactFreeKick) and exact impact
+/// times against static bodies (WorldSettings::exact_toi).
 template <Scalar T, typename I = ExactFreeKick>
 using CollisionWorld = World<T, I, FclDetector<T>>;
 
-// The fast first-order world: semi-implicit Euler in free flight; construct it with
-// WorldSettings<T>::fast() to leave out the exact impact times as well.
+/// The fast first-order world: semi-implicit Euler in free flight; construct it with
+/// `WorldSettings<T>::fast()` to leave out the exact impact times as well.
 template <Scalar T>
 using FastCollisionWorld = World<T, SemiImplicitEuler, FclDetector<T>>;
 

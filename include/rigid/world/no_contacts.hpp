@@ -1,12 +1,17 @@
 #pragma once
-// The detector of a world without collision: bodies fly freely. It is the default, so a
-// World<T> compiles and runs with rigid::core alone (no FCL headers anywhere).
-//
-// A detector is any type with
-//   static constexpr bool enabled;                         // false: detection is skipped
-//   void add(BodyId, const Shape<T>&);                     // a body with a shape was added
-//   std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb,
-//                      std::vector<Contact<T>>& out);      // the pair's contacts, n from b to a
+/// @file
+/// The detector of a world without collision: bodies fly freely. It is the default, so a
+/// World<T> compiles and runs with rigid::core alone (no FCL headers anywhere).
+///
+/// A detector is any type with
+///
+///     static constexpr bool enabled;                         // false: detection is skipped
+///     void add(BodyId, const Shape<T>&);                     // a body with a shape was added
+///     std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb,
+///                        std::vector<Contact<T>>& out);      // the pair's contacts, n from b to a
+///
+/// and, where enabled, the same append with the pair's contact margin and manifold reach (m)
+/// after `out` (FclDetector).
 
 #include <cstddef>
 #include <vector>
@@ -16,10 +21,13 @@
 
 namespace rigid {
 
+/// The default detector: no contacts, detection skipped.
 template <Scalar T>
 struct NoContacts {
-  static constexpr bool enabled = false;
+  static constexpr bool enabled = false;  ///< false: the world skips detection
+  /// Nothing to build for a shape.
   void add(BodyId, const Shape<T>&) {}
+  /// No contacts: appends nothing, returns 0.
   template <typename Pose>
   std::size_t append(BodyId, const Pose&, BodyId, const Pose&, std::vector<Contact<T>>&) {
     return 0;

@@ -1,38 +1,39 @@
 #pragma once
-// World<T, I, D>: bodies, forces, contacts and the step loop.
-//
-//   T  the scalar (float, double, long double)
-//   I  the integrator (rigid/integrate/): it advances every body that has no contact in the
-//      step (free flight, the whole step or the pieces between exact impacts); bodies in
-//      contact take the solver's split velocity / position update, which is semi-implicit
-//      Euler (the only scheme the sequential-impulse velocity solve fits).
-//   D  the detector: NoContacts (default, rigid::core only) or FclDetector (fcl_detector.hpp,
-//      rigid::collision).
-//
-// THE STEP ORDER (step(h)) is that of Guendelman, Bridson and Fedkiw 2003 ("Nonconvex rigid
-// bodies with stacking", SIGGRAPH): collisions, velocity update, contact, position update —
-// with the contact step done as the sequential-impulse velocity-level loop of Catto
-// ("Iterative Dynamics with Temporal Coherence", GDC 2005; Box2D's b2World::Step):
-//   0. check the input (h, forces were checked when applied); keep a copy of every state
-//   1. detect contacts at the positions x_n (broad phase, narrow phase); wake sleeping bodies
-//      hit by moving ones; match last step's contacts (warm starting)
-//   2. collisions, with the velocities v_n (before forces): every contact approaching faster
-//      than the restitution threshold gets the collision impulse (docs/conventions.md, "The collision impulse") with its e, sweeping
-//      until none does (GBF 2003 §3: using the old velocities means the gravity kick of one
-//      step can never turn a resting contact into a bounce)
-//   3. velocity update v* = v + h (g + F/m), w* = w + h I^-1 tau, for bodies in contact
-//   4. contact: warm start, then the velocity iterations with e = 0 (normal impulse clamped
-//      >= 0, Coulomb friction in the disc mu lambda_n)
-//   5. position update x_{n+1} = x_n + h v_{n+1}, R_{n+1} = cay(h w_{n+1}) R_n for bodies in
-//      contact; the integrator I for free bodies (with exact impacts if enabled); kinematic
-//      bodies move at their set velocity; static and sleeping bodies are not touched
-//   6. position projection (NGS) of the contacts, positions only: no energy added
-//   7. check every state is finite (else restore the copy and throw, naming the body);
-//      commit: warm-start cache, sleeping, diagnostics, clear the applied forces, t += h
-// The velocity-first order (3 before 5) is what makes resting contact exact: gravity's kick is
-// cancelled by the contact impulse before it can move the body into the ground (GBF 2003 §3).
-//
-// Bodies are referred to by ids, indices that stay valid for the life of the world.
+/// @file
+/// World<T, I, D>: bodies, forces, contacts and the step loop.
+///
+///   T  the scalar (float, double, long double)
+///   I  the integrator (rigid/integrate/): it advances every body that has no contact in the
+///      step (free flight, the whole step or the pieces between exact impacts); bodies in
+///      contact take the solver's split velocity / position update, which is semi-implicit
+///      Euler (the only scheme the sequential-impulse velocity solve fits).
+///   D  the detector: NoContacts (default, rigid::core only) or FclDetector (fcl_detector.hpp,
+///      rigid::collision).
+///
+/// THE STEP ORDER (step(h)) is that of Guendelman, Bridson and Fedkiw 2003 ("Nonconvex rigid
+/// bodies with stacking", SIGGRAPH): collisions, velocity update, contact, position update —
+/// with the contact step done as the sequential-impulse velocity-level loop of Catto
+/// ("Iterative Dynamics with Temporal Coherence", GDC 2005; Box2D's b2World::Step):
+///   0. check the input (h, forces were checked when applied); keep a copy of every state
+///   1. detect contacts at the positions x_n (broad phase, narrow phase); wake sleeping bodies
+///      hit by moving ones; match last step's contacts (warm starting)
+///   2. collisions, with the velocities v_n (before forces): every contact approaching faster
+///      than the restitution threshold gets the collision impulse (docs/conventions.md, "The collision impulse") with its e, sweeping
+///      until none does (GBF 2003 §3: using the old velocities means the gravity kick of one
+///      step can never turn a resting contact into a bounce)
+///   3. velocity update v* = v + h (g + F/m), w* = w + h I^-1 tau, for bodies in contact
+///   4. contact: warm start, then the velocity iterations with e = 0 (normal impulse clamped >= 0,
+///      Coulomb friction in the disc mu lambda_n)
+///   5. position update x_{n+1} = x_n + h v_{n+1}, R_{n+1} = cay(h w_{n+1}) R_n for bodies in
+///      contact; the integrator I for free bodies (with exact impacts if enabled); kinematic
+///      bodies move at their set velocity; static and sleeping bodies are not touched
+///   6. position projection (NGS) of the contacts, positions only: no energy added
+///   7. check every state is finite (else restore the copy and throw, naming the body);
+///      commit: warm-start cache, sleeping, diagnostics, clear the applied forces, t += h
+/// The velocity-first order (3 before 5) is what makes resting contact exact: gravity's kick is
+/// cancelled by the contact impulse before it can move the body into the ground (GBF 2003 §3).
+///
+/// Bodies are referred to by ids, indices that stay valid for the life of the world.
 
 #include <algorithm>
 #include <cmath>
@@ -58,75 +59,78 @@
 
 namespace rigid {
 
+/// What a World is built with: gravity, the contact solver's settings, and the switches and
+/// tolerances of warm starting, friction anchors, speculative contacts, exact impact times and
+/// sleeping. The defaults are the exact settings; fast() gives the first-order ones.
 template <Scalar T>
 struct WorldSettings {
-  Vec3<T> gravity = Vec3<T>(T(0), T(0), T(-9.81));
-  SolverSettings<T> solver{};
-  bool warm_starting = true;
-  T warm_start_distance = T(0.02);  // m: a new contact inherits the normal impulse of last
-                                    // step's contact of the same pair whose anchor on A was this
-                                    // close; friction is the pair's and goes to its first contact
-  // Static friction anchors (PhysX's patch friction keeps anchors for the same reason): while
-  // a pair sticks (its friction impulse inside the Coulomb disc), the material points of both
-  // bodies that met when it began to stick are kept, and the friction rows aim to close their
-  // tangential offset d at the rate baumgarte / h instead of aiming at zero relative velocity.
-  // Iterated friction leaves a residual slip every step, and in a pyramid those slips add up
-  // (10 layers, 30 s: the boxes end 0.52 mm from where they started without anchors, within
-  // 42 um with them). The anchor is dropped when the pair slides (friction at the disc's edge),
-  // when |d| exceeds this distance (a box that tips), when a single contact point travels
-  // further than this over either surface (a body that rolls), and when a body is moved, its
-  // velocity set or its material changed by hand; 0 turns anchoring off. Needs warm_starting
-  // (the anchors live in its cache).
-  T friction_anchor_distance = T(1e-3);  // m
-  T broad_phase_margin = T(1e-6);   // m: as the narrow phase's contact margin
-  // Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
-  // distance): a plastic pair (combined restitution 0) reports its contacts from this gap on,
-  // and each contact lets the bodies approach by at most its gap within the step (target
-  // v_n >= -gap / h), so a fast body stops at the surface instead of one step's travel inside
-  // it, and a box that a solver iteration lifted off its support is caught where it lands
-  // instead of falling a step (g h^2 = 2.7 mm at 1/60 s) and striking it. A pair in contact
-  // also keeps every point of its touching features (faces, edges) within this gap, so a box
-  // tilted by round-off on another keeps its whole face in the manifold, not the one edge
-  // that touches (with only that edge, a 10-layer pyramid rocked on its edges and crept).
-  // An elastic pair gets them too, but a speculative point of one that approaches faster than
-  // the restitution threshold is not solved (it must meet, or reach its exact impact time, to
-  // bounce at the speed it had), nor one that cannot close its gap within the step; below the
-  // threshold every impact is plastic, so there a restitution of 0.01 rests as 0 does. A pair
-  // of a triangle mesh and a body other than a sphere or a half-space keeps the touching
-  // margin (the mesh path has no clipped manifold for surfaces apart); such a pair still
-  // reports a touching face's far points, through ContactOptions::manifold_reach. A body
-  // resting on a static one stays in contact through these contacts, with or without
-  // exact_toi, and a plastic body landing on a static one lands through them.
+  Vec3<T> gravity = Vec3<T>(T(0), T(0), T(-9.81));  ///< world frame (m/s^2)
+  SolverSettings<T> solver{};                         ///< the contact solver's iterations and tolerances
+  bool warm_starting = true;  ///< start each contact solve from the matching contacts' impulses of the last step
+  T warm_start_distance = T(0.02);  ///< m: a new contact inherits the normal impulse of last
+                                    ///< step's contact of the same pair whose anchor on A was this
+                                    ///< close; friction is the pair's and goes to its first contact
+  /// Static friction anchors (PhysX's patch friction keeps anchors for the same reason): while
+  /// a pair sticks (its friction impulse inside the Coulomb disc), the material points of both
+  /// bodies that met when it began to stick are kept, and the friction rows aim to close their
+  /// tangential offset d at the rate baumgarte / h instead of aiming at zero relative velocity.
+  /// Iterated friction leaves a residual slip every step, and in a pyramid those slips add up
+  /// (10 layers, 30 s: the boxes end 0.52 mm from where they started without anchors, within
+  /// 42 um with them). The anchor is dropped when the pair slides (friction at the disc's edge),
+  /// when |d| exceeds this distance (a box that tips), when a single contact point travels
+  /// further than this over either surface (a body that rolls), and when a body is moved, its
+  /// velocity set or its material changed by hand; 0 turns anchoring off. Needs warm_starting
+  /// (the anchors live in its cache).
+  T friction_anchor_distance = T(1e-3);  ///< m
+  T broad_phase_margin = T(1e-6);   ///< m: as the narrow phase's contact margin
+  /// Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
+  /// distance): a plastic pair (combined restitution 0) reports its contacts from this gap on,
+  /// and each contact lets the bodies approach by at most its gap within the step (target
+  /// v_n >= -gap / h), so a fast body stops at the surface instead of one step's travel inside
+  /// it, and a box that a solver iteration lifted off its support is caught where it lands
+  /// instead of falling a step (g h^2 = 2.7 mm at 1/60 s) and striking it. A pair in contact
+  /// also keeps every point of its touching features (faces, edges) within this gap, so a box
+  /// tilted by round-off on another keeps its whole face in the manifold, not the one edge
+  /// that touches (with only that edge, a 10-layer pyramid rocked on its edges and crept).
+  /// An elastic pair gets them too, but a speculative point of one that approaches faster than
+  /// the restitution threshold is not solved (it must meet, or reach its exact impact time, to
+  /// bounce at the speed it had), nor one that cannot close its gap within the step; below the
+  /// threshold every impact is plastic, so there a restitution of 0.01 rests as 0 does. A pair
+  /// of a triangle mesh and a body other than a sphere or a half-space keeps the touching
+  /// margin (the mesh path has no clipped manifold for surfaces apart); such a pair still
+  /// reports a touching face's far points, through ContactOptions::manifold_reach. A body
+  /// resting on a static one stays in contact through these contacts, with or without
+  /// exact_toi, and a plastic body landing on a static one lands through them.
   bool speculative_contacts = true;
-  T speculative_distance = T(0.02);  // m, at least; a fast sphere's reach in the step if larger
-  // Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact). A dynamic body in free
-  // flight this step (no contact at its start) is advanced to its first impact with a STATIC
-  // body, the collision impulse (docs/conventions.md) is applied there, and the rest of the step is integrated,
-  // up to max_impacts_per_step times:
-  //   - a sphere against a half-space: the root of its ballistic quadratic (analytic);
-  //   - any bounded shape against any other static body (half-spaces included for non-spheres):
-  //     conservative advancement (Mirtich 1996 §2.3) along the integrator's own trajectory,
-  //     refined by a secant on the separation (to ~1e-13 m on a smooth approach), tested only
-  //     against the static bodies whose box meets the body's swept box. Several contact points
-  //     (a face landing on a face) share the impact by sequential impulses. A pair with a mesh
-  //     is sampled at the thicker body's inner radius and bisected (mesh against mesh: none).
-  // Not covered: impacts between two MOVING bodies (dynamic or kinematic) — the contact solver
-  // handles them at the start of the next step (plastic pairs get speculative contacts); a
-  // second impact of the same pair within the step after a bounce (left to the
-  // next step's contacts); and bodies already in contact at the step's start.
+  T speculative_distance = T(0.02);  ///< m, at least; a fast sphere's reach in the step if larger
+  /// Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact). A dynamic body in free
+  /// flight this step (no contact at its start) is advanced to its first impact with a STATIC
+  /// body, the collision impulse (docs/conventions.md) is applied there, and the rest of the step is integrated,
+  /// up to max_impacts_per_step times:
+  ///   - a sphere against a half-space: the root of its ballistic quadratic (analytic);
+  ///   - any bounded shape against any other static body (half-spaces included for non-spheres):
+  ///     conservative advancement (Mirtich 1996 §2.3) along the integrator's own trajectory,
+  ///     refined by a secant on the separation (to ~1e-13 m on a smooth approach), tested only
+  ///     against the static bodies whose box meets the body's swept box. Several contact points
+  ///     (a face landing on a face) share the impact by sequential impulses. A pair with a mesh
+  ///     is sampled at the thicker body's inner radius and bisected (mesh against mesh: none).
+  /// Not covered: impacts between two MOVING bodies (dynamic or kinematic) — the contact solver
+  /// handles them at the start of the next step (plastic pairs get speculative contacts); a
+  /// second impact of the same pair within the step after a bounce (left to the
+  /// next step's contacts); and bodies already in contact at the step's start.
   bool exact_toi = true;
-  int max_impacts_per_step = 8;
-  // Sleeping (Box2D: b2_linearSleepTolerance, b2_angularSleepTolerance, b2_timeToSleep).
-  bool sleeping = true;
-  T sleep_linear_speed = T(0.01);   // m/s
-  T sleep_angular_speed = T(0.035);  // rad/s (2 degrees/s)
-  T time_to_sleep = T(0.5);         // s
-  T sleep_max_penetration = T(1e-4);  // m: a body deeper than this in a contact stays awake
-                                      // (the position projection is still removing it)
+  int max_impacts_per_step = 8;  ///< exact-time impacts of one body within one step, at most
+  /// Sleeping (Box2D: b2_linearSleepTolerance, b2_angularSleepTolerance, b2_timeToSleep).
+  bool sleeping = true;  ///< bodies slower than the speeds below for time_to_sleep fall asleep until woken
+  T sleep_linear_speed = T(0.01);   ///< m/s
+  T sleep_angular_speed = T(0.035);  ///< rad/s (2 degrees/s)
+  T time_to_sleep = T(0.5);         ///< s
+  T sleep_max_penetration = T(1e-4);  ///< m: a body deeper than this in a contact stays awake
+                                      ///< (the position projection is still removing it)
 
-  // The fast first-order settings: no exact impact times (a body meets a static one at the
-  // start of the step after it passed into it). Pair with FastCollisionWorld (semi-implicit
-  // Euler in free flight) for the cheapest step.
+  /// The fast first-order settings: no exact impact times (a body meets a static one at the
+  /// start of the step after it passed into it). Pair with FastCollisionWorld (semi-implicit
+  /// Euler in free flight) for the cheapest step.
   [[nodiscard]] static WorldSettings fast() {
     WorldSettings s;
     s.exact_toi = false;
@@ -134,33 +138,36 @@ struct WorldSettings {
   }
 };
 
+/// What the last step did (World::diagnostics): energies and momenta after it, contacts and
+/// penetration, awake bodies, impacts.
 template <Scalar T>
 struct StepDiagnostics {
-  T time{};                 // after the step
-  T kinetic_energy{};       // sum 1/2 m v.v + 1/2 w.L over dynamic bodies
-  T potential_energy{};     // - sum m g.x over dynamic bodies (zero at the origin)
-  Vec3<T> linear_momentum = Vec3<T>::Zero();    // sum p over dynamic bodies
-  Vec3<T> angular_momentum = Vec3<T>::Zero();   // sum x x p + L about the origin
-  // Contacts at the start of the step that hold something: those whose surfaces touch, and
-  // the speculative ones (surfaces still apart) that carried a normal impulse in the solve,
-  // such as a box's far corners the solve keeps from falling onto its support.
+  T time{};                 ///< after the step (s)
+  T kinetic_energy{};       ///< J: sum 1/2 m v.v + 1/2 w.L over dynamic bodies
+  T potential_energy{};     ///< J: - sum m g.x over dynamic bodies (zero at the origin)
+  Vec3<T> linear_momentum = Vec3<T>::Zero();    ///< sum p over dynamic bodies (world, kg m/s)
+  Vec3<T> angular_momentum = Vec3<T>::Zero();   ///< sum x x p + L about the origin (world, kg m^2/s)
+  /// Contacts at the start of the step that hold something: those whose surfaces touch, and
+  /// the speculative ones (surfaces still apart) that carried a normal impulse in the solve,
+  /// such as a box's far corners the solve keeps from falling onto its support.
   std::size_t contact_count = 0;
-  std::size_t touching_contacts = 0;     // of those, surfaces touching (within the touching margin)
-  std::size_t speculative_contacts = 0;  // speculative contacts solved (loaded or not)
-  T max_penetration{};      // deepest of those contacts (at x_n, before correction)
-  T max_penetration_after{};  // deepest left at the same contacts after the step (x_{n+1})
-  std::size_t awake_bodies = 0;     // dynamic bodies integrated
-  std::size_t impacts = 0;          // exact-time impacts resolved in the step
+  std::size_t touching_contacts = 0;     ///< of those, surfaces touching (within the touching margin)
+  std::size_t speculative_contacts = 0;  ///< speculative contacts solved (loaded or not)
+  T max_penetration{};      ///< deepest of those contacts (at x_n, before correction), m
+  T max_penetration_after{};  ///< deepest left at the same contacts after the step (x_{n+1}), m
+  std::size_t awake_bodies = 0;     ///< dynamic bodies integrated
+  std::size_t impacts = 0;          ///< exact-time impacts resolved in the step
+  /// kinetic_energy + potential_energy (J).
   [[nodiscard]] T total_energy() const { return kinetic_energy + potential_energy; }
 };
 
-// One exact-time impact (settings.exact_toi).
+/// One exact-time impact (settings.exact_toi).
 template <Scalar T>
 struct Impact {
-  BodyId body{};
-  BodyId other{};
-  T time{};            // world time of the impact
-  T normal_speed{};    // -v_rel- (> 0)
+  BodyId body{};       ///< the dynamic body in free flight
+  BodyId other{};      ///< the fixed body it hit
+  T time{};            ///< world time of the impact (s)
+  T normal_speed{};    ///< m/s: -v_rel- (> 0), the approach speed along the normal
 };
 
 namespace detail {
@@ -175,18 +182,24 @@ struct ConstantLoad {
 };
 }  // namespace detail
 
-// The default integrator is the exact one: ExactFreeKick moves a torque-free body along its
-// closed-form flow and a body under gravity along its parabola, both to round-off, and is
-// second order with bounded energy error under torques. SemiImplicitEuler is the fast
-// first-order choice (FastCollisionWorld, with WorldSettings::fast()).
+/// A world of rigid bodies: the bodies, their loads, contacts and the step loop (the file
+/// comment has the template parameters and the step order). Every function that takes a BodyId
+/// throws InvalidArgument for an id the world does not have.
+///
+/// The default integrator is the exact one: ExactFreeKick moves a torque-free body along its
+/// closed-form flow and a body under gravity along its parabola, both to round-off, and is
+/// second order with bounded energy error under torques. SemiImplicitEuler is the fast
+/// first-order choice (FastCollisionWorld, with WorldSettings::fast()).
 template <Scalar T, typename I = ExactFreeKick, typename D = NoContacts<T>>
   requires Integrator<I, MatrixOrientation<T>>
 class World {
  public:
-  using Scalar = T;
-  using O = MatrixOrientation<T>;
-  using BodyState = State<O>;
+  using Scalar = T;                ///< the scalar type
+  using O = MatrixOrientation<T>;  ///< the orientation every body's state carries: R_wb as a matrix
+  using BodyState = State<O>;      ///< a body's state: x_world, R_wb, p_world, L_world
 
+  /// A world with these settings (checked: InvalidArgument names a bad one), integrator and
+  /// detector, and no bodies.
   explicit World(WorldSettings<T> settings = {}, I integrator = {}, D detector = {})
       : settings_(std::move(settings)), integrator_(std::move(integrator)), detector_(std::move(detector)) {
     check_settings(settings_);
@@ -194,6 +207,7 @@ class World {
 
   // ---- bodies -------------------------------------------------------------------------
 
+  /// Room for this many bodies and contacts_per_body contacts each, so that steps do not allocate.
   void reserve(std::size_t bodies, std::size_t contacts_per_body = 8) {
     bodies_.reserve(bodies);
     states_.reserve(bodies);
@@ -212,6 +226,9 @@ class World {
     toi_targets_.reserve(bodies);
   }
 
+  /// Adds the body d describes and returns its id (0, 1, ... in order). Throws InvalidArgument,
+  /// naming the body, for a non-finite or invalid pose or velocity, an invalid material, a
+  /// dynamic body without mass properties or with a half-space, or a static body that moves.
   BodyId add_body(const BodyDesc<T>& d) {
     if (!d.position.allFinite() || !d.orientation.allFinite() || !d.velocity.allFinite() ||
         !d.angular_velocity.allFinite())
@@ -252,41 +269,59 @@ class World {
     return id;
   }
 
+  /// The number of bodies added (ids are 0 to body_count() - 1).
   [[nodiscard]] std::size_t body_count() const { return bodies_.size(); }
+  /// Body id's state: x_world (m), orientation R_wb, p_world (kg m/s), L_world (kg m^2/s).
   [[nodiscard]] const BodyState& state(BodyId id) const { return states_[checked(id)]; }
+  /// How body id moves.
   [[nodiscard]] BodyType type(BodyId id) const { return bodies_[checked(id)].type; }
+  /// Body id's mass (kg) and body-frame inertia (kg m^2); unit ones for a fixed or kinematic body.
   [[nodiscard]] const MassProperties<T>& mass_properties(BodyId id) const { return bodies_[checked(id)].mass; }
+  /// Body id's collision shape (body frame), none if it never collides.
   [[nodiscard]] const std::optional<Shape<T>>& shape(BodyId id) const { return bodies_[checked(id)].shape; }
+  /// Body id's surface material.
   [[nodiscard]] const Material<T>& material(BodyId id) const { return bodies_[checked(id)].material; }
+  /// Velocity of body id's centre of mass, world frame (m/s).
   [[nodiscard]] Vec3<T> velocity(BodyId id) const {
     const Body& b = bodies_[checked(id)];
     return states_[id].p_world * b.mass.inverse_mass();
   }
+  /// Body id's angular velocity, world frame (rad/s).
   [[nodiscard]] Vec3<T> angular_velocity(BodyId id) const {
     return rigid::angular_velocity(bodies_[checked(id)].mass, states_[id]);
   }
+  /// Body id's pose: its centre of mass (world, m) and R_wb.
   [[nodiscard]] Pose<T> pose(BodyId id) const { return pose_of(checked(id)); }
+  /// Whether body id is asleep (not integrated until something wakes it).
   [[nodiscard]] bool sleeping(BodyId id) const { return bodies_[checked(id)].sleeping; }
+  /// World time (s): the sum of the steps taken.
   [[nodiscard]] T time() const { return time_; }
+  /// The settings the world runs with (gravity as set_gravity left it).
   [[nodiscard]] const WorldSettings<T>& settings() const { return settings_; }
+  /// What the last step did.
   [[nodiscard]] const StepDiagnostics<T>& diagnostics() const { return diagnostics_; }
-  // The contacts detected at the start of the last step (n from body_b towards body_a).
+  /// The contacts detected at the start of the last step (n from body_b towards body_a).
   [[nodiscard]] const std::vector<Contact<T>>& contacts() const { return contacts_; }
-  // The solver's constraints of the last step, with their accumulated impulses.
+  /// The solver's constraints of the last step, with their accumulated impulses.
   [[nodiscard]] const std::vector<ContactConstraint<T>>& constraints() const { return cache_; }
+  /// The exact-time impacts of the last step, in the order they were resolved.
   [[nodiscard]] const std::vector<Impact<T>>& impacts() const { return impacts_; }
 
+  /// Sets gravity (world frame, m/s^2); throws InvalidArgument unless it is finite.
   void set_gravity(const Vec3<T>& g) {
     if (!g.allFinite()) throw InvalidArgument(detail::concat("gravity must be finite, got ", g.transpose()));
     settings_.gravity = g;
   }
+  /// Gives body id the material m (validated: require_valid); drops its static friction anchors.
   void set_material(BodyId id, const Material<T>& m) {
     checked(id);
     require_valid(m);
     bodies_[id].material = m;
     drop_anchors(id);
   }
-  // World-frame velocities; wakes the body. For a kinematic body this is its prescribed motion.
+  /// World-frame velocities: v of the centre of mass (m/s) and w (rad/s); wakes the body. For a
+  /// kinematic body this is its prescribed motion. Throws InvalidArgument for a fixed body or
+  /// a non-finite velocity.
   void set_velocity(BodyId id, const Vec3<T>& v, const Vec3<T>& w) {
     Body& b = bodies_[checked(id)];
     if (!v.allFinite() || !w.allFinite())
@@ -297,6 +332,8 @@ class World {
     drop_anchors(id);
     wake(id);
   }
+  /// Moves body id's centre of mass to x (world, m) and its orientation to R (R_wb), keeping
+  /// its velocities; wakes it. Throws InvalidArgument for a fixed body or an invalid pose.
   void set_pose(BodyId id, const Vec3<T>& x, const Mat3<T>& R) {
     checked(id);
     require_valid_pose(Pose<T>{x, R}, detail::concat("pose of body ", id));
@@ -311,8 +348,12 @@ class World {
     wake(id);
   }
 
-  // Loads for the next step only (cleared after it), world frame; each wakes the body.
+  /// The force f (N) at the centre of mass. Loads for the next step only (cleared after it),
+  /// world frame; each wakes the body, and each throws InvalidArgument for a non-finite load or
+  /// a body that is not dynamic.
   void apply_force(BodyId id, const Vec3<T>& f) { apply_force_at_point(id, f, states_[checked(id)].x_world); }
+  /// The force f (N) at point_world (world, m): f on the centre of mass and the torque
+  /// (point_world - x_world) x f.
   void apply_force_at_point(BodyId id, const Vec3<T>& f, const Vec3<T>& point_world) {
     Body& b = bodies_[checked(id)];
     if (!f.allFinite() || !point_world.allFinite())
@@ -322,6 +363,7 @@ class World {
     b.torque += (point_world - states_[id].x_world).cross(f);
     wake(id);
   }
+  /// The torque tau (N m, world frame) about the centre of mass.
   void apply_torque(BodyId id, const Vec3<T>& tau) {
     Body& b = bodies_[checked(id)];
     if (!tau.allFinite()) throw InvalidArgument(detail::concat("body ", id, ": non-finite torque ", tau.transpose()));
@@ -329,6 +371,7 @@ class World {
     b.torque += tau;
     wake(id);
   }
+  /// Wakes body id and restarts its time to sleep.
   void wake(BodyId id) {
     Body& b = bodies_[checked(id)];
     b.sleeping = false;
@@ -337,12 +380,14 @@ class World {
 
   // ---- energy and momentum now --------------------------------------------------------
 
+  /// sum 1/2 m v.v + 1/2 w.L over dynamic bodies now (J).
   [[nodiscard]] T kinetic_energy() const {
     T e = 0;
     for (std::size_t i = 0; i < bodies_.size(); ++i)
       if (bodies_[i].type == BodyType::dynamic) e += rigid::kinetic_energy(bodies_[i].mass, states_[i]);
     return e;
   }
+  /// Gravity's potential energy now, the sum of -m g.x over dynamic bodies (J; zero at the origin).
   [[nodiscard]] T potential_energy() const {
     T e = 0;
     for (std::size_t i = 0; i < bodies_.size(); ++i)
@@ -352,6 +397,9 @@ class World {
 
   // ---- the step -----------------------------------------------------------------------
 
+  /// Advances the world by h (s) in the step order of the file comment. Throws InvalidArgument
+  /// for h that is not finite and > 0, NumericalError for loads that sum to a non-finite value or
+  /// a result that is not finite (naming the body); either way the world is left as it was.
   void step(T h) {
     if (!(h > T(0)) || !std::isfinite(h)) throw InvalidArgument(detail::concat("step size must be finite and > 0, got ", h));
     const std::size_t n = bodies_.size();
@@ -379,12 +427,14 @@ class World {
     }
   }
 
-  // The contacts at the current positions, every pair tested (also sleeping ones): runs the
-  // detector and changes nothing else. The geometric figures the examples report at the end.
+  /// What measure_contacts() finds.
   struct Measurement {
-    std::size_t contacts = 0;
-    T max_penetration = 0;
+    std::size_t contacts = 0;  ///< contacts whose surfaces touch (within the touching margin)
+    T max_penetration = 0;     ///< the deepest contact's depth (m), 0 if none
   };
+  /// The contacts at the current positions, every pair tested (also sleeping ones): runs the
+  /// detector and changes nothing else. The geometric figures the examples report at the end.
+  /// Zero without a detector (NoContacts).
   [[nodiscard]] Measurement measure_contacts() {
     Measurement m;
     if constexpr (D::enabled) {
@@ -397,6 +447,7 @@ class World {
     }
     return m;
   }
+  /// measure_contacts().max_penetration (m).
   [[nodiscard]] T measure_max_penetration() { return measure_contacts().max_penetration; }
 
  private:

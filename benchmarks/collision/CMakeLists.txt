@@ -1,3 +1,6 @@
+# The AABB tree needs only Eigen (it is compared with the world's sweep and prune, also Eigen only).
+rigid_add_benchmark(NAME bench_aabb_tree SOURCES bench_aabb_tree.cpp LIBRARIES rigid::core
+                    SMOKE_FILTER "pile_(tree|sap)/10/|_tree$")
 if(NOT TARGET rigid::collision)
   return()
 endif()

@@ -3,10 +3,12 @@
 /// Collision detection (target rigid::collision, needs FCL, libccd and Qhull): shapes and their
 /// mass properties, the narrow phase, the broad phase, time of impact.
 
+#include "rigid/collision/aabb_tree.hpp"
 #include "rigid/collision/broad_phase.hpp"
 #include "rigid/collision/collider.hpp"
 #include "rigid/collision/contact.hpp"
 #include "rigid/collision/convex_hull.hpp"
+#include "rigid/collision/filter.hpp"
 #include "rigid/collision/manifold.hpp"
 #include "rigid/collision/mass.hpp"
 #include "rigid/collision/narrow_phase.hpp"

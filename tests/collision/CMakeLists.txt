@@ -1,3 +1,7 @@
+# The AABB tree needs only Eigen: it is built and tested without FCL as well.
+rigid_add_test(NAME collision_aabb_tree
+  SOURCES test_aabb_tree.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/allocation_counter.cpp
+  LIBRARIES rigid::core)
 if(NOT TARGET rigid::collision)
   message(STATUS "rigid: FCL/libccd missing, collision tests skipped")
   return()

@@ -24,20 +24,13 @@
 #include <utility>
 #include <vector>
 
+#include "rigid/collision/filter.hpp"
 #include "rigid/collision/narrow_phase.hpp"
 
 namespace rigid {
 
 /// How a body moves, for pairing: dynamic bodies pair with anything, others only with dynamic ones.
 enum class Motion : std::uint8_t { dynamic, kinematic, fixed };
-
-/// Collision groups and masks: two bodies may collide if each one's mask has a group of the other.
-struct CollisionFilter {
-  std::uint32_t group = 1;                                      ///< the groups this body is in
-  std::uint32_t mask = std::numeric_limits<std::uint32_t>::max();  ///< the groups it collides with
-  /// This mask has one of other's groups.
-  [[nodiscard]] bool accepts(const CollisionFilter& other) const { return (mask & other.group) != 0; }
-};
 
 /// A candidate pair of body ids, ordered.
 struct BodyPair {

@@ -28,7 +28,7 @@ set(RIGID_DOCUMENTED_HEADERS
   io/gltf_writer.hpp io/write_error.hpp
   response/impulse.hpp response/material.hpp response/contact_solver.hpp
   world/all.hpp world/body.hpp world/broad_phase.hpp world/no_contacts.hpp world/fcl_detector.hpp
-  world/collision_world.hpp world/world.hpp
+  world/collision_world.hpp world/world.hpp world/state_hash.hpp
 )
 # Every public header is in the list above; a new one joins it with its /// lines.
 

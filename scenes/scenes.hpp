@@ -14,7 +14,7 @@
 
 namespace rigid::scenes {
 
-// The static ground z <= 0.
+// The fixed ground z <= 0.
 template <typename W>
 BodyId ground(W& world, typename W::Scalar friction = 0.5, typename W::Scalar restitution = 0) {
   using T = typename W::Scalar;
@@ -54,7 +54,7 @@ BodyId cube(W& world, typename W::Scalar side, typename W::Scalar mass, const Ve
 
 // bounce: a sphere whose lowest point is H above the ground, at rest; contact restitution e,
 // no friction. Returns the sphere's id.
-// The high-speed wall: a static box 1 cm thick (along x) and 2 m square, its near face at
+// The high-speed wall: a fixed box 1 cm thick (along x) and 2 m square, its near face at
 // x = -0.005, centred at (0, 0, 1); restitution 0.5, no friction.
 template <typename W>
 BodyId thin_wall(W& world) {
@@ -154,7 +154,7 @@ std::vector<BodyId> cradle(W& world, int k, typename W::Scalar speed) {
   return ids;
 }
 
-// incline: a static slope through the origin with outward normal n = (sin a, 0, cos a) and a
+// incline: a fixed slope through the origin with outward normal n = (sin a, 0, cos a) and a
 // 1 kg cube of side 0.5 lying flat on it at rest; friction mu between them, restitution 0.
 // Downhill is (cos a, 0, -sin a). Returns the cube's id.
 template <typename W>

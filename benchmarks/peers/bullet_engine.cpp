@@ -88,7 +88,7 @@ class BulletEngine final : public PeerEngine {
     body->setFlags(body->getFlags() | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
     if (dynamic) {
       body->setLinearVelocity(bt(d.velocity));
-      body->setAngularVelocity(bt(d.angular_velocity));
+      body->setAngularVelocity(bt(d.angular_velocity_world));
       if (!sleeping) body->setActivationState(DISABLE_DEACTIVATION);
     }
     world_.addRigidBody(body);

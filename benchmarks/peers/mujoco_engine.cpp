@@ -96,7 +96,7 @@ class MujocoEngine final : public PeerEngine {
       if (body_of_[i] < 0) continue;
       const BodyDesc<double>& d = scene.bodies[i];
       const int dof = model_->jnt_dofadr[model_->body_jntadr[body_of_[i]]];
-      const Vec3<double> w_body = d.orientation.transpose() * d.angular_velocity;
+      const Vec3<double> w_body = d.orientation.transpose() * d.angular_velocity_world;
       for (int k = 0; k < 3; ++k) {
         data_->qvel[dof + k] = d.velocity[k];
         data_->qvel[dof + 3 + k] = w_body[k];

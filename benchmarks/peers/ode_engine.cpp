@@ -117,7 +117,7 @@ class OdeEngine final : public PeerEngine {
     }
     dBodySetRotation(body, R);
     dBodySetLinearVel(body, d.velocity.x(), d.velocity.y(), d.velocity.z());
-    dBodySetAngularVel(body, d.angular_velocity.x(), d.angular_velocity.y(), d.angular_velocity.z());
+    dBodySetAngularVel(body, d.angular_velocity_world.x(), d.angular_velocity_world.y(), d.angular_velocity_world.z());
     dBodySetGyroscopicMode(body, 1);
     dBodySetFiniteRotationMode(body, 1);
     dGeomSetBody(geom, body);

@@ -76,7 +76,7 @@ double geometric_penetration(const std::vector<BodyDesc<double>>& bodies, const 
       // Re-orthonormalised: a single-precision engine's matrix is a rotation to 1e-7 only.
       d.orientation = Eigen::Quaterniond(m.R).normalized().toRotationMatrix();
       d.velocity.setZero();
-      d.angular_velocity.setZero();
+      d.angular_velocity_world.setZero();
     }
     probe.add_body(d);
   }
@@ -196,7 +196,7 @@ nlohmann::json run_free_body(PeerEngine& engine, const Options& opt, const bench
   d.mass = mass;
   d.material = {0, 0};
   d.velocity = bench::as_vec<double>(p.velocity0);
-  d.angular_velocity = bench::as_vec<double>(p.omega_body0);  // R(0) = E: world = body
+  d.angular_velocity_world = bench::as_vec<double>(p.omega_body0);  // R(0) = E: world = body
   const PeerScene scene{{d}, Vec3<double>(0, 0, -p.gravity), opt.dt, false};
   const auto steps = static_cast<long long>(std::llround(p.duration / opt.dt));
   if (std::abs(double(steps) * opt.dt - p.duration) > 1e-9 * p.duration)

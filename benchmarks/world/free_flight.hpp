@@ -23,7 +23,7 @@ void free_flight_bodies(W& world, int count) {
     d.mass = MassProperties<double>::solid_box(1.0, Vec3<double>(0.1, 0.2, 0.3));
     d.position = Vec3<double>(2.0 * (k % side), 2.0 * ((k / side) % side), 2.0 * (k / (side * side)));
     d.velocity = Vec3<double>(0.1 * (k % 3), 0.0, 0.0);
-    d.angular_velocity = Vec3<double>(1.0 + 0.1 * (k % 7), 0.5, 3.0 - 0.2 * (k % 5));
+    d.angular_velocity_world = Vec3<double>(1.0 + 0.1 * (k % 7), 0.5, 3.0 - 0.2 * (k % 5));
     world.add_body(d);
   }
 }

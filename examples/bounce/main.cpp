@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -39,6 +40,7 @@ struct Outcome {
   std::vector<double> impact_times, apex_heights;
   double max_penetration = 0, wall_seconds = 0;
   long long steps = 0;
+  std::uint64_t state_hash = 0;  // of every body after the last step
 };
 
 template <typename I>
@@ -80,6 +82,7 @@ Outcome run(const Options& opt, I integrator) {
   }
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - recorder.seconds();
   recorder.finish(world);
+  out.state_hash = state_hash(world);
   return out;
 }
 
@@ -112,6 +115,7 @@ int main(int argc, char** argv) {
     j["steps"] = out.steps;
     j["toi"] = opt.toi;
     j["integrator"] = opt.integrator;
+    j["state_hash"] = hex16(out.state_hash);
     std::vector<double> expected;
     for (std::size_t k = 1; k <= out.apex_heights.size(); ++k) expected.push_back(std::pow(opt.restitution, 2.0 * double(k)) * opt.height);
     j["expected_apex_heights"] = expected;

@@ -1,4 +1,4 @@
-// incline: a 1 kg cube of side 0.5 m released at rest on a static slope (scenes::incline).
+// incline: a 1 kg cube of side 0.5 m released at rest on a fixed slope (scenes::incline).
 // Prints the measured acceleration along the slope, (v(T) . downhill) / T, and whether it slid
 // (moved more than 1 mm). Analytic: 0 if tan(angle) <= mu, else g (sin - mu cos).
 // --gltf / --csv record the run (common/world_recorder.hpp).

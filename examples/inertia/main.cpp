@@ -13,7 +13,7 @@
 // --flip, which takes it flipped. Messages number facets (STL), faces (OBJ) and vertices as
 // the file does, from 1, before welding; notes on what was dropped or flipped go to stderr.
 //
-// --gltf OUT.glb writes the mesh as a glTF 2.0 binary: one static node, in the file's axes and
+// --gltf OUT.glb writes the mesh as a glTF 2.0 binary: one fixed node, in the file's axes and
 // units, no animation (there is no time here, so there is no --csv time series either).
 #include <cstdio>
 #include <exception>
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   app.add_option("--density", density, "density: kg/m^3, or kg/m^2 with --shell (default 1)");
   app.add_flag("--shell", shell, "thin shell of uniform surface density instead of a solid");
   app.add_flag("--json", json, "print one JSON object instead of text");
-  app.add_option("--gltf", record.gltf, "write the mesh as a glTF 2.0 binary (.glb): one static node");
+  app.add_option("--gltf", record.gltf, "write the mesh as a glTF 2.0 binary (.glb): one fixed node");
   app.add_option("--weld", weld,
                  "also merge corners closer than TOL (absolute, in the file's units, e.g. metres); default 0: "
                  "only corners with identical coordinates are one vertex")

@@ -1,7 +1,8 @@
 // pile: N^3 spheres or cubes released on a grid above the ground (scenes::pile). Prints the
-// median wall time per step and the state at the end: the geometric penetration (a detection
-// pass over every pair at the final positions), the fastest body, the bodies still moving
-// (> 1 cm/s) and the contacts. --gltf / --csv record the run (common/world_recorder.hpp) outside
+// median wall time per step (over all steps, and over the last tenth: the settled pile) and the
+// state at the end: the geometric penetration (a detection pass over every pair at the final
+// positions), the fastest body, the bodies still moving (> 1 cm/s) and asleep, and the
+// contacts. --sleep off keeps every body awake (every step an awake step). --gltf / --csv record the run (common/world_recorder.hpp) outside
 // the timed steps; wall_seconds leaves their time out.
 
 #include <algorithm>
@@ -24,16 +25,21 @@ int main(int argc, char** argv) {
   double dt = 1.0 / 240.0;
   long long steps = 1200;
   bool json = false;
+  std::string sleep = "on";
   examples::RecordingOptions record;
   app.add_option("--shape", shape, "sphere|box")->required()->check(CLI::IsMember({"sphere", "box"}));
   app.add_option("--grid", grid, "bodies per side (default 10: 1000 bodies)")->check(CLI::Range(1, 100));
   app.add_option("--dt", dt, "time step (s, default 1/240)")->check(CLI::PositiveNumber);
   app.add_option("--steps", steps, "steps (default 1200)")->check(CLI::Range(1LL, 100000000LL));
   app.add_flag("--json", json, "print one JSON object");
+  app.add_option("--sleep", sleep, "on|off: whether resting bodies may sleep (default on)")
+      ->check(CLI::IsMember({"on", "off"}));
   examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
   try {
-    CollisionWorld<double> world;
+    WorldSettings<double> settings;
+    settings.sleeping = sleep == "on";
+    CollisionWorld<double> world(settings);
     const auto ids = scenes::pile(world, shape == "box" ? scenes::PileShape::box : scenes::PileShape::sphere, grid);
     examples::WorldRecorder recorder(record, world);
     std::vector<double> ms;
@@ -48,16 +54,25 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() - recorder.seconds();
     recorder.finish(world);
     double vmax = 0;
-    int moving = 0;
+    int moving = 0, asleep = 0;
     for (const BodyId id : ids) {
       const double v = world.velocity(id).norm();
       vmax = std::max(vmax, v);
       moving += v > 0.01;
+      asleep += world.sleeping(id);
     }
     const auto end = world.measure_contacts();
-    std::nth_element(ms.begin(), ms.begin() + std::ptrdiff_t(ms.size() / 2), ms.end());
+    const auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    const std::size_t tenth = std::max<std::size_t>(1, ms.size() / 10);
     nlohmann::json j;
-    j["ms_per_step"] = ms[ms.size() / 2];
+    j["ms_per_step"] = median(ms);
+    j["ms_per_step_end"] = median(std::vector<double>(ms.end() - std::ptrdiff_t(tenth), ms.end()));
+    j["bodies_asleep_end"] = asleep;
+    j["sleep"] = sleep;
+    j["state_hash"] = hex16(state_hash(world));
     j["max_penetration"] = end.max_penetration;
     j["max_speed_end"] = vmax;
     j["bodies_moving_end"] = moving;

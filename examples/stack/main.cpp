@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     std::nth_element(ms.begin(), ms.begin() + std::ptrdiff_t(ms.size() / 2), ms.end());
     nlohmann::json j;
     j["stood"] = stood;
+    j["state_hash"] = hex16(state_hash(world));
     j["top_drift_xy"] = d.head<2>().norm();
     j["top_drift_z"] = d.z();
     j["max_penetration"] = max_pen;

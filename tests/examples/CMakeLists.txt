@@ -11,7 +11,7 @@ function(rigid_add_example_test)
   cmake_parse_arguments(ARG "" "NAME" "COMMAND;CHECKS" ${ARGN})
   add_test(NAME "${ARG_NAME}"
            COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${ARG_COMMAND}" "-DCHECKS=${ARG_CHECKS}"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake)
+                   -P ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_json.cmake)
   set_tests_properties("${ARG_NAME}" PROPERTIES LABELS example)
 endfunction()
 
@@ -23,7 +23,8 @@ function(rigid_add_example_rejects)
 endfunction()
 
 file(GLOB example_test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(REMOVE_ITEM example_test_files ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake)
+list(REMOVE_ITEM example_test_files ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake
+     ${CMAKE_CURRENT_SOURCE_DIR}/same_hash_twice.cmake)
 list(SORT example_test_files)
 foreach(example_test_file IN LISTS example_test_files)
   include(${example_test_file})

@@ -17,7 +17,7 @@ rigid_add_example_test(NAME "example: bounce exact collision times give e^(2k) H
          apex_heights[1] GREATER 0.0624999999375 apex_heights[1] LESS 0.0625000000625
          apex_heights[2] GREATER 0.015624999984375 apex_heights[2] LESS 0.015625000015625
          impact_times[0] GREATER 0.4515236409 impact_times[0] LESS 0.4515236411
-         max_penetration LESS 1e-4 wall_seconds GREATER 0)
+         max_penetration LESS 1e-4 wall_seconds GREATER 0 state_hash EXISTS 0)
 rigid_add_example_test(NAME "example: bounce without exact times stays within 2 v dt"
   COMMAND ${bounce} --radius 0.1 --height 1 --restitution 0.5 --toi none --integrator semi-implicit-euler --json
   CHECKS apex_heights[0] GREATER 0.213 apex_heights[0] LESS 0.287 max_penetration LESS 0.02)
@@ -31,7 +31,8 @@ rigid_add_example_rejects(NAME "example: bounce rejects an unknown toi mode"
 set(stack $<TARGET_FILE:stack>)
 rigid_add_example_test(NAME "example: stack of 10 stands"
   COMMAND ${stack} --boxes 10 --json
-  CHECKS top_drift_xy LESS 1e-6 top_drift_z GREATER -1e-4 max_penetration LESS 1e-4 ms_per_step GREATER 0 stood EXISTS 0)
+  CHECKS top_drift_xy LESS 1e-6 top_drift_z GREATER -1e-4 max_penetration LESS 1e-4 ms_per_step GREATER 0 stood EXISTS 0
+         state_hash EXISTS 0)
 rigid_add_example_rejects(NAME "example: stack needs a box count" COMMAND ${stack} --size 1)
 rigid_add_example_rejects(NAME "example: stack rejects zero boxes" COMMAND ${stack} --boxes 0)
 
@@ -57,4 +58,26 @@ set(pile $<TARGET_FILE:pile>)
 rigid_add_example_test(NAME "example: pile of 3x3x3 boxes comes to rest"
   COMMAND ${pile} --shape box --grid 3 --steps 1200 --json
   CHECKS bodies_moving_end EQUAL 0 max_penetration LESS 5e-4 ms_per_step GREATER 0 contacts_end GREATER 0 wall_seconds GREATER 0)
+rigid_add_example_test(NAME "example: pile of 3x3x3 boxes falls asleep"
+  COMMAND ${pile} --shape box --grid 3 --steps 1200 --json
+  CHECKS bodies_asleep_end EQUAL 27 ms_per_step_end GREATER 0 state_hash EXISTS 0)
+rigid_add_example_test(NAME "example: pile --sleep off: every body awake, still at rest"
+  COMMAND ${pile} --shape box --grid 3 --steps 1200 --sleep off --json
+  CHECKS bodies_asleep_end EQUAL 0 bodies_moving_end EQUAL 0 max_penetration LESS 5e-4 ms_per_step_end GREATER 0)
 rigid_add_example_rejects(NAME "example: pile rejects an unknown shape" COMMAND ${pile} --shape cone)
+rigid_add_example_rejects(NAME "example: pile rejects an unknown sleep mode" COMMAND ${pile} --shape box --sleep maybe)
+
+# The same run twice gives the same state_hash (16 hex digits): the examples' determinism key.
+foreach(program IN ITEMS pile stack bounce)
+  if(program STREQUAL "pile")
+    set(args --shape box --grid 3 --steps 300 --json)
+  elseif(program STREQUAL "stack")
+    set(args --boxes 3 --time 2 --json)
+  else()
+    set(args --radius 0.1 --height 1 --restitution 0.5 --json)
+  endif()
+  add_test(NAME "example: ${program} gives the same state_hash twice"
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${program}>;${args}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/same_hash_twice.cmake)
+  set_tests_properties("example: ${program} gives the same state_hash twice" PROPERTIES LABELS example)
+endforeach()

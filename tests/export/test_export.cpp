@@ -145,7 +145,7 @@ TEST_CASE("debug_draw hands over the bodies, contacts and velocities of a stack"
   CHECK(on_ground == 4);
   CHECK(between == 4);
 
-  // Velocities for the two cubes only (a static body has none), as the world reports them.
+  // Velocities for the two cubes only (a fixed body has none), as the world reports them.
   REQUIRE(d.velocities.size() == 2);
   for (std::size_t k = 0; k < 2; ++k) {
     CHECK(d.velocities[k].id == ids[k]);
@@ -322,7 +322,7 @@ TEST_CASE("a recording rejects bad input before it changes") {
 }
 
 TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at its keyframe times") {
-  // A static ground, a tumbling cube dropped on it, a sphere thrown sideways, and a kinematic
+  // A fixed ground, a tumbling cube dropped on it, a sphere thrown sideways, and a kinematic
   // capsule gliding and turning: every kind of node and both animated paths.
   World3 world;
   scenes::ground(world);
@@ -336,7 +336,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
   glider.shape = Shape<double>{Capsule<double>(0.1, 0.5)};
   glider.position = Vec3<double>(-2, 1, 0.5);
   glider.velocity = Vec3<double>(0.5, 0, 0);
-  glider.angular_velocity = Vec3<double>(0, 0, pi);
+  glider.angular_velocity_world = Vec3<double>(0, 0, pi);
   world.add_body(glider);
   const std::size_t n = world.body_count();
 
@@ -378,7 +378,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
   // Keyframes: every 4th step (1/30 s = 4 steps of 1/120 s), 31 of them from 0 to 1 s.
   REQUIRE(model.animations.size() == 1);
   const auto& anim = model.animations[0];
-  CHECK(anim.channels.size() == 2 * (n - 1));  // translation + rotation of each non-static body
+  CHECK(anim.channels.size() == 2 * (n - 1));  // translation + rotation of each non-fixed body
   for (const auto& ch : anim.channels) {
     const auto body = std::size_t(ch.target_node - 1);
     INFO("body " << body << " " << ch.target_path);
@@ -402,7 +402,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
     }
   }
 
-  // The static ground: placed by its node, no animation, a square in z = 0 at least 10 m wide.
+  // The fixed ground: placed by its node, no animation, a square in z = 0 at least 10 m wide.
   const auto& ground = model.nodes[1];
   CHECK(ground.translation == std::vector<double>{0, 0, 0});
   const auto& ground_prim = model.meshes.at(std::size_t(ground.mesh)).primitives.at(0);

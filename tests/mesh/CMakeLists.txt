@@ -29,10 +29,8 @@ if(TARGET rigid::io AND RIGID_BUILD_EXAMPLES)
   set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
   function(rigid_inertia_test)
     cmake_parse_arguments(ARG "" "NAME" "ARGS;CHECKS" ${ARGN})
-    add_test(NAME "inertia example: ${ARG_NAME}"
-             COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:inertia>;${ARG_ARGS};--json" "-DCHECKS=${ARG_CHECKS}"
-                     -P ${PROJECT_SOURCE_DIR}/tests/examples/check_json.cmake)
-    set_tests_properties("inertia example: ${ARG_NAME}" PROPERTIES LABELS example)
+    rigid_add_example_test(NAME "inertia example: ${ARG_NAME}" COMMAND $<TARGET_FILE:inertia> ${ARG_ARGS} --json
+                           CHECKS ${ARG_CHECKS})
   endfunction()
   function(rigid_inertia_rejects)
     cmake_parse_arguments(ARG "" "NAME;MESSAGE" "ARGS" ${ARGN})

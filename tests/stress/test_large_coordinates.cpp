@@ -49,7 +49,7 @@ Trajectory run(const Vec3<double>& offset) {
   spinner.mass = MassProperties<T>::solid_box(T(1), Vec3<T>(T(0.2), T(0.4), T(0.6)));
   spinner.position = o + Vec3<T>(T(-2), T(0), T(20));
   spinner.velocity = Vec3<T>(T(0), T(0), T(5));
-  spinner.angular_velocity = Vec3<T>(T(1), T(5), T(0.5));
+  spinner.angular_velocity_world = Vec3<T>(T(1), T(5), T(0.5));
   w.add_body(spinner);
   for (int i = 0; i < steps; ++i) w.step(T(1) / T(60));
   Trajectory out;

@@ -258,7 +258,7 @@ RandomScene random_scene(W& w, std::uint64_t seed, int n) {
                               uniform(0.5, 4.0));
     d.orientation = so3_exp(Vec3<double>(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)));
     d.velocity = Vec3<double>(uniform(-5, 5), uniform(-5, 5), uniform(-5, 5));
-    d.angular_velocity = Vec3<double>(uniform(-10, 10), uniform(-10, 10), uniform(-10, 10));
+    d.angular_velocity_world = Vec3<double>(uniform(-10, 10), uniform(-10, 10), uniform(-10, 10));
     d.material = {uniform(0, 1), uniform(0, 1)};
     out.mass_total += d.mass->mass();
     out.ids.push_back(w.add_body(d));

@@ -1,5 +1,5 @@
 // World behaviour with contacts: conservation in two-body collisions, energy in a closed box,
-// determinism, sleeping, static and kinematic bodies, failure and rollback.
+// determinism, sleeping, fixed and kinematic bodies, failure and rollback.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,26 +11,6 @@
 
 using namespace rigid;
 
-namespace {
-
-template <typename W>
-std::uint64_t hash_states(const W& w) {
-  // FNV-1a over the bytes of every state component (bit-identical states hash equal).
-  std::uint64_t h = 1469598103934665603ull;
-  auto add = [&](const auto& m) {
-    unsigned char bytes[sizeof(m)];
-    std::memcpy(bytes, &m, sizeof(m));
-    for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
-  };
-  for (BodyId i = 0; i < w.body_count(); ++i) {
-    const auto& s = w.state(i);
-    for (int k = 0; k < 3; ++k) add(s.x_world[k]), add(s.p_world[k]), add(s.L_world[k]);
-    for (int k = 0; k < 9; ++k) add(s.orientation(k));
-  }
-  return h;
-}
-
-}  // namespace
 
 TEMPLATE_TEST_CASE("two spheres: momentum conserved, v_rel+ = -e v_rel-, energy kept at e = 1", "[world][collision]",
                    float, double) {
@@ -99,13 +79,13 @@ TEST_CASE("determinism: the same scene twice gives bit-identical states", "[worl
     CollisionWorld<double> w;
     scenes::pile(w, scenes::PileShape::box, 3);
     for (int i = 0; i < 200; ++i) w.step(1.0 / 240.0);
-    return hash_states(w);
+    return state_hash(w);
   };
   auto run_spheres = [] {
     CollisionWorld<double> w;
     scenes::pile(w, scenes::PileShape::sphere, 3);
     for (int i = 0; i < 200; ++i) w.step(1.0 / 240.0);
-    return hash_states(w);
+    return state_hash(w);
   };
   CHECK(run() == run());
   CHECK(run_spheres() == run_spheres());
@@ -138,7 +118,7 @@ TEST_CASE("sleeping: a resting box sleeps, is not integrated, wakes on a force o
   CHECK(w.state(ball).x_world.z() > 0.5);  // it landed on the box, not through it
 }
 
-TEST_CASE("static bodies are never integrated, kinematic bodies move at their set velocity", "[world][types]") {
+TEST_CASE("fixed bodies are never integrated, kinematic bodies move at their set velocity", "[world][types]") {
   CollisionWorld<double> w;
   const BodyId ground = scenes::ground(w);
   BodyDesc<double> k;
@@ -162,12 +142,12 @@ TEST_CASE("a failed step with contacts restores every state", "[world][rollback]
   CollisionWorld<double> w;
   const auto ids = scenes::stack(w, 3);
   for (int i = 0; i < 10; ++i) w.step(1.0 / 60.0);
-  const auto h0 = hash_states(w);
+  const auto h0 = state_hash(w);
   w.apply_force(ids[1], Vec3<double>(0, 0, 1e308));
   CHECK_THROWS_AS(w.step(1e10), NumericalError);
-  CHECK(hash_states(w) == h0);
+  CHECK(state_hash(w) == h0);
   CHECK_THROWS_AS(w.step(-1.0), InvalidArgument);
-  CHECK(hash_states(w) == h0);
+  CHECK(state_hash(w) == h0);
 }
 
 TEST_CASE("world settings out of range are refused, naming the setting", "[world][bad-input]") {
@@ -222,7 +202,7 @@ TEST_CASE("round bodies rolling at 5 m/s stay on the ground (contacts anchored o
     d.position = Vec3<double>(0, 0, r - 0.01);
     d.orientation = axis_x;
     d.velocity = Vec3<double>(0, v, 0);
-    d.angular_velocity = Vec3<double>(-v / r, 0, 0);
+    d.angular_velocity_world = Vec3<double>(-v / r, 0, 0);
     d.material = {0, 0.5};
     w.add_body(d);
     for (int i = 0; i < 60; ++i) w.step(h);
@@ -248,7 +228,7 @@ TEST_CASE("friction anchors go with a rolling contact and with a body moved by h
     d.mass = MassProperties<double>::solid_sphere(1, r);
     d.position = Vec3<double>(0, 0, r);
     d.velocity = Vec3<double>(v, 0, 0);
-    d.angular_velocity = Vec3<double>(0, v / r, 0);
+    d.angular_velocity_world = Vec3<double>(0, v / r, 0);
     d.material = {0, 0.5};
     const BodyId ball = w.add_body(d);
     for (int i = 0; i < 120; ++i) {

@@ -23,7 +23,7 @@ TEMPLATE_TEST_CASE("free bodies in a collision-free world follow the projectile 
   d.mass = MassProperties<T>::solid_box(T(2), Vec3<T>(T(1), T(2), T(3)));
   d.position = Vec3<T>(T(1), T(2), T(3));
   d.velocity = Vec3<T>(T(3), T(-1), T(10));
-  d.angular_velocity = Vec3<T>(T(0), T(0), T(1));
+  d.angular_velocity_world = Vec3<T>(T(0), T(0), T(1));
   d.shape = Shape<T>{Box<T>{T(1), T(2), T(3)}};  // stored, never tested (no detector)
   const BodyId id = world.add_body(d);
   BodyDesc<T> s;
@@ -41,7 +41,7 @@ TEMPLATE_TEST_CASE("free bodies in a collision-free world follow the projectile 
   CHECK(world.state(fixed) == fixed_state);  // static: never integrated
   // Free flight under gravity conserves E = T + V up to RK4's exactness for the quadratic.
   const T e0 = T(0.5) * T(2) * d.velocity.squaredNorm() - T(2) * g.dot(d.position) +
-               T(0.5) * d.angular_velocity.dot(d.mass->I_body() * d.angular_velocity);
+               T(0.5) * d.angular_velocity_world.dot(d.mass->I_body() * d.angular_velocity_world);
   CHECK(std::abs(world.diagnostics().total_energy() - e0) < T(1e-3) * e0 + tol * e0);
 }
 

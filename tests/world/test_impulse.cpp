@@ -1,7 +1,7 @@
 // The collision impulse (docs/conventions.md, "The collision impulse") and the material
 // combine rule, against their defining
 // properties (not against the code's own formula); then the world's exact-time impacts against
-// static bodies (WorldSettings::exact_toi), against flight times, restitution and energy.
+// fixed bodies (WorldSettings::exact_toi), against flight times, restitution and energy.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -21,7 +21,7 @@ using namespace rigid;
 TEMPLATE_TEST_CASE("the collision impulse gives v_rel+ = -e v_rel- at the contact point", "[response]", float, double,
                    long double) {
   using T = TestType;
-  // A tumbling box hits a static plane with a corner: the normal relative velocity of the
+  // A tumbling box hits a fixed plane with a corner: the normal relative velocity of the
   // material point after the impulse must be -e times the one before. Round-off tolerance.
   const auto m = MassProperties<T>::solid_box(T(2), Vec3<T>(T(1), T(2), T(0.5)));
   const Mat3<T> R = so3_exp(Vec3<T>(T(0.3), T(-0.2), T(0.7)));
@@ -75,7 +75,7 @@ TEST_CASE("materials combine symmetrically: sqrt(mu_a mu_b), max(e_a, e_b)", "[r
   CHECK_THROWS_AS(require_valid(Material<double>{0.5, -1.0}), InvalidArgument);
 }
 
-// ---- exact collision times against any static body (WorldSettings::exact_toi) -------------
+// ---- exact collision times against any fixed body (WorldSettings::exact_toi) -------------
 //
 // The world's exact impacts (world.hpp, first_impact) against answers that do not come from
 // the code: the ballistic flight time sqrt(2H/g), the restitution law (apex e^(2k) H after the
@@ -95,7 +95,7 @@ struct Drop {
 
 enum class Ground { half_space, box };
 
-// A static ground whose top is z = 0: the half-space z <= 0, or a 4 x 4 x 1 m box below it.
+// A fixed ground whose top is z = 0: the half-space z <= 0, or a 4 x 4 x 1 m box below it.
 template <typename W>
 BodyId add_ground(W& w, Ground kind, double restitution) {
   BodyDesc<double> d;
@@ -154,7 +154,7 @@ double relative_error(double value, double exact) { return std::abs(value - exac
 
 }  // namespace
 
-TEST_CASE("exact_toi: a sphere dropped on a static box bounces as on a half-space, apexes e^(2k) H",
+TEST_CASE("exact_toi: a sphere dropped on a fixed box bounces as on a half-space, apexes e^(2k) H",
           "[world][exact_toi]") {
   // H = 1 m, e = 0.5, dt = 1/240 (the bounce example's scene). On the half-space the impact is
   // the analytic root (measured 1e-15 relative, tests/world/test_scenes.cpp); on the box it is
@@ -178,7 +178,7 @@ TEST_CASE("exact_toi: a sphere dropped on a static box bounces as on a half-spac
           2e-9 * std::pow(e, 2 * k) * H);
 }
 
-TEST_CASE("exact_toi: a cube dropped flat bounces without spin, on a half-space and on a static box",
+TEST_CASE("exact_toi: a cube dropped flat bounces without spin, on a half-space and on a fixed box",
           "[world][exact_toi]") {
   // A 0.2 m cube, lowest face 1 m up, e = 0.5, no friction, RK4 at dt = 1/240. The four corners
   // meet the surface together: the sequential impulses over the four points must leave it with
@@ -190,7 +190,7 @@ TEST_CASE("exact_toi: a cube dropped flat bounces without spin, on a half-space 
   const Shape<double> cube{Box<double>(side, side, side)};
   const auto mass = MassProperties<double>::solid_box(1, Vec3<double>::Constant(side));
   for (const Ground kind : {Ground::half_space, Ground::box}) {
-    INFO((kind == Ground::box ? "static box" : "half-space"));
+    INFO((kind == Ground::box ? "fixed box" : "half-space"));
     const Drop d = drop_on(kind, cube, mass, side / 2, H, e, dt, 3);
     REQUIRE(d.impact_times.size() >= 3);
     REQUIRE(d.apex_heights.size() >= 2);
@@ -203,7 +203,7 @@ TEST_CASE("exact_toi: a cube dropped flat bounces without spin, on a half-space 
 namespace {
 
 // The stress suite's fast case (tests/stress/test_world_stress.cpp): `shape` at 100 m/s along
-// +x from x = -1 towards a 1 cm static wall at x = 0 (near face x = -0.005), no gravity,
+// +x from x = -1 towards a 1 cm fixed wall at x = 0 (near face x = -0.005), no gravity,
 // e = 0.5, h = 1/60: one step moves it 1.67 m, so both ends of the step are clear of the wall.
 struct Fast {
   double furthest = -1e300;  // the largest centre x over the step ends
@@ -237,12 +237,12 @@ Fast fast_at_wall(const Shape<double>& shape, const MassProperties<double>& mass
 
 }  // namespace
 
-TEST_CASE("exact_toi: a 5 cm sphere and a 5 cm cube at 100 m/s stop at a 1 cm static wall and leave at e v",
+TEST_CASE("exact_toi: a 5 cm sphere and a 5 cm cube at 100 m/s stop at a 1 cm fixed wall and leave at e v",
           "[world][exact_toi][high-speed]") {
   // The body's front (2.5 cm from its centre) reaches the near face x = -0.005 at the impact, so
   // the centre never passes x = -0.03; with no gravity the motion is a straight line and the
   // advancement lands on the face to ~1e-13 m: bound 1e-9 m. After the impact v_x = -e 100 =
-  // -50 m/s (the collision impulse, static wall), to round-off of the impulse: bound 1e-9 relative.
+  // -50 m/s (the collision impulse, fixed wall), to round-off of the impulse: bound 1e-9 relative.
   const Fast ball = fast_at_wall(Shape<double>{Sphere<double>(0.025)}, MassProperties<double>::solid_sphere(0.1, 0.025),
                                  true);
   CHECK(ball.furthest <= -0.03 + 1e-9);
@@ -258,7 +258,7 @@ TEST_CASE("exact_toi: a 5 cm sphere and a 5 cm cube at 100 m/s stop at a 1 cm st
   CHECK(cube.impacts == 1);
 }
 
-TEST_CASE("exact_toi off: the 100 m/s sphere passes through the 1 cm static wall", "[world][exact_toi][high-speed]") {
+TEST_CASE("exact_toi off: the 100 m/s sphere passes through the 1 cm fixed wall", "[world][exact_toi][high-speed]") {
   // Why the option exists: without it the sphere is tested against the wall only at the step
   // ends, 1.67 m apart, and both are clear of it (an elastic pair gets no speculative contact).
   const Fast ball = fast_at_wall(Shape<double>{Sphere<double>(0.025)}, MassProperties<double>::solid_sphere(0.1, 0.025),
@@ -271,14 +271,14 @@ TEST_CASE("exact_toi off: the 100 m/s sphere passes through the 1 cm static wall
 TEST_CASE("exact_toi: a tilted cube lands on a corner, e = 1 without friction keeps the energy",
           "[world][exact_toi]") {
   // A 0.2 m cube turned so that one corner is lowest (about x by 0.3 rad, then about y by
-  // 0.4 rad), no spin, that corner 0.3 m above a static ground, e = 1, no friction. RK4 keeps
+  // 0.4 rad), no spin, that corner 0.3 m above a fixed ground, e = 1, no friction. RK4 keeps
   // the ballistic flight's energy to round-off (constant force, no spin), and an e = 1 impulse
   // at one point keeps the kinetic energy exactly (the relative normal speed reverses: Baraff
   // 1997; docs/conventions.md), so the total energy over the step with the impact must not
   // change but by round-off: bound 1e-12 relative. The cube must also leave spinning (the impulse is off
   // the centre) and rising.
   for (const Ground kind : {Ground::half_space, Ground::box}) {
-    INFO((kind == Ground::box ? "static box" : "half-space"));
+    INFO((kind == Ground::box ? "fixed box" : "half-space"));
     WorldSettings<double> s;
     s.exact_toi = true;
     World<double, RungeKutta4, FclDetector<double>> w(s);
@@ -313,9 +313,9 @@ TEST_CASE("exact_toi: a tilted cube lands on a corner, e = 1 without friction ke
   }
 }
 
-TEST_CASE("exact_toi: a mesh cube dropped flat on a static box is caught by sampling, apexes e^(2k) H",
+TEST_CASE("exact_toi: a mesh cube dropped flat on a fixed box is caught by sampling, apexes e^(2k) H",
           "[world][exact_toi][mesh]") {
-  // A body or static body that is a mesh has no distance from the detector (a non-convex mesh
+  // A body or fixed body that is a mesh has no distance from the detector (a non-convex mesh
   // reports crossing triangles only), so the world samples the step at the thicker body's inner
   // radius and bisects on overlap to 1e-9 of the step: the impact lands at most
   // 1e-9 / 240 s = 4.2e-12 s after the surfaces meet (bound 1e-10 relative of 0.45 s), with

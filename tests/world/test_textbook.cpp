@@ -20,7 +20,7 @@ namespace {
 constexpr double g = 9.81;
 
 // A solid cylinder (r = 0.1 m, length 0.3 m, 1 kg) lying with its axis along world y on a
-// static plane through the origin tilted by `angle` about y (normal (sin a, 0, cos a)),
+// fixed plane through the origin tilted by `angle` about y (normal (sin a, 0, cos a)),
 // friction mu = 0.6 on both, restitution e. Returns the world and the cylinder's id.
 struct RollingCylinder {
   CollisionWorld<double> world;
@@ -48,7 +48,7 @@ void add_rolling_cylinder(RollingCylinder& scene, double angle, double e, double
   d.orientation = tilt * lie;
   d.position = radius * scene.normal;
   d.velocity = v0;
-  d.angular_velocity = Vec3<double>(0, spin0, 0);
+  d.angular_velocity_world = Vec3<double>(0, spin0, 0);
   scene.cylinder = scene.world.add_body(d);
 }
 
@@ -213,7 +213,7 @@ TEST_CASE("default world: a free asymmetric body turns along the exact torque-fr
   World<double> w(s);
   BodyDesc<double> d;
   d.mass = MassProperties<double>::solid_box(2.0, Vec3<double>(1, 2, 3));
-  d.angular_velocity = Vec3<double>(0.01, 3, 0.02);
+  d.angular_velocity_world = Vec3<double>(0.01, 3, 0.02);
   const BodyId body = w.add_body(d);
   const auto& m = w.mass_properties(body);
   const Vec3<double> L0 = w.state(body).L_world;
@@ -289,7 +289,7 @@ TEST_CASE("a restitution of 0.01 and one of 0 rest alike: slow pairs get specula
 }
 
 TEST_CASE("contact_count includes the speculative contacts that hold a body", "[world][diagnostics]") {
-  // A plastic sphere falling at 2 m/s onto a static box is stopped at the surface by its
+  // A plastic sphere falling at 2 m/s onto a fixed box is stopped at the surface by its
   // speculative contact in the step it would have passed into it: in that step no surface
   // touches, yet one contact holds the sphere.
   CollisionWorld<double> w;

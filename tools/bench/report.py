@@ -501,6 +501,7 @@ def main():
     world_section(results, md)
     free_bodies_section(results, md)
     collision_section(results, md)
+    notes_section(results, md)
     text = "\n".join(md)
     # Image links are written relative to benchmarks/; fix them for a report written elsewhere.
     rel = os.path.relpath(os.path.dirname(results), os.path.dirname(markdown))
@@ -509,6 +510,16 @@ def main():
     with open(markdown, "w") as f:
         f.write(text + "\n")
     print(f"report.py: wrote {markdown} and the PNGs in {results}")
+
+
+def notes_section(results, md):
+    """Hand-run measurements kept beside the generated ones (notes.md in the results folder),
+    copied verbatim so that a regenerated report keeps them."""
+    path = os.path.join(results, "notes.md")
+    if os.path.isfile(path):
+        with open(path) as f:
+            md.append(f.read().rstrip("\n"))
+        md.append("")
 
 
 if __name__ == "__main__":

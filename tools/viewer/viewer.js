@@ -1,6 +1,6 @@
 // Plays the animated glTF files that rigid's examples write with --gltf (include/rigid/io/
 // gltf_writer.hpp): one node per body under a z-up root, translation and rotation keyframes at
-// the simulated times, static bodies without animation.
+// the simulated times, fixed bodies without animation.
 //
 // URL parameters: gltf=URL (a .glb to load), t=SECONDS (start there), paused=1 (do not play).
 // window.rigidViewer is the page's interface for tests: ready, errors, duration, setTime(t),
@@ -90,14 +90,14 @@ function tick(now) {
 }
 
 const movingBodies = () => (content ? content.getObjectsByProperty('isMesh', true) : [])
-  .filter((o) => bodyNode(o)?.userData.rigid_body_type !== 'static');
+  .filter((o) => bodyNode(o)?.userData.rigid_body_type !== 'fixed');
 
 function bodyNode(object) {
   for (let o = object; o; o = o.parent) if (o.userData && 'rigid_body_id' in o.userData) return o;
   return null;
 }
 
-// The camera looks at everything that moves over the whole recording (static bodies only if
+// The camera looks at everything that moves over the whole recording (fixed bodies only if
 // nothing moves: a ground square is sized to hold the motion and would dwarf it), from the
 // front (world -y), to the right and above.
 function frameCamera() {

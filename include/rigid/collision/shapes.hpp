@@ -41,6 +41,7 @@ void require_positive_length(T value, const char* what) {
 /// A sphere about the body origin.
 template <Scalar T>
 struct Sphere {
+  using Scalar = T;  ///< the scalar type
   /// m, > 0.
   T radius;
   /// Throws InvalidArgument unless r is finite and > 0.
@@ -50,6 +51,7 @@ struct Sphere {
 /// A box centred on the body origin, edges along the body axes.
 template <Scalar T>
 struct Box {
+  using Scalar = T;  ///< the scalar type
   Vec3<T> sides;  ///< full edge lengths
   /// Full edge lengths s (m); throws InvalidArgument unless each is finite and > 0.
   explicit Box(const Vec3<T>& s) : sides(s) {
@@ -64,6 +66,7 @@ struct Box {
 /// A capsule along body z: a cylinder capped by two hemispheres, centred on the origin.
 template <Scalar T>
 struct Capsule {
+  using Scalar = T;  ///< the scalar type
   /// m, > 0.
   T radius;
   T cylinder_height;  ///< the segment between the two hemisphere centres, >= 0
@@ -78,6 +81,7 @@ struct Capsule {
 /// A solid cylinder along body z, centred on the origin.
 template <Scalar T>
 struct Cylinder {
+  using Scalar = T;  ///< the scalar type
   /// m, > 0.
   T radius;
   /// The full length along z (m), > 0.
@@ -92,6 +96,7 @@ struct Cylinder {
 /// The solid half-space normal . r <= offset (the ground, a wall); static bodies only.
 template <Scalar T>
 struct HalfSpace {
+  using Scalar = T;  ///< the scalar type
   Vec3<T> normal;  ///< unit, outward (pointing out of the solid)
   T offset;        ///< the boundary plane is normal . r = offset
   /// Outward normal n (normalised here) and offset d (m).
@@ -117,6 +122,7 @@ struct ConvexHullData {
 /// A convex polyhedron shape, shared between copies.
 template <Scalar T>
 struct ConvexHull {
+  using Scalar = T;  ///< the scalar type
   /// The polyhedron (body frame).
   std::shared_ptr<const ConvexHullData<T>> data;
   /// make_convex_hull (convex_hull.hpp) builds valid data; data made by hand is checked here for
@@ -143,6 +149,7 @@ struct ConvexHull {
 /// A triangle mesh shape (closed or not), shared between copies.
 template <Scalar T>
 struct Mesh {
+  using Scalar = T;  ///< the scalar type
   /// The triangles (body frame, m).
   std::shared_ptr<const TriangleMesh<T>> data;
   /// Shares mesh; throws InvalidArgument for an empty or non-finite one.

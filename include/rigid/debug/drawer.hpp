@@ -55,7 +55,7 @@ struct DebugDrawOptions {
   bool contacts = true;
   /// Call draw_velocity for every dynamic body.
   bool velocities = false;
-  bool static_bodies = true;  ///< false: skip static bodies (the ground) in draw_body
+  bool static_bodies = true;  ///< false: skip fixed bodies (the ground) in draw_body
 };
 
 template <typename D, typename T>

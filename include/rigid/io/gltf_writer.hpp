@@ -16,7 +16,7 @@
 ///   from that centre to any recorded body position plus that body's bounding radius): every
 ///   recorded body stays over it.
 /// - One animation "simulation" with LINEAR translation and rotation channels for every body
-///   that is not static, keyed at the recorded times (one shared time accessor). Static bodies
+///   that is not static, keyed at the recorded times (one shared time accessor). Fixed bodies
 ///   are placed by their node's translation and rotation alone. Node transforms hold the first
 ///   frame, so a viewer that ignores the animation shows the initial state.
 
@@ -93,7 +93,7 @@ inline tinygltf::Model gltf_model(const Recording& rec, const GltfWriteOptions& 
   model.asset.generator = "rigid io/gltf_writer.hpp";
   std::vector<unsigned char> bytes;
 
-  // Materials, made when first used: static bodies grey and double-sided (the ground square
+  // Materials, made when first used: fixed bodies grey and double-sided (the ground square
   // is open), kinematic orange, dynamic bodies a palette by their index so that neighbours
   // differ.
   const std::array<std::array<double, 3>, 6> palette{{{0.85, 0.25, 0.2}, {0.2, 0.45, 0.85}, {0.25, 0.7, 0.3},
@@ -103,7 +103,7 @@ inline tinygltf::Model gltf_model(const Recording& rec, const GltfWriteOptions& 
     const BodyType t = rec.bodies()[body].type;
     const std::size_t key = t == BodyType::fixed ? 0 : t == BodyType::kinematic ? 1 : 2 + body % palette.size();
     if (const auto it = material_index.find(key); it != material_index.end()) return it->second;
-    model.materials.push_back(key == 0   ? material("static", {0.55, 0.57, 0.6}, true)
+    model.materials.push_back(key == 0   ? material("fixed", {0.55, 0.57, 0.6}, true)
                               : key == 1 ? material("kinematic", {0.9, 0.5, 0.1}, false)
                                          : material("dynamic " + std::to_string(key - 2), palette[key - 2], false));
     return material_index[key] = int(model.materials.size() - 1);

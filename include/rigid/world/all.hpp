@@ -11,3 +11,4 @@
 #include "rigid/world/broad_phase.hpp"
 #include "rigid/world/no_contacts.hpp"
 #include "rigid/world/world.hpp"
+#include "rigid/world/state_hash.hpp"

@@ -10,7 +10,7 @@
 namespace rigid {
 
 /// The accurate default: free flight along the exact flow (ExactFreeKick) and exact impact
-/// times against static bodies (WorldSettings::exact_toi).
+/// times against fixed bodies (WorldSettings::exact_toi).
 template <Scalar T, typename I = ExactFreeKick>
 using CollisionWorld = World<T, I, FclDetector<T>>;
 

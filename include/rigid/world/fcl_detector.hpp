@@ -48,6 +48,8 @@ class FclDetector {
 
   /// The options every pair is queried with (bar margin and reach).
   [[nodiscard]] const ContactOptions<T>& options() const { return options_; }
+  /// Sets the world's WorldSettings::cylinder_rim_points (validated there, 3 to 32).
+  void set_cylinder_rim_points(int n) { options_.cylinder_rim_points = n; }
 
  private:
   ContactOptions<T> options_{};

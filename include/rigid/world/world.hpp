@@ -83,6 +83,9 @@ struct WorldSettings {
   /// (the anchors live in its cache).
   T friction_anchor_distance = T(1e-3);  ///< m
   T broad_phase_margin = T(1e-6);   ///< m: as the narrow phase's contact margin
+  /// A cylinder's cap facing another body is this regular polygon of rim points (3 to 32); the
+  /// world's detector uses it whatever ContactOptions it was built with.
+  int cylinder_rim_points = 8;
   /// Speculative contacts (Catto, "Speculative contacts", 2013; Box2D v3's speculative
   /// distance): a plastic pair (combined restitution 0) reports its contacts from this gap on,
   /// and each contact lets the bodies approach by at most its gap within the step (target
@@ -99,8 +102,8 @@ struct WorldSettings {
   /// of a triangle mesh and a body other than a sphere or a half-space keeps the touching
   /// margin (the mesh path has no clipped manifold for surfaces apart); such a pair still
   /// reports a touching face's far points, through ContactOptions::manifold_reach. A body
-  /// resting on a static one stays in contact through these contacts, with or without
-  /// exact_toi, and a plastic body landing on a static one lands through them.
+  /// resting on a fixed one stays in contact through these contacts, with or without
+  /// exact_toi, and a plastic body landing on a fixed one lands through them.
   bool speculative_contacts = true;
   T speculative_distance = T(0.02);  ///< m, at least; a fast sphere's reach in the step if larger
   /// Exact collision times (Mirtich 1996 ch. 2; the issue's --toi exact). A dynamic body in free
@@ -108,10 +111,10 @@ struct WorldSettings {
   /// body, the collision impulse (docs/conventions.md) is applied there, and the rest of the step is integrated,
   /// up to max_impacts_per_step times:
   ///   - a sphere against a half-space: the root of its ballistic quadratic (analytic);
-  ///   - any bounded shape against any other static body (half-spaces included for non-spheres):
+  ///   - any bounded shape against any other fixed body (half-spaces included for non-spheres):
   ///     conservative advancement (Mirtich 1996 §2.3) along the integrator's own trajectory,
   ///     refined by a secant on the separation (to ~1e-13 m on a smooth approach), tested only
-  ///     against the static bodies whose box meets the body's swept box. Several contact points
+  ///     against the fixed bodies whose box meets the body's swept box. Several contact points
   ///     (a face landing on a face) share the impact by sequential impulses. A pair with a mesh
   ///     is sampled at the thicker body's inner radius and bisected (mesh against mesh: none).
   /// Not covered: impacts between two MOVING bodies (dynamic or kinematic) — the contact solver
@@ -128,7 +131,7 @@ struct WorldSettings {
   T sleep_max_penetration = T(1e-4);  ///< m: a body deeper than this in a contact stays awake
                                       ///< (the position projection is still removing it)
 
-  /// The fast first-order settings: no exact impact times (a body meets a static one at the
+  /// The fast first-order settings: no exact impact times (a body meets a fixed one at the
   /// start of the step after it passed into it). Pair with FastCollisionWorld (semi-implicit
   /// Euler in free flight) for the cheapest step.
   [[nodiscard]] static WorldSettings fast() {
@@ -203,6 +206,8 @@ class World {
   explicit World(WorldSettings<T> settings = {}, I integrator = {}, D detector = {})
       : settings_(std::move(settings)), integrator_(std::move(integrator)), detector_(std::move(detector)) {
     check_settings(settings_);
+    if constexpr (requires { detector_.set_cylinder_rim_points(3); })
+      detector_.set_cylinder_rim_points(settings_.cylinder_rim_points);
   }
 
   // ---- bodies -------------------------------------------------------------------------
@@ -227,25 +232,31 @@ class World {
   }
 
   /// Adds the body d describes and returns its id (0, 1, ... in order). Throws InvalidArgument,
-  /// naming the body, for a non-finite or invalid pose or velocity, an invalid material, a
-  /// dynamic body without mass properties or with a half-space, or a static body that moves.
+  /// naming the body, for a non-finite or invalid pose or velocity, an angular velocity given in
+  /// both frames, an invalid material, a dynamic body without mass properties or with a
+  /// half-space, or a fixed body that moves.
   BodyId add_body(const BodyDesc<T>& d) {
     if (!d.position.allFinite() || !d.orientation.allFinite() || !d.velocity.allFinite() ||
-        !d.angular_velocity.allFinite())
+        !d.angular_velocity_world.allFinite() || !d.angular_velocity_body.allFinite())
       throw InvalidArgument(detail::concat("body ", bodies_.size(), ": non-finite initial pose or velocity"));
+    if (d.angular_velocity_world != Vec3<T>::Zero() && d.angular_velocity_body != Vec3<T>::Zero())
+      throw InvalidArgument(detail::concat("body ", bodies_.size(), ": angular velocity given in both frames (world ",
+                                           d.angular_velocity_world.transpose(), ", body ",
+                                           d.angular_velocity_body.transpose(), "): give one"));
     require_valid_pose(Pose<T>{d.position, d.orientation}, "initial pose");
     require_valid(d.material);
     if (d.type == BodyType::dynamic && !d.mass)
       throw InvalidArgument(detail::concat("body ", bodies_.size(), ": a dynamic body needs mass properties"));
     if (d.shape && d.type == BodyType::dynamic && !is_bounded(*d.shape))
-      throw InvalidArgument(detail::concat("body ", bodies_.size(), ": a half-space can only be static or kinematic"));
-    if (d.type == BodyType::fixed && (d.velocity != Vec3<T>::Zero() || d.angular_velocity != Vec3<T>::Zero()))
-      throw InvalidArgument(detail::concat("body ", bodies_.size(), ": a static body cannot move"));
+      throw InvalidArgument(detail::concat("body ", bodies_.size(), ": a half-space can only be fixed or kinematic"));
+    const Vec3<T> w_world = d.angular_velocity_world + d.orientation * d.angular_velocity_body;
+    if (d.type == BodyType::fixed && (d.velocity != Vec3<T>::Zero() || w_world != Vec3<T>::Zero()))
+      throw InvalidArgument(detail::concat("body ", bodies_.size(), ": a fixed body cannot move"));
     const auto id = static_cast<BodyId>(bodies_.size());
     Body b;
     b.type = d.type;
     b.material = d.material;
-    // Static and kinematic bodies carry unit mass properties so that their state stores the
+    // Fixed and kinematic bodies carry unit mass properties so that their state stores the
     // velocities as p = v and L = w; contacts see them as infinitely heavy.
     b.mass = d.type == BodyType::dynamic ? *d.mass : MassProperties<T>::from_principal(T(1), Vec3<T>::Ones());
     b.shape = d.shape;
@@ -258,7 +269,7 @@ class World {
     s.x_world = d.position;
     s.orientation = d.orientation;
     s.p_world = b.mass.mass() * d.velocity;
-    s.L_world = inertia_world(b.mass, s) * d.angular_velocity;
+    s.L_world = inertia_world(b.mass, s) * w_world;
     if constexpr (D::enabled) {
       if (d.shape) detector_.add(id, *d.shape);
     }
@@ -326,7 +337,7 @@ class World {
     Body& b = bodies_[checked(id)];
     if (!v.allFinite() || !w.allFinite())
       throw InvalidArgument(detail::concat("body ", id, ": non-finite velocity ", v.transpose(), " / ", w.transpose()));
-    if (b.type == BodyType::fixed) throw InvalidArgument(detail::concat("body ", id, " is static: it cannot move"));
+    if (b.type == BodyType::fixed) throw InvalidArgument(detail::concat("body ", id, " is fixed: it cannot move"));
     states_[id].p_world = b.mass.mass() * v;
     states_[id].L_world = inertia_world(b.mass, states_[id]) * w;
     drop_anchors(id);
@@ -338,7 +349,7 @@ class World {
     checked(id);
     require_valid_pose(Pose<T>{x, R}, detail::concat("pose of body ", id));
     if (bodies_[id].type == BodyType::fixed)
-      throw InvalidArgument(detail::concat("body ", id, " is static: it cannot move"));
+      throw InvalidArgument(detail::concat("body ", id, " is fixed: it cannot move"));
     // L = I w must keep w: re-express it with the new orientation.
     const Vec3<T> w = angular_velocity(id);
     states_[id].x_world = x;
@@ -480,6 +491,8 @@ class World {
     count(v.collision_sweeps, "collision_sweeps");
     count(v.shock_iterations, "shock_iterations");
     count(s.max_impacts_per_step, "max_impacts_per_step");
+    if (s.cylinder_rim_points < 3 || s.cylinder_rim_points > 32)
+      throw InvalidArgument(detail::concat("cylinder_rim_points must be in [3, 32], got ", s.cylinder_rim_points));
     length(v.restitution_threshold, "restitution_threshold");
     length(v.linear_slop, "linear_slop");
     length(v.max_correction, "max_correction");
@@ -527,7 +540,7 @@ class World {
         half_spaces_.push_back(id);
         continue;
       }
-      // Static and sleeping bodies keep the box computed when they last moved.
+      // Fixed and sleeping bodies keep the box computed when they last moved.
       if (b.type != BodyType::fixed && (!b.sleeping || measure_only))
         boxes_[i] = world_aabb(*b.shape, pose_of(id), margin_of(id, h));
       bounded_.push_back(id);
@@ -576,7 +589,7 @@ class World {
     if (!settings_.speculative_contacts) return false;
     return a.radius != T(0) || b.radius != T(0) || a.half_space || b.half_space || (!a.mesh && !b.mesh);
   }
-  // A body resting on a static one stays in contact through its speculative contacts, with or
+  // A body resting on a fixed one stays in contact through its speculative contacts, with or
   // without exact impact times: were the pair left at the touching margin, a body lifted a few
   // micrometres by the solve would fly the next step, strike by its exact impact time and be
   // lifted again (a torus mesh on the ground kept that 4-step cycle and never slept).
@@ -968,10 +981,10 @@ class World {
       integrator_.step(s, b.mass, t0, h, load);
       return;
     }
-    // Exact impacts of a sphere with static half-spaces: its centre follows
+    // Exact impacts of a sphere with fixed half-spaces: its centre follows
     // x(t) = x0 + v0 t + a t^2 / 2 (exact for the constant load of the step), so the gap
     // n.x(t) - offset - r to each plane is a quadratic whose first root is the time of impact.
-    // Every other static body (and every half-space for any other shape) gets its first time of
+    // Every other fixed body (and every half-space for any other shape) gets its first time of
     // impact by conservative advancement along the integrator's own trajectory (first_impact);
     // the earlier of the two wins, the analytic root on a tie.
     T done = 0;
@@ -1038,15 +1051,15 @@ class World {
     }
   }
 
-  // ---- exact impacts against any static body (settings.exact_toi) -----------------------
+  // ---- exact impacts against any fixed body (settings.exact_toi) -----------------------
   //
   // Conservative advancement (Mirtich 1996, PhD thesis §2.3) along the trajectory the
   // integrator itself gives: d(tau) is the signed separation of the body at the pose
-  // integrator_.step(copy, tau) reaches against the static body, and no point of the body
+  // integrator_.step(copy, tau) reaches against the fixed body, and no point of the body
   // moves faster than mu (in m per unit tau, below), so it cannot touch before
   // tau + d(tau) / mu. The last iterates are refined by a safeguarded secant on d(tau), so a
   // smooth approach (a sphere falling on a face) lands on the root to ~1e-13 m, not on the
-  // advancement's tolerance. Only static bodies: both bodies moving are left to the contact
+  // advancement's tolerance. Only fixed bodies: both bodies moving are left to the contact
   // solver at the start of the next step (see WorldSettings::exact_toi).
 
   // Surfaces this close count as touching: TimeOfImpactOptions' distance_tolerance (the world
@@ -1061,10 +1074,10 @@ class World {
     T time = std::numeric_limits<T>::infinity();  // from the start of the search
     BodyId other = 0;
     bool touching = false;  // false: time is only a safe time (the iteration guard stopped it)
-    Vec3<T> normal = Vec3<T>::UnitZ();  // from the static body towards the moving one
+    Vec3<T> normal = Vec3<T>::UnitZ();  // from the fixed body towards the moving one
   };
 
-  // The static bodies a free body may hit this step (filled at step 5 when exact_toi is on).
+  // The fixed bodies a free body may hit this step (filled at step 5 when exact_toi is on).
   void collect_toi_targets() {
     toi_targets_.clear();
     for (const BodyId i : bounded_)
@@ -1076,7 +1089,7 @@ class World {
 
   [[nodiscard]] static T separation_of(const Contact<T>& c) { return c.depth > T(0) ? -c.depth : c.separation; }
 
-  // Signed separation of body id at state q from the static body `other`, from the detector
+  // Signed separation of body id at state q from the fixed body `other`, from the detector
   // with contact margin `margin`: the smallest contact separation, or `margin` itself when
   // nothing is reported (the surfaces are then further apart than that, a valid lower bound for
   // the advancement). Callers ask with a margin of at least 2 tol, so that "nothing reported"
@@ -1125,8 +1138,8 @@ class World {
     return T(64) * std::numeric_limits<T>::epsilon() * (v.norm() + w.norm() * r.norm());
   }
 
-  // The first impact of free body id with any static body within [t, t + horizon], searched
-  // only against the static bodies whose box overlaps the body's swept box.
+  // The first impact of free body id with any fixed body within [t, t + horizon], searched
+  // only against the fixed bodies whose box overlaps the body's swept box.
   ToiHit first_impact(BodyId id, T t, T horizon, const detail::ConstantLoad<T>& load) {
     ToiHit first;
     if (!(horizon > T(0))) return first;
@@ -1492,7 +1505,7 @@ class World {
   std::vector<std::uint32_t> manifold_starts_;
   std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;
   std::vector<Impact<T>> impacts_, impacts_scratch_;
-  std::vector<BodyId> toi_targets_;         // exact_toi: the static bodies, this step (bounded first)
+  std::vector<BodyId> toi_targets_;         // exact_toi: the fixed bodies, this step (bounded first)
   std::size_t toi_bounded_targets_ = 0;     // ... of which bounded
   std::vector<Contact<T>> toi_contacts_;    // exact_toi: scratch of the separation queries
   std::vector<ImpactPoint> toi_points_;     // exact_toi: the points of one impact

@@ -18,11 +18,7 @@ namespace rigid::scenes {
 template <typename W>
 BodyId ground(W& world, typename W::Scalar friction = 0.5, typename W::Scalar restitution = 0) {
   using T = typename W::Scalar;
-  BodyDesc<T> d;
-  d.type = BodyType::fixed;
-  d.shape = Shape<T>{HalfSpace<T>{Vec3<T>::UnitZ(), T(0)}};
-  d.material = {restitution, friction};
-  return world.add_body(d);
+  return world.add_body(fixed_body(HalfSpace<T>{}).with({.restitution = restitution, .friction = friction}));
 }
 
 template <typename W>

@@ -157,6 +157,10 @@ TEMPLATE_LIST_TEST_CASE("derived quantities follow their definitions", "[body]",
   CHECK((point_velocity(m, s, point) - (v + (R * w_body).cross(R * r_body))).norm() <= tol * T(10));
   // Angular momentum about the origin: x x p + L.
   CHECK((angular_momentum_about_origin(s) - (s.x_world.cross(m.mass() * v) + s.L_world)).norm() <= tol * T(10));
+  // The same spin given in the world frame, w_world = R w_body, makes the same state.
+  const State<O> sw =
+      make_state<O>(m, Vec3<T>(T(5), T(0), T(1)), O::from_matrix(R), v, WorldAngularVelocity<T>{Vec3<T>(R * w_body)});
+  CHECK((sw.L_world - s.L_world).norm() <= tol * T(10) * s.L_world.norm());
 }
 
 TEMPLATE_TEST_CASE("forces accumulate into f = sum f_i and tau = sum (x_i - x) x f_i", "[body]", float, double,

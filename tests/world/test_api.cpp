@@ -197,3 +197,21 @@ TEST_CASE("state_hash is FNV-1a over x, R row-major, p, L in double, in id order
   w.set_pose(1, Vec3<double>(std::nextafter(x.x(), 1.0), x.y(), x.z()), Mat3<double>::Identity());
   CHECK(state_hash(w) != before);
 }
+
+TEST_CASE("collision filters: bodies whose groups and masks do not accept each other pass through",
+          "[world][api][filter]") {
+  // Group 2 does not collide with group 4: a ball in group 2 whose mask leaves out 4 falls
+  // through a box in group 4 as if it were not there (free fall: z = 2 - g t^2 / 2 exactly),
+  // and lands on the ground (group 1, which its mask has). A ball in group 1 stops on the box.
+  CollisionWorld<double> w;
+  w.add_body(fixed_body(HalfSpace<double>{}));
+  w.add_body(fixed_body(Box{4.0, 4.0, 0.2}).at({0, 0, 1}).filtered({.group = 4, .mask = ~0u}));
+  const BodyId ghost = w.add_body(dynamic_body(Sphere{0.1}, TotalMass{1.0}).at({-1, 0, 2}).filtered({.group = 2, .mask = 1u | 2u}));
+  const BodyId solid = w.add_body(dynamic_body(Sphere{0.1}, TotalMass{1.0}).at({1, 0, 2}));
+  for (int i = 0; i < 120; ++i) w.step(1.0 / 240);  // 0.5 s: both still above the box's top (1.1 m + r)
+  CHECK(w.state(ghost).x_world.z() == Approx(2 - 0.5 * 9.81 * 0.25).epsilon(1e-12));
+  for (int i = 0; i < 360; ++i) w.step(1.0 / 240);  // 2 s in all
+  CHECK(w.state(solid).x_world.z() == Approx(1.2).margin(1e-5));  // on the box
+  CHECK(w.state(ghost).x_world.z() == Approx(0.1).margin(1e-5));  // through it, on the ground
+  CHECK(w.state(ghost).x_world.x() == Approx(-1.0).margin(1e-9));
+}

@@ -124,4 +124,21 @@ template <OrientationRepresentation O>
   return s;
 }
 
+/// An angular velocity given in the world frame (rad/s), for make_state.
+template <Scalar T>
+struct WorldAngularVelocity {
+  Vec3<T> w_world;  ///< world frame (rad/s)
+};
+
+/// The same with w given in the world frame: `make_state<O>(m, x, R, v, WorldAngularVelocity{w})`
+/// (w_body = R^T w_world).
+template <OrientationRepresentation O>
+[[nodiscard]] State<O> make_state(const MassProperties<typename O::Scalar>& m,
+                                  const Vec3<typename O::Scalar>& x_world,
+                                  const typename O::Value& orientation,
+                                  const Vec3<typename O::Scalar>& v_world,
+                                  const WorldAngularVelocity<typename O::Scalar>& w) {
+  return make_state<O>(m, x_world, orientation, v_world, O::to_body(orientation, w.w_world));
+}
+
 }  // namespace rigid

@@ -18,6 +18,7 @@
 
 #include "rigid/body/mass_properties.hpp"
 #include "rigid/collision/contact.hpp"
+#include "rigid/collision/filter.hpp"
 #include "rigid/collision/mass.hpp"
 #include "rigid/collision/shapes.hpp"
 #include "rigid/response/material.hpp"
@@ -50,6 +51,7 @@ struct BodyDesc {
   Vec3<T> velocity = Vec3<T>::Zero();           ///< of the centre of mass, world frame (m/s)
   Vec3<T> angular_velocity_world = Vec3<T>::Zero();  ///< world frame (rad/s)
   Vec3<T> angular_velocity_body = Vec3<T>::Zero();   ///< body frame (rad/s): w_world = R_wb w_body
+  CollisionFilter filter{};                     ///< groups and masks: which bodies it may touch
 
   /// Places the centre of mass at x (world, m).
   BodyDesc& at(const Vec3<T>& x) {
@@ -79,6 +81,11 @@ struct BodyDesc {
   /// Gives the body the surface material m.
   BodyDesc& with(const Material<T>& m) {
     material = m;
+    return *this;
+  }
+  /// Puts the body in collision groups and masks f (two bodies touch when each accepts the other).
+  BodyDesc& filtered(const CollisionFilter& f) {
+    filter = f;
     return *this;
   }
 };

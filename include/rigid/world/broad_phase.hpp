@@ -114,6 +114,12 @@ class SweepAndPrune {
   std::vector<Entry> sweep_;
 };
 
+/// Whether two boxes overlap, faces touching included (closed intervals on every axis).
+template <Scalar T>
+[[nodiscard]] bool overlap(const Aabb<T>& x, const Aabb<T>& y) {
+  return !((x.lo.array() > y.hi.array()).any() || (y.lo.array() > x.hi.array()).any());
+}
+
 /// Whether a box can touch the half-space {n.r <= offset} (world; offset in m), within the margin
 /// already in the box: its lowest corner along n.
 template <Scalar T>

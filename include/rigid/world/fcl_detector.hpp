@@ -3,7 +3,7 @@
 /// The collision-enabled detector: the narrow phase of rigid/collision (analytic kernels for
 /// spheres, boxes and half-spaces, FCL/libccd for the rest), one Collider per body built once
 /// when the body is added. Needs the rigid::collision target. The world does its own broad
-/// phase (sweep and prune over bounding boxes, world/broad_phase.hpp), so this is only the
+/// phase (a dynamic AABB tree, collision/aabb_tree.hpp, with the bodies' filters), so this is only the
 /// pair query. The poses it is given are the world's, valid by construction (the world checks
 /// states when they are set and after every step), so it skips the narrow phase's pose checks.
 

@@ -46,6 +46,7 @@
 #include "rigid/body/derived.hpp"
 #include "rigid/body/forces.hpp"
 #include "rigid/body/state.hpp"
+#include "rigid/collision/aabb_tree.hpp"
 #include "rigid/collision/pose.hpp"
 #include "rigid/error.hpp"
 #include "rigid/integrate/exact_free.hpp"
@@ -222,7 +223,7 @@ class World {
     bounded_.reserve(bodies);
     parent_.reserve(bodies);
     island_min_.reserve(bodies);
-    broad_.reserve(bodies);
+    tree_.reserve(bodies, contacts_per_body * bodies);
     pairs_.reserve(contacts_per_body * bodies);
     contacts_.reserve(contacts_per_body * bodies);
     found_.reserve(contacts_per_body * bodies);
@@ -256,6 +257,7 @@ class World {
     Body b;
     b.type = d.type;
     b.material = d.material;
+    b.filter = d.filter;
     // Fixed and kinematic bodies carry unit mass properties so that their state stores the
     // velocities as p = v and L = w; contacts see them as infinitely heavy.
     b.mass = d.type == BodyType::dynamic ? *d.mass : MassProperties<T>::from_principal(T(1), Vec3<T>::Ones());
@@ -276,7 +278,10 @@ class World {
     bodies_.push_back(std::move(b));
     states_.push_back(s);
     boxes_.emplace_back();
-    if (d.shape && !bodies_.back().half_space) boxes_.back() = world_aabb(*d.shape, pose_of(id), settings_.broad_phase_margin);
+    if (d.shape && !bodies_.back().half_space) {
+      boxes_.back() = world_aabb(*d.shape, pose_of(id), settings_.broad_phase_margin);
+      bodies_.back().proxy = tree_.insert(boxes_.back(), id, d.filter);
+    }
     return id;
   }
 
@@ -470,6 +475,8 @@ class World {
     bool half_space = false;
     T radius = 0;  // a sphere's radius, 0 for other shapes
     bool mesh = false;  // a triangle mesh (possibly non-convex)
+    CollisionFilter filter{};  // groups and masks (BodyDesc::filter)
+    ProxyId proxy{};           // its leaf in the broad phase (bounded shapes only)
     Vec3<T> force = Vec3<T>::Zero(), torque = Vec3<T>::Zero();
     bool sleeping = false;
     T sleep_time = 0;
@@ -540,23 +547,31 @@ class World {
         half_spaces_.push_back(id);
         continue;
       }
-      // Fixed and sleeping bodies keep the box computed when they last moved.
-      if (b.type != BodyType::fixed && (!b.sleeping || measure_only))
+      // Fixed and sleeping bodies keep the box computed when they last moved, and their leaf.
+      if (b.type != BodyType::fixed && (!b.sleeping || measure_only)) {
         boxes_[i] = world_aabb(*b.shape, pose_of(id), margin_of(id, h));
+        tree_.move(b.proxy, boxes_[i], Vec3<T>(h * b.mass.inverse_mass() * states_[i].p_world));
+      }
       bounded_.push_back(id);
     }
     auto keep = [&](BodyId p, BodyId q) {
       const bool dyn = bodies_[p].type == BodyType::dynamic || bodies_[q].type == BodyType::dynamic;
       return dyn && (measure_only || active(p) || active(q));
     };
-    broad_.pairs(boxes_, bounded_, keep, pairs_);
+    // The tree's pairs are those of fat boxes (sorted by id); the world's candidates are the
+    // pairs whose boxes of this step overlap, so the narrow phase sees the pairs it always saw.
+    const std::vector<CandidatePair>& fat_pairs = tree_.update_pairs();
+    pairs_.clear();
+    for (const CandidatePair& pr : fat_pairs)
+      if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
     for (const BodyId hs : half_spaces_) {
       const Pose<T> ph = pose_of(hs);
       const auto& plane = std::get<HalfSpace<T>>(*bodies_[hs].shape);
       const Vec3<T> nw = ph.rotation * plane.normal;
       const T off = plane.offset + nw.dot(ph.position);
       for (const BodyId i : bounded_)
-        if (keep(i, hs) && touches_half_space(boxes_[i], nw, off))
+        if (keep(i, hs) && filters_accept(bodies_[i].filter, bodies_[hs].filter) &&
+            touches_half_space(boxes_[i], nw, off))
           pairs_.push_back(i < hs ? CandidatePair{i, hs} : CandidatePair{hs, i});
     }
     std::sort(pairs_.begin(), pairs_.end());
@@ -997,7 +1012,7 @@ class World {
       Vec3<T> hit_n = Vec3<T>::Zero();
       if (b.radius != T(0)) {
         for (const BodyId hs : half_spaces_) {
-          if (bodies_[hs].type != BodyType::fixed) continue;
+          if (bodies_[hs].type != BodyType::fixed || !filters_accept(b.filter, bodies_[hs].filter)) continue;
           const auto& plane = std::get<HalfSpace<T>>(*bodies_[hs].shape);
           const Vec3<T> nw = states_[hs].orientation * plane.normal;
           const T off = plane.offset + nw.dot(states_[hs].x_world);
@@ -1179,6 +1194,7 @@ class World {
     swept.hi.array() += grow;
     for (const BodyId other : toi_targets_) {
       const Body& o = bodies_[other];
+      if (!filters_accept(b.filter, o.filter)) continue;
       if (o.half_space) {
         if (b.radius != T(0)) continue;  // a sphere's planes have the analytic root
         const auto& plane = std::get<HalfSpace<T>>(*o.shape);
@@ -1494,7 +1510,7 @@ class World {
   std::vector<Aabb<T>> boxes_;
   std::vector<BodyId> bounded_, half_spaces_, parent_;
   std::vector<T> island_min_;
-  SweepAndPrune<T> broad_;
+  AabbTree<T> tree_;  // the broad phase: every bounded body's fat box (half-spaces are tested apart)
   std::vector<CandidatePair> pairs_;
   std::vector<Contact<T>> contacts_, found_;
   std::vector<ContactConstraint<T>> constraints_, cache_;

@@ -29,6 +29,13 @@ struct TotalMass {
   T value;  ///< kg
 };
 
+/// `Density{1000.0}` is a Density<double> (spelt out for compilers without aggregate deduction).
+template <Scalar T>
+Density(T) -> Density<T>;
+/// `TotalMass{1.0}` is a TotalMass<double>.
+template <Scalar T>
+TotalMass(T) -> TotalMass<T>;
+
 /// A shape's mass properties, its centre of mass and its volume.
 template <Scalar T>
 struct ShapeMassProperties {

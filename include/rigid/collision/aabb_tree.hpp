@@ -496,10 +496,6 @@ class AabbTree {
     }
   };
 
-  static bool overlaps(const Box& a, const Box& b) {
-    return a.lo.x() <= b.hi.x() && b.lo.x() <= a.hi.x() && a.lo.y() <= b.hi.y() && b.lo.y() <= a.hi.y() &&
-           a.lo.z() <= b.hi.z() && b.lo.z() <= a.hi.z();
-  }
   static bool contains(const Box& outer, const Box& inner) {
     return (outer.lo.array() <= inner.lo.array()).all() && (inner.hi.array() <= outer.hi.array()).all();
   }
@@ -696,7 +692,7 @@ class AabbTree {
     stack.push(root_);
     while (!stack.empty()) {
       const Node& n = nodes_[stack.pop()];
-      if (!overlaps(n.box, box) || !accepted(n, filter)) continue;
+      if (!overlap(n.box, box) || !accepted(n, filter)) continue;
       if (n.leaf()) {
         if (!on_leaf(n.proxy)) return;
         continue;

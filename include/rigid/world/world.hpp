@@ -47,6 +47,7 @@
 #include "rigid/body/forces.hpp"
 #include "rigid/body/state.hpp"
 #include "rigid/collision/aabb_tree.hpp"
+#include "rigid/collision/manifold.hpp"
 #include "rigid/collision/pose.hpp"
 #include "rigid/error.hpp"
 #include "rigid/integrate/exact_free.hpp"
@@ -773,7 +774,7 @@ class World {
       // Only points on the round surface (within round-off of the radius) are re-anchored.
       const T tol = T(1e-6) * (cylinder->radius + half) + T(64) * std::numeric_limits<T>::epsilon() * s.x_world.norm();
       if (!(std::abs(radial - cylinder->radius) <= tol)) return;
-      const T sin_tol = T(0.02);  // the narrow phase's feature tolerance (manifold.hpp)
+      const T sin_tol = detail::feature_sin_tolerance<T>();  // the narrow phase's: a face or a side within it
       const T along = std::abs(out_body.z());
       const T out_radial = std::hypot(out_body.x(), out_body.y());
       const T cos_tol = T(1) - sin_tol * sin_tol / T(2);
@@ -1202,7 +1203,7 @@ class World {
         if (!touches_half_space(swept, nw, plane.offset + nw.dot(states_[other].x_world))) continue;
       } else {
         const Aabb<T>& ob = boxes_[other];
-        if ((swept.lo.array() > ob.hi.array()).any() || (ob.lo.array() > swept.hi.array()).any()) continue;
+        if (!overlap(swept, ob)) continue;
       }
       const T limit = std::min(horizon, first.time);
       // The detector reports separated surfaces (its margin) exactly for the analytic pairs and

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// Stage 9 of the step: what the step did (StepDiagnostics), from the bodies after it, its
+/// contacts and constraints and its impacts.
+
+#include <algorithm>
+#include <vector>
+
+#include "rigid/body/derived.hpp"
+#include "rigid/collision/contact.hpp"
+#include "rigid/response/contact_solver.hpp"
+#include "rigid/world/body_store.hpp"
+#include "rigid/world/settings.hpp"
+#include "rigid/world/stages/margins.hpp"
+
+namespace rigid::stages {
+
+/// Energies and momenta of the dynamic bodies, the awake count, the contacts that hold
+/// something (touching, or speculative and loaded), the deepest penetration before and after.
+template <Scalar T>
+[[nodiscard]] StepDiagnostics<T> diagnostics(const BodyStore<T>& store, const std::vector<Contact<T>>& contacts,
+                                           const std::vector<ContactConstraint<T>>& constraints,
+                                           const std::vector<Impact<T>>& impacts, const WorldSettings<T>& settings,
+                                           T time, T penetration_after) {
+  StepDiagnostics<T> d;
+  d.time = time;
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    const BodyRecord<T>& b = store.records[i];
+    if (b.type != BodyType::dynamic) continue;
+    const auto& s = store.states[i];
+    d.kinetic_energy += rigid::kinetic_energy(b.mass, s);
+    d.potential_energy -= b.mass.mass() * settings.gravity.dot(s.x_world);
+    d.linear_momentum += s.p_world;
+    d.angular_momentum += s.x_world.cross(s.p_world) + s.L_world;
+    if (!b.sleeping) ++d.awake_bodies;
+  }
+  for (const auto& c : contacts) {
+    d.max_penetration = std::max(d.max_penetration, c.depth);
+    d.touching_contacts += touching(c, settings);
+  }
+  std::size_t loaded = 0;
+  for (const auto& c : constraints) {
+    if (!(c.separation > settings.broad_phase_margin)) continue;
+    ++d.speculative_contacts;
+    loaded += c.impulse_n > T(0);
+  }
+  d.contact_count = d.touching_contacts + loaded;
+  d.max_penetration_after = penetration_after;
+  d.impacts = impacts.size();
+  return d;
+}
+
+}  // namespace rigid::stages

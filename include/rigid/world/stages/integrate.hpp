@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// Stage 5 of the step, the position update:
+///   kinematic  x += h v, R <- exp(h w) R at its prescribed velocity;
+///   in contact momenta from the solved velocities at R_n, then semi-implicit Euler positions
+///              x_{n+1} = x_n + h v_{n+1}, R_{n+1} = cay(h w_{n+1}) R_n (into the solver's
+///              poses: the position projection moves them next);
+///   free       the world's integrator, between exact impacts (stages/free_flight.hpp);
+///   fixed and sleeping bodies are not touched.
+///
+/// In:  the solver's bodies after the velocity solve; each record's in_contact.
+/// Out: the states at t + h (free and kinematic bodies), the solver's poses (bodies in contact).
+
+#include <cstddef>
+#include <vector>
+
+#include "rigid/body/derived.hpp"
+#include "rigid/error.hpp"
+#include "rigid/math/so3.hpp"
+#include "rigid/response/contact_solver.hpp"
+#include "rigid/world/body_store.hpp"
+
+namespace rigid::stages {
+
+/// The file comment's update of every body; fly(i) moves a free body i over the step (a
+/// NumericalError it throws is re-thrown naming the body).
+template <Scalar T, typename Fly>
+void integrate_positions(BodyStore<T>& store, std::vector<SolverBody<T>>& bodies, T h, Fly&& fly) {
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    BodyRecord<T>& b = store.records[i];
+    auto& s = store.states[i];
+    SolverBody<T>& sb = bodies[i];
+    if (b.type == BodyType::fixed) continue;
+    if (b.type == BodyType::kinematic) {
+      s.x_world += h * s.p_world;
+      if (s.L_world != Vec3<T>::Zero()) s.orientation = so3_exp<T>(Vec3<T>(h * s.L_world)) * s.orientation;
+      sb.x = s.x_world, sb.R = s.orientation;
+      continue;
+    }
+    if (b.sleeping) continue;
+    if (b.in_contact) {
+      s.p_world = b.mass.mass() * sb.dyn.v;
+      s.L_world = inertia_world(b.mass, s) * sb.dyn.w;
+      sb.x = s.x_world + h * sb.dyn.v;
+      sb.R = so3_cayley<T>(Vec3<T>(h * sb.dyn.w)) * s.orientation;
+    } else {
+      try {
+        fly(static_cast<BodyId>(i));
+      } catch (const NumericalError& e) {
+        throw NumericalError(detail::concat("body ", i, ": ", e.what()));
+      }
+    }
+  }
+}
+
+}  // namespace rigid::stages

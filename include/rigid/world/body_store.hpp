@@ -2,8 +2,19 @@
 /// @file
 /// The world's bodies: what each one is (BodyRecord: type, mass, shape, material, filter, the
 /// loads applied for the next step, sleep state) and where it is (its State), kept in two
-/// arrays indexed alike so that the step's passes over states read memory in sequence.
+/// arrays indexed alike, and the sets the step runs over, so that its cost follows the bodies
+/// that move, not the bodies there are:
+///   awake        the awake dynamic bodies (ascending index): every per-body pass of the step
+///   kinematic    every kinematic body (ascending): moved at its set velocity
+///   half_spaces  every half-space (ascending): tested against the boxes of moving bodies
+///   fixed_bounded  every fixed body with a bounded shape: the exact impact times' targets
+///   islands      the sleeping islands: bodies joined by contacts that fell asleep together
+///                and keep their island until woken (a sleeping body is in exactly one)
+/// A sleeping body is in no per-step list: a world asleep costs nothing per step.
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -12,20 +23,26 @@
 #include "rigid/collision/filter.hpp"
 #include "rigid/collision/pose.hpp"
 #include "rigid/collision/shapes.hpp"
+#include "rigid/error.hpp"
 #include "rigid/response/material.hpp"
 #include "rigid/world/body.hpp"
 
 namespace rigid {
 
+/// An index into the world's sleeping islands.
+using IslandIndex = std::uint32_t;
+/// No island: the body is awake, fixed or kinematic.
+inline constexpr IslandIndex no_island = std::numeric_limits<IslandIndex>::max();
+
 /// One body as the world keeps it, apart from its state.
 template <Scalar T>
 struct BodyRecord {
-  BodyType type = BodyType::dynamic;
+  BodyType type = BodyType::dynamic;  ///< how it moves
   /// Unit mass properties for fixed and kinematic bodies: their state then stores the
   /// velocities as p = v and L = w, and contacts see them as infinitely heavy.
   MassProperties<T> mass = MassProperties<T>::from_principal(T(1), Vec3<T>::Ones());
   std::optional<Shape<T>> shape;  ///< body frame; none: the body never collides
-  Material<T> material{};
+  Material<T> material{};         ///< its surface
   bool half_space = false;        ///< an unbounded shape: tested against every box, never in the tree
   T radius = 0;                   ///< a sphere's radius, 0 for other shapes
   bool mesh = false;              ///< a triangle mesh (possibly non-convex)
@@ -34,18 +51,42 @@ struct BodyRecord {
   ///@{
   Vec3<T> force = Vec3<T>::Zero(), torque = Vec3<T>::Zero();  ///< loads for the next step (world, N and N m)
   ///@}
-  bool sleeping = false;
-  T sleep_time = 0;         ///< s the body has been slower than the sleep speeds
-  bool in_contact = false;  ///< scratch of the step: it has a contact the solver sees
+  bool sleeping = false;        ///< asleep: in island, in no per-step list
+  T sleep_time = 0;             ///< s the body has been slower than the sleep speeds
+  IslandIndex island = no_island;  ///< its sleeping island
+  bool in_contact = false;      ///< scratch of the step: it has a contact the solver sees
 };
 
-/// The records and states of a world's bodies, body i at index i of both.
+/// The records and states of a world's bodies, body i at index i of both, and the sets of the
+/// file comment.
 template <Scalar T>
-struct BodyStore {
+class BodyStore {
+ public:
   using State = rigid::State<MatrixOrientation<T>>;  ///< x_world, R_wb, p_world, L_world
 
-  std::vector<BodyRecord<T>> records;
-  std::vector<State> states;
+  std::vector<BodyRecord<T>> records;  ///< by index
+  std::vector<State> states;           ///< by index
+
+  /// Room for this many bodies.
+  void reserve(std::size_t n) {
+    records.reserve(n);
+    states.reserve(n);
+    awake_.reserve(n);
+  }
+
+  /// Appends a body (awake if dynamic) and returns its index.
+  BodyId add(BodyRecord<T> record, const State& state) {
+    const auto i = static_cast<BodyId>(records.size());
+    const BodyType type = record.type;
+    const bool half_space = record.half_space, bounded = record.shape && !record.half_space;
+    records.push_back(std::move(record));
+    states.push_back(state);
+    if (type == BodyType::dynamic) awake_.push_back(i);  // the largest index: still ascending
+    if (type == BodyType::kinematic) kinematic_.push_back(i);
+    if (half_space) half_spaces_.push_back(i);
+    if (type == BodyType::fixed && bounded) fixed_bounded_.push_back(i);
+    return i;
+  }
 
   [[nodiscard]] std::size_t size() const { return records.size(); }
   /// Body i's pose: its centre of mass (world, m) and R_wb.
@@ -57,8 +98,130 @@ struct BodyStore {
     if (b.type == BodyType::kinematic) return states[i].p_world != Vec3<T>::Zero() || states[i].L_world != Vec3<T>::Zero();
     return false;
   }
-  /// Body i's velocity (world, m/s).
-  [[nodiscard]] Vec3<T> velocity(BodyId i) const { return states[i].p_world * records[i].mass.inverse_mass(); }
+
+  /// The awake dynamic bodies, ascending (sort_awake() after waking bodies).
+  [[nodiscard]] const std::vector<BodyId>& awake() const { return awake_; }
+  /// Every kinematic body, ascending.
+  [[nodiscard]] const std::vector<BodyId>& kinematic() const { return kinematic_; }
+  /// Every half-space, ascending.
+  [[nodiscard]] const std::vector<BodyId>& half_spaces() const { return half_spaces_; }
+  /// Every fixed body with a bounded shape, ascending.
+  [[nodiscard]] const std::vector<BodyId>& fixed_bounded() const { return fixed_bounded_; }
+  /// The bodies of sleeping island k, ascending.
+  [[nodiscard]] const std::vector<BodyId>& island(IslandIndex k) const { return islands_[k]; }
+
+  /// Wakes sleeping body i alone (it leaves its island) and restarts its time to sleep; an
+  /// awake body only restarts its time. The awake list is left unsorted: sort_awake().
+  void wake_body(BodyId i) {
+    BodyRecord<T>& b = records[i];
+    if (!b.sleeping) {
+      b.sleep_time = T(0);
+      return;
+    }
+    RIGID_ASSERT(b.island != no_island);
+    if (logging_) wake_log_.push_back({i, b.island, b.sleep_time, states[i]});
+    std::vector<BodyId>& members = islands_[b.island];
+    members.erase(std::find(members.begin(), members.end(), i));
+    if (members.empty()) free_islands_.push_back(b.island);
+    b.sleep_time = T(0);
+    b.sleeping = false;
+    b.island = no_island;
+    awake_.push_back(i);
+    awake_sorted_ = false;
+    ++sleep_changes_;
+  }
+
+  /// Puts the awake bodies `bodies` (ascending) to sleep as one island, with the bodies of
+  /// every sleeping island `merged` (they touched): momenta zeroed, out of the awake list.
+  void fall_asleep(const std::vector<BodyId>& bodies, const std::vector<IslandIndex>& merged) {
+    const IslandIndex k = new_island();
+    std::vector<BodyId>& members = islands_[k];
+    for (const BodyId i : bodies) {
+      BodyRecord<T>& b = records[i];
+      RIGID_ASSERT(b.type == BodyType::dynamic && !b.sleeping);
+      b.sleeping = true;
+      b.island = k;
+      states[i].p_world.setZero();
+      states[i].L_world.setZero();
+      members.push_back(i);
+    }
+    for (const IslandIndex m : merged) {
+      for (const BodyId i : islands_[m]) records[i].island = k, members.push_back(i);
+      islands_[m].clear();
+      free_islands_.push_back(m);
+    }
+    std::sort(members.begin(), members.end());
+    leaving_ += bodies.size();
+    ++sleep_changes_;
+  }
+
+  /// Drops the bodies that fell asleep from the awake list (after the fall_asleep calls of a
+  /// step), and sorts it if bodies were woken.
+  void sort_awake() {
+    if (leaving_ > 0) {
+      awake_.erase(std::remove_if(awake_.begin(), awake_.end(), [&](BodyId i) { return records[i].sleeping; }),
+                   awake_.end());
+      leaving_ = 0;
+    }
+    if (!awake_sorted_) std::sort(awake_.begin(), awake_.end()), awake_sorted_ = true;
+  }
+
+  /// From here to end_wake_log() the bodies wake_body() wakes are logged, so that
+  /// undo_wakes() can put them back to sleep as they were (a failed step).
+  void begin_wake_log() {
+    wake_log_.clear();
+    logging_ = true;
+  }
+  /// Stops logging wakes.
+  void end_wake_log() { logging_ = false; }
+  /// Puts every body woken since begin_wake_log() back to sleep in its island, with the state
+  /// and sleep time it had, latest first; then stops logging.
+  void undo_wakes() {
+    for (auto e = wake_log_.rbegin(); e != wake_log_.rend(); ++e) {
+      BodyRecord<T>& b = records[e->body];
+      std::vector<BodyId>& members = islands_[e->island];
+      if (members.empty()) free_islands_.erase(std::find(free_islands_.begin(), free_islands_.end(), e->island));
+      members.insert(std::lower_bound(members.begin(), members.end(), e->body), e->body);
+      b.sleeping = true;
+      b.island = e->island;
+      b.sleep_time = e->sleep_time;
+      states[e->body] = e->state;
+      awake_.erase(std::find(awake_.begin(), awake_.end(), e->body));
+      ++sleep_changes_;
+    }
+    wake_log_.clear();
+    logging_ = false;
+  }
+
+  /// Counts the changes of the sleeping set (a body woken or put to sleep): a figure kept
+  /// over the sleeping bodies is stale when this has changed since.
+  [[nodiscard]] std::uint64_t sleep_changes() const { return sleep_changes_; }
+
+ private:
+  IslandIndex new_island() {
+    if (!free_islands_.empty()) {
+      const IslandIndex k = free_islands_.back();
+      free_islands_.pop_back();
+      return k;
+    }
+    islands_.emplace_back();
+    return static_cast<IslandIndex>(islands_.size() - 1);
+  }
+
+  struct Wake {
+    BodyId body;
+    IslandIndex island;
+    T sleep_time;
+    State state;
+  };
+  std::vector<BodyId> awake_, kinematic_, half_spaces_, fixed_bounded_;
+  std::vector<Wake> wake_log_;
+  bool logging_ = false;
+  std::vector<std::vector<BodyId>> islands_;
+  std::vector<IslandIndex> free_islands_;
+  bool awake_sorted_ = true;
+  std::size_t leaving_ = 0;
+  std::uint64_t sleep_changes_ = 0;
 };
 
 }  // namespace rigid

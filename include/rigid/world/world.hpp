@@ -95,10 +95,8 @@ class World {
   /// Room for this many bodies and contacts_per_body contacts each, so that steps do not allocate.
   void reserve(std::size_t bodies, std::size_t contacts_per_body = 8) {
     const std::size_t contacts = contacts_per_body * bodies;
-    store_.records.reserve(bodies);
-    store_.states.reserve(bodies);
+    store_.reserve(bodies);
     backup_.reserve(bodies);
-    sleep_backup_.reserve(bodies);
     pairs_.reserve(bodies, contacts);
     contacts_.reserve(contacts);
     found_.reserve(contacts);
@@ -151,8 +149,7 @@ class World {
     if constexpr (D::enabled) {
       if (d.shape) detector_.add(id, *d.shape);
     }
-    store_.records.push_back(std::move(b));
-    store_.states.push_back(s);
+    store_.add(std::move(b), s);
     pairs_.add(id, store_.records.back(), store_.pose(id), settings_.broad_phase_margin);
     return id;
   }
@@ -260,11 +257,7 @@ class World {
     wake(id);
   }
   /// Wakes body id and restarts its time to sleep.
-  void wake(BodyId id) {
-    BodyRecord<T>& b = store_.records[checked(id)];
-    b.sleeping = false;
-    b.sleep_time = T(0);
-  }
+  void wake(BodyId id) { store_.wake_body(checked(id)); }
 
   // ---- energy and momentum now --------------------------------------------------------
 
@@ -290,29 +283,30 @@ class World {
   /// a result that is not finite (naming the body); either way the world is left as it was.
   void step(T h) {
     if (!(h > T(0)) || !std::isfinite(h)) throw InvalidArgument(detail::concat("step size must be finite and > 0, got ", h));
-    const std::size_t n = store_.size();
+    store_.sort_awake();
     // Each applied load was finite, but their sum can overflow (two forces of 1e308 N): refused
     // here, naming the body, before anything changes (the contact solver would otherwise
     // carry the NaN to a neighbour, which the check at the end of the step names instead).
-    for (std::size_t i = 0; i < n; ++i)
+    // Only awake bodies carry loads: applying one wakes the body.
+    for (const BodyId i : store_.awake())
       if (!store_.records[i].force.allFinite() || !store_.records[i].torque.allFinite())
         throw NumericalError(detail::concat("body ", i, ": the loads applied for this step sum to a non-finite force (",
                                             store_.records[i].force.transpose(), ") or torque (", store_.records[i].torque.transpose(),
                                             "); the world was left as it was"));
-    // 0. the copy a failed step restores (also the sleep flags the wake pass may change)
-    backup_.assign(store_.states.begin(), store_.states.end());
-    sleep_backup_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) sleep_backup_[i] = {store_.records[i].sleeping, store_.records[i].sleep_time};
+    // 0. the copy a failed step restores: the states of the bodies that move (a body woken
+    //    within the step is logged by the store as it wakes)
+    backup_.clear();
+    for (const BodyId i : store_.awake()) backup_.emplace_back(i, store_.states[i]);
+    for (const BodyId i : store_.kinematic()) backup_.emplace_back(i, store_.states[i]);
+    store_.begin_wake_log();
     try {
       advance(h);
     } catch (...) {
-      store_.states.assign(backup_.begin(), backup_.end());
-      for (std::size_t i = 0; i < n; ++i) {
-        store_.records[i].sleeping = sleep_backup_[i].first;
-        store_.records[i].sleep_time = sleep_backup_[i].second;
-      }
+      for (const auto& [i, state] : backup_) store_.states[i] = state;
+      store_.undo_wakes();
       throw;
     }
+    store_.end_wake_log();
   }
 
   /// What measure_contacts() finds.
@@ -352,27 +346,29 @@ class World {
     if constexpr (D::enabled) {
       stages::detect_contacts(detector_, store_, pairs_.find(store_, margins, false), margins, found_);
       stages::wake_touched(store_, found_);
+      store_.sort_awake();
     } else {
       found_.clear();
     }
     contact_cache_.build(found_, store_, settings_);
     solve_.velocities(store_, contact_cache_, settings_, h);
     const T t0 = time_;
-    flight_.begin({store_, settings_, integrator_, detector_, pairs_.bounded(), pairs_.half_spaces(), pairs_.boxes(),
+    flight_.begin({store_, settings_, integrator_, detector_, pairs_.boxes(),
                    impacts_scratch_});
     stages::integrate_positions(store_, solve_.bodies(), h, [&](BodyId i) { flight_.fly(i, t0, h); });
     const T penetration_after = solve_.positions(store_, contact_cache_.constraints(), settings_);
-    for (std::size_t i = 0; i < store_.size(); ++i)
-      if (!store_.states[i].all_finite())
-        throw NumericalError(detail::concat("step from t = ", time_, " (h = ", h, ") made the state of body ", i,
+    for (const auto& set : {&store_.awake(), &store_.kinematic()})
+      for (const BodyId i : *set)
+        if (!store_.states[i].all_finite())
+          throw NumericalError(detail::concat("step from t = ", time_, " (h = ", h, ") made the state of body ", i,
                                             " non-finite; the world was left as it was"));
     contact_cache_.commit();
     contacts_.swap(found_);
     impacts_.swap(impacts_scratch_);
-    for (auto& b : store_.records) b.force.setZero(), b.torque.setZero();
+    for (const BodyId i : store_.awake()) store_.records[i].force.setZero(), store_.records[i].torque.setZero();
     time_ = t0 + h;
     if (settings_.sleeping) sleep_.update(store_, contact_cache_.cache(), settings_, h);
-    diagnostics_ = stages::diagnostics(store_, contacts_, contact_cache_.cache(), impacts_, settings_, time_,
+    diagnostics_ = diagnose_(store_, contacts_, contact_cache_.cache(), impacts_, settings_, time_,
                                        penetration_after);
   }
 
@@ -381,14 +377,14 @@ class World {
   D detector_;
   T time_ = 0;
   BodyStore<T> store_;
-  std::vector<BodyState> backup_;                  // step 0's copy
-  std::vector<std::pair<bool, T>> sleep_backup_;   // ... and of the sleep flags
+  std::vector<std::pair<BodyId, BodyState>> backup_;  // step 0's copy of the moving bodies
   stages::PairFinder<T> pairs_;
   std::vector<Contact<T>> contacts_, found_;       // last step's, this step's
   stages::ContactCache<T> contact_cache_;
   stages::ContactSolve<T> solve_;
   stages::FreeFlight<T, I, D> flight_;
   stages::Sleep<T> sleep_;
+  stages::Diagnostics<T> diagnose_;
   std::vector<Impact<T>> impacts_, impacts_scratch_;
   StepDiagnostics<T> diagnostics_{};
 };

@@ -6,6 +6,7 @@
 /// immovable one. A rule of stage 3 (stages/solve_contacts.hpp).
 
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "rigid/collision/contact.hpp"
@@ -15,35 +16,48 @@ namespace rigid::stages {
 
 /// The buffers of contact_levels, kept by the caller so that a step does not allocate.
 struct ContactLevelScratch {
+  static constexpr std::uint32_t none = 0xffffffffu;  ///< no local number
+  std::vector<std::uint32_t> local;  ///< by body index: its local number, or none
   std::vector<std::uint32_t> start, fill;
-  std::vector<BodyId> adjacent, queue;
+  std::vector<BodyId> bodies, adjacent, queue;
 };
 
-// Contact levels for shock propagation: 0 for bodies the solver cannot move, then the
-// breadth-first distance over contacts (ties broken by id order: deterministic); -1 if not
-// connected to any immovable body.
+/// Writes level[i] for every body i a constraint reaches (the file comment); other entries
+/// are left as they were (level has at least as many entries as bodies). O(constraints).
 template <Scalar T>
 void contact_levels(const std::vector<ContactConstraint<T>>& constraints, const std::vector<SolverBody<T>>& bodies,
                     ContactLevelScratch& scratch, std::vector<int>& level) {
-  const std::size_t n = bodies.size();
-  level.assign(n, -1);
-  scratch.start.assign(n + 1, 0);
-  for (const auto& c : constraints) ++scratch.start[c.a + 1], ++scratch.start[c.b + 1];
-  for (std::size_t i = 0; i < n; ++i) scratch.start[i + 1] += scratch.start[i];
-  scratch.adjacent.resize(scratch.start[n]);
+  // Local numbers 0..m-1 for the m bodies the constraints reach, in order of appearance.
+  if (scratch.local.size() < bodies.size()) scratch.local.resize(bodies.size(), ContactLevelScratch::none);
+  scratch.bodies.clear();
+  for (const auto& c : constraints)
+    for (const BodyId i : {c.a, c.b})
+      if (scratch.local[i] == ContactLevelScratch::none) scratch.local[i] = static_cast<std::uint32_t>(scratch.bodies.size()), scratch.bodies.push_back(i);
+  const std::size_t m = scratch.bodies.size();
+  scratch.start.assign(m + 1, 0);
+  for (const auto& c : constraints) ++scratch.start[scratch.local[c.a] + 1], ++scratch.start[scratch.local[c.b] + 1];
+  for (std::size_t k = 0; k < m; ++k) scratch.start[k + 1] += scratch.start[k];
+  scratch.adjacent.resize(scratch.start[m]);
   scratch.fill.assign(scratch.start.begin(), scratch.start.end() - 1);
-  for (const auto& c : constraints) scratch.adjacent[scratch.fill[c.a]++] = c.b, scratch.adjacent[scratch.fill[c.b]++] = c.a;
+  for (const auto& c : constraints) {
+    scratch.adjacent[scratch.fill[scratch.local[c.a]]++] = c.b;
+    scratch.adjacent[scratch.fill[scratch.local[c.b]]++] = c.a;
+  }
   scratch.queue.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    if (bodies[i].dyn.inv_mass == T(0) && scratch.start[i + 1] > scratch.start[i])
-      level[i] = 0, scratch.queue.push_back(static_cast<BodyId>(i));
+  for (const BodyId i : scratch.bodies) {
+    level[i] = -1;
+    if (bodies[i].dyn.inv_mass == T(0)) level[i] = 0, scratch.queue.push_back(i);
+  }
+  // Breadth first: a body's level is its distance, whatever the order of the search.
   for (std::size_t q = 0; q < scratch.queue.size(); ++q) {
     const BodyId u = scratch.queue[q];
-    for (std::uint32_t k = scratch.start[u]; k < scratch.start[u + 1]; ++k) {
+    const std::uint32_t lu = scratch.local[u];
+    for (std::uint32_t k = scratch.start[lu]; k < scratch.start[lu + 1]; ++k) {
       const BodyId v = scratch.adjacent[k];
       if (level[v] < 0 && bodies[v].dyn.inv_mass > T(0)) level[v] = level[u] + 1, scratch.queue.push_back(v);
     }
   }
+  for (const BodyId i : scratch.bodies) scratch.local[i] = ContactLevelScratch::none;
 }
 
 }  // namespace rigid::stages

@@ -2,20 +2,27 @@
 /// @file
 /// Stage 1a of the step, the broad phase: which pairs of bodies the narrow phase tests.
 ///
-/// In:  the bodies' records and states, the step's margins.
-/// Out: pairs(), sorted by (a, b), each pair at most once; the boxes of this step (boxes()).
-/// Owns the dynamic AABB tree (collision/aabb_tree.hpp) of every bounded body with a shape,
-/// and the list of half-spaces, which are tested against each box by their support point (an
-/// infinite box would poison the tree's surface-area heuristic).
+/// In:  the bodies' records and states and their sets (world/body_store.hpp), the margins.
+/// Out: the pairs, sorted by (a, b), each at most once: the pairs whose boxes of this step
+///      overlap (touching counts), one of which is dynamic and one moving (measure: every
+///      pair), whose filters accept each other; each body's box (boxes()).
 ///
-/// Only bodies that move are refitted: fixed and sleeping bodies keep the box computed when
-/// they last moved, and their leaf. The tree holds fat boxes (the tree's margin around each
-/// body's box of the step), so a body that moves a little keeps its leaf and its pairs; the
-/// pairs handed on are those whose boxes of THIS step overlap, so the narrow phase sees the
-/// pairs exact boxes give whatever the tree's fattening. A pair is kept only if one of its
-/// bodies is dynamic, one moves (measure: every pair), and their filters accept each other.
+/// Owns the dynamic AABB tree (collision/aabb_tree.hpp) of every bounded body with a shape.
+/// The tree holds fat boxes, so a body that moves a little keeps its leaf; only moving bodies
+/// are refitted (awake and kinematic ones), fixed and sleeping bodies keep the box computed
+/// when they last moved. The pairs come from one of two searches, which give the same set:
+///   list   the tree's own incremental pair list (only re-inserted leaves are queried, the
+///          rest merged in one linear pass), filtered to the pairs that matter this step:
+///          linear in the number of fat pairs, the cheaper when most bodies move;
+///   query  one tree query per moving body: O(m log n) for m moving bodies of n, the cheaper
+///          when few move (a world mostly asleep costs what its awake part does; a world all
+///          asleep, nothing). The tree's pair list then waits: its next update catches up.
+/// Half-spaces (unbounded: an infinite box would poison the tree's surface-area heuristic)
+/// are tested against the box of each moving body by their support point.
 
 #include <algorithm>
+#include <bit>
+#include <iterator>
 #include <vector>
 
 #include "rigid/collision/aabb_tree.hpp"
@@ -31,7 +38,7 @@ class PairFinder {
   /// Room for this many bodies and pairs.
   void reserve(std::size_t bodies, std::size_t pairs) {
     boxes_.reserve(bodies);
-    bounded_.reserve(bodies);
+    moving_.reserve(bodies);
     tree_.reserve(bodies, pairs);
     pairs_.reserve(pairs);
   }
@@ -45,58 +52,79 @@ class PairFinder {
     }
   }
 
-  /// The pairs to test this step (measure_only: every pair that can touch, sleeping included).
+  /// The pairs of the file comment (measure_only: every pair that can touch, sleeping included).
   const std::vector<CandidatePair>& find(BodyStore<T>& store, const Margins<T>& margins, bool measure_only) {
-    const std::size_t n = store.size();
-    bounded_.clear();
-    half_spaces_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
+    // The bodies whose boxes are refitted: moving ones (kinematic ones every step, so that a
+    // kinematic body stopped by hand gets its box of rest).
+    moving_.clear();
+    if (measure_only) {
+      for (std::size_t i = 0; i < store.size(); ++i)
+        if (store.records[i].type != BodyType::fixed) moving_.push_back(static_cast<BodyId>(i));
+    } else {
+      std::merge(store.awake().begin(), store.awake().end(), store.kinematic().begin(), store.kinematic().end(),
+                 std::back_inserter(moving_));
+    }
+    for (const BodyId i : moving_) {
       const BodyRecord<T>& b = store.records[i];
-      if (!b.shape) continue;
-      const auto id = static_cast<BodyId>(i);
-      if (b.half_space) {
-        half_spaces_.push_back(id);
-        continue;
-      }
-      if (b.type != BodyType::fixed && (!b.sleeping || measure_only)) {
-        boxes_[i] = world_aabb(*b.shape, store.pose(id), margins.box(id));
-        tree_.move(b.proxy, boxes_[i], Vec3<T>(margins.h * b.mass.inverse_mass() * store.states[i].p_world));
-      }
-      bounded_.push_back(id);
+      if (!b.shape || b.half_space) continue;
+      boxes_[i] = world_aabb(*b.shape, store.pose(i), margins.box(i));
+      tree_.move(b.proxy, boxes_[i], Vec3<T>(margins.h * b.mass.inverse_mass() * store.states[i].p_world));
     }
     auto keep = [&](BodyId p, BodyId q) {
       const bool dyn = store.records[p].type == BodyType::dynamic || store.records[q].type == BodyType::dynamic;
       return dyn && (measure_only || store.active(p) || store.active(q));
     };
-    const std::vector<CandidatePair>& fat_pairs = tree_.update_pairs();
     pairs_.clear();
-    for (const CandidatePair& pr : fat_pairs)
-      if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
-    for (const BodyId hs : half_spaces_) {
+    // The query search costs about a tree descent (log n node visits) per moving body, the
+    // list search about one comparison per fat pair.
+    const std::size_t descent = 4 + std::bit_width(tree_.size());
+    if (!measure_only && moving_.size() * descent < tree_.pairs().size() + tree_.pending()) {
+      for (const BodyId i : moving_) {
+        const BodyRecord<T>& b = store.records[i];
+        if (!b.shape || b.half_space || !store.active(i)) continue;
+        tree_.query(
+            boxes_[i],
+            [&](ProxyId, BodyId j) {
+              // A pair of two moving bodies is found from both: kept from the smaller index.
+              if (j == i || (store.active(j) && j < i)) return;
+              if (overlap(boxes_[i], boxes_[j]) && keep(i, j))
+                pairs_.push_back(i < j ? CandidatePair{i, j} : CandidatePair{j, i});
+            },
+            b.filter);
+      }
+    } else {
+      for (const CandidatePair& pr : tree_.update_pairs())
+        if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
+    }
+    for (const BodyId hs : store.half_spaces()) {
       const Pose<T> ph = store.pose(hs);
       const auto& plane = std::get<HalfSpace<T>>(*store.records[hs].shape);
       const Vec3<T> nw = ph.rotation * plane.normal;
       const T off = plane.offset + nw.dot(ph.position);
-      for (const BodyId i : bounded_)
-        if (keep(i, hs) && filters_accept(store.records[i].filter, store.records[hs].filter) &&
+      const auto test = [&](BodyId i) {
+        const BodyRecord<T>& b = store.records[i];
+        if (b.shape && !b.half_space && keep(i, hs) && filters_accept(b.filter, store.records[hs].filter) &&
             touches_half_space(boxes_[i], nw, off))
           pairs_.push_back(i < hs ? CandidatePair{i, hs} : CandidatePair{hs, i});
+      };
+      // A half-space at rest pairs with moving bodies only; a moving one with every body.
+      if (measure_only || store.active(hs)) {
+        for (std::size_t i = 0; i < store.size(); ++i) test(static_cast<BodyId>(i));
+      } else {
+        for (const BodyId i : moving_) test(i);
+      }
     }
     std::sort(pairs_.begin(), pairs_.end());
     return pairs_;
   }
 
-  /// Every bounded body with a shape, in id order, as of the last find().
-  [[nodiscard]] const std::vector<BodyId>& bounded() const { return bounded_; }
-  /// Every half-space, in id order, as of the last find().
-  [[nodiscard]] const std::vector<BodyId>& half_spaces() const { return half_spaces_; }
   /// Each body's box as last computed (world, m; the margin of the step it was computed in).
   [[nodiscard]] const std::vector<Aabb<T>>& boxes() const { return boxes_; }
 
  private:
   AabbTree<T> tree_;
   std::vector<Aabb<T>> boxes_;
-  std::vector<BodyId> bounded_, half_spaces_;
+  std::vector<BodyId> moving_;
   std::vector<CandidatePair> pairs_;
 };
 

@@ -50,8 +50,6 @@ struct FlightWorld {
   const WorldSettings<T>& settings;
   I& integrator;
   D& detector;
-  const std::vector<BodyId>& bounded;      ///< bounded bodies with a shape (stages/find_pairs.hpp)
-  const std::vector<BodyId>& half_spaces;  ///< every half-space
   const std::vector<Aabb<T>>& boxes;       ///< each body's box
   std::vector<Impact<T>>& impacts;         ///< the step's impacts, appended to
 };
@@ -66,7 +64,7 @@ class FreeFlight {
   /// Binds the world for this step and collects the fixed bodies a free body may hit.
   void begin(const FlightWorld<T, I, D>& world) {
     world_.emplace(world);
-    if (world.settings.exact_toi) collect_targets();
+    if (D::enabled && world.settings.exact_toi) collect_targets();
   }
 
   /// Body id, with no contact this step, from t0 to t0 + h (begin() first).
@@ -78,8 +76,9 @@ class FreeFlight {
     BodyRecord<T>& b = world_->store.records[id];
     State& s = world_->store.states[id];
     const detail::ConstantLoad<T> load{Wrench<T>{b.mass.mass() * world_->settings.gravity + b.force, b.torque}};
-    const bool sphere_and_planes = b.radius != T(0) && !world_->half_spaces.empty();
-    if (!world_->settings.exact_toi || !b.shape || (!sphere_and_planes && targets_.empty())) {
+    const bool sphere_and_planes = b.radius != T(0) && !world_->store.half_spaces().empty();
+    // Without a detector nothing collides: no target, no plane.
+    if (!D::enabled || !world_->settings.exact_toi || !b.shape || (!sphere_and_planes && targets_.empty())) {
       world_->integrator.step(s, b.mass, t0, h, load);
       return;
     }
@@ -98,7 +97,7 @@ class FreeFlight {
       BodyId hit = 0;
       Vec3<T> hit_n = Vec3<T>::Zero();
       if (b.radius != T(0)) {
-        for (const BodyId hs : world_->half_spaces) {
+        for (const BodyId hs : world_->store.half_spaces()) {
           if (world_->store.records[hs].type != BodyType::fixed || !filters_accept(b.filter, world_->store.records[hs].filter)) continue;
           const auto& plane = std::get<HalfSpace<T>>(*world_->store.records[hs].shape);
           const Vec3<T> nw = world_->store.states[hs].orientation * plane.normal;
@@ -182,10 +181,9 @@ class FreeFlight {
   // The fixed bodies a free body may hit this step.
   void collect_targets() {
     targets_.clear();
-    for (const BodyId i : world_->bounded)
-      if (world_->store.records[i].type == BodyType::fixed) targets_.push_back(i);
+    targets_.assign(world_->store.fixed_bounded().begin(), world_->store.fixed_bounded().end());
     bounded_targets_ = targets_.size();
-    for (const BodyId i : world_->half_spaces)
+    for (const BodyId i : world_->store.half_spaces())
       if (world_->store.records[i].type == BodyType::fixed) targets_.push_back(i);
   }
 

@@ -8,7 +8,8 @@
 ///   free       the world's integrator, between exact impacts (stages/free_flight.hpp);
 ///   fixed and sleeping bodies are not touched.
 ///
-/// In:  the solver's bodies after the velocity solve; each record's in_contact.
+/// In:  the solver's bodies after the velocity solve (by index: every kinematic and awake
+///      body has one); each record's in_contact.
 /// Out: the states at t + h (free and kinematic bodies), the solver's poses (bodies in contact).
 
 #include <cstddef>
@@ -26,18 +27,16 @@ namespace rigid::stages {
 /// NumericalError it throws is re-thrown naming the body).
 template <Scalar T, typename Fly>
 void integrate_positions(BodyStore<T>& store, std::vector<SolverBody<T>>& bodies, T h, Fly&& fly) {
-  for (std::size_t i = 0; i < store.size(); ++i) {
+  for (const BodyId i : store.kinematic()) {
+    auto& s = store.states[i];
+    s.x_world += h * s.p_world;
+    if (s.L_world != Vec3<T>::Zero()) s.orientation = so3_exp<T>(Vec3<T>(h * s.L_world)) * s.orientation;
+    bodies[i].x = s.x_world, bodies[i].R = s.orientation;
+  }
+  for (const BodyId i : store.awake()) {
     BodyRecord<T>& b = store.records[i];
     auto& s = store.states[i];
     SolverBody<T>& sb = bodies[i];
-    if (b.type == BodyType::fixed) continue;
-    if (b.type == BodyType::kinematic) {
-      s.x_world += h * s.p_world;
-      if (s.L_world != Vec3<T>::Zero()) s.orientation = so3_exp<T>(Vec3<T>(h * s.L_world)) * s.orientation;
-      sb.x = s.x_world, sb.R = s.orientation;
-      continue;
-    }
-    if (b.sleeping) continue;
     if (b.in_contact) {
       s.p_world = b.mass.mass() * sb.dyn.v;
       s.L_world = inertia_world(b.mass, s) * sb.dyn.w;
@@ -45,7 +44,7 @@ void integrate_positions(BodyStore<T>& store, std::vector<SolverBody<T>>& bodies
       sb.R = so3_cayley<T>(Vec3<T>(h * sb.dyn.w)) * s.orientation;
     } else {
       try {
-        fly(static_cast<BodyId>(i));
+        fly(i);
       } catch (const NumericalError& e) {
         throw NumericalError(detail::concat("body ", i, ": ", e.what()));
       }

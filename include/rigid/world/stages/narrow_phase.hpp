@@ -27,20 +27,19 @@ void detect_contacts(D& detector, const BodyStore<T>& store, const std::vector<C
 }
 
 /// Wakes every sleeping dynamic body that a contact joins to an awake dynamic body that was
-/// moving last step (sleep_time 0) or to a moving kinematic body.
+/// moving last step (sleep_time 0) or to a moving kinematic body (the awake list is left
+/// unsorted: BodyStore::sort_awake).
 template <Scalar T>
 void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found) {
   for (const auto& c : found) {
     for (int side = 0; side < 2; ++side) {
       const BodyId s = side ? c.body_b : c.body_a, o = side ? c.body_a : c.body_b;
-      BodyRecord<T>& bs = store.records[s];
+      const BodyRecord<T>& bs = store.records[s];
       const BodyRecord<T>& bo = store.records[o];
       if (bs.type == BodyType::dynamic && bs.sleeping &&
           ((bo.type == BodyType::dynamic && !bo.sleeping && bo.sleep_time == T(0)) ||
-           (bo.type == BodyType::kinematic && store.active(o)))) {
-        bs.sleeping = false;
-        bs.sleep_time = T(0);
-      }
+           (bo.type == BodyType::kinematic && store.active(o))))
+        store.wake_body(s);
     }
   }
 }

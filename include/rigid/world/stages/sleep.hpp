@@ -10,6 +10,7 @@
 ///      kinematic body, restarts its time.
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -26,26 +27,39 @@ class Sleep {
   void reserve(std::size_t bodies) {
     parent_.reserve(bodies);
     island_min_.reserve(bodies);
+    members_.reserve(bodies);
   }
 
-  /// The file comment's rule over the step just taken (h, s).
+  /// The file comment's rule over the step just taken (h, s). O(awake bodies + constraints):
+  /// the islands are those of the awake bodies, joined through this step's constraints to each
+  /// other and to the sleeping islands they touch (which a falling-asleep island takes in).
   void update(BodyStore<T>& store, const std::vector<ContactConstraint<T>>& cache, const WorldSettings<T>& settings, T h) {
-    const std::size_t n = store.size();
     const T lin2 = settings.sleep_linear_speed * settings.sleep_linear_speed;
     const T ang2 = settings.sleep_angular_speed * settings.sleep_angular_speed;
-    parent_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<BodyId>(i);
-    auto find = [&](BodyId x) {
-      while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-      return x;
-    };
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const BodyId i : store.awake()) {
       BodyRecord<T>& b = store.records[i];
-      if (b.type != BodyType::dynamic || b.sleeping) continue;
       const Vec3<T> v = store.states[i].p_world * b.mass.inverse_mass();
       const Vec3<T> w = rigid::angular_velocity(b.mass, store.states[i]);
       b.sleep_time = (v.squaredNorm() < lin2 && w.squaredNorm() < ang2) ? b.sleep_time + h : T(0);
     }
+    // Union-find over local numbers: the awake bodies first, then the sleeping ones reached.
+    if (local_.size() < store.size()) local_.resize(store.size(), none);
+    members_.clear();
+    parent_.clear();
+    const auto number = [&](BodyId i) {
+      if (local_[i] == none) {
+        local_[i] = static_cast<std::uint32_t>(members_.size());
+        members_.push_back(i);
+        parent_.push_back(local_[i]);
+      }
+      return local_[i];
+    };
+    for (const BodyId i : store.awake()) number(i);
+    const std::size_t awake_count = members_.size();
+    auto find = [&](std::uint32_t x) {
+      while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+      return x;
+    };
     for (const auto& c : cache) {
       BodyRecord<T>& ba = store.records[c.a];
       BodyRecord<T>& bb = store.records[c.b];
@@ -54,7 +68,7 @@ class Sleep {
       const T sep = c.n.dot(c.surface_a(sa.x_world, sa.orientation) - c.surface_b(sb.x_world, sb.orientation));
       if (-sep > settings.sleep_max_penetration) ba.sleep_time = bb.sleep_time = T(0);
       if (ba.type == BodyType::dynamic && bb.type == BodyType::dynamic) {
-        const BodyId ra = find(c.a), rb = find(c.b);
+        const std::uint32_t ra = find(number(c.a)), rb = find(number(c.b));
         if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
       } else if (ba.type == BodyType::kinematic || bb.type == BodyType::kinematic) {
         // A moving kinematic body keeps what it touches awake.
@@ -62,26 +76,43 @@ class Sleep {
         if (store.active(k) && store.records[d].type == BodyType::dynamic) store.records[d].sleep_time = T(0);
       }
     }
-    island_min_.assign(n, std::numeric_limits<T>::infinity());
-    for (std::size_t i = 0; i < n; ++i)
-      if (store.records[i].type == BodyType::dynamic) {
-        const BodyId r = find(static_cast<BodyId>(i));
-        island_min_[r] = std::min(island_min_[r], store.records[i].sleep_time);
+    island_min_.assign(members_.size(), std::numeric_limits<T>::infinity());
+    for (std::uint32_t k = 0; k < members_.size(); ++k)
+      island_min_[find(k)] = std::min(island_min_[find(k)], store.records[members_[k]].sleep_time);
+    // The members grouped by island (a counting sort on the root: each group in local order),
+    // then each island that sleeps, with the sleeping islands it touches, in the order of its
+    // first awake body (ascending): deterministic.
+    const std::size_t m = members_.size();
+    group_start_.assign(m + 1, 0);
+    for (std::uint32_t k = 0; k < m; ++k) ++group_start_[find(k) + 1];
+    for (std::size_t k = 0; k < m; ++k) group_start_[k + 1] += group_start_[k];
+    grouped_.resize(m);
+    group_fill_.assign(group_start_.begin(), group_start_.end() - 1);
+    for (std::uint32_t k = 0; k < m; ++k) grouped_[group_fill_[find(k)]++] = k;
+    for (std::uint32_t root = 0; root < awake_count; ++root) {
+      if (find(root) != root || !(island_min_[root] >= settings.time_to_sleep)) continue;
+      falling_.clear();
+      merged_.clear();
+      for (std::uint32_t g = group_start_[root]; g < group_start_[root + 1]; ++g) {
+        const BodyRecord<T>& b = store.records[members_[grouped_[g]]];
+        if (!b.sleeping) falling_.push_back(members_[grouped_[g]]);
+        else if (std::find(merged_.begin(), merged_.end(), b.island) == merged_.end()) merged_.push_back(b.island);
       }
-    for (std::size_t i = 0; i < n; ++i) {
-      BodyRecord<T>& b = store.records[i];
-      if (b.type != BodyType::dynamic || b.sleeping) continue;
-      if (island_min_[find(static_cast<BodyId>(i))] >= settings.time_to_sleep) {
-        b.sleeping = true;
-        store.states[i].p_world.setZero();
-        store.states[i].L_world.setZero();
-      }
+      store.fall_asleep(falling_, merged_);
     }
+    for (const BodyId i : members_) local_[i] = none;
+    store.sort_awake();
   }
 
  private:
-  std::vector<BodyId> parent_;
+  static constexpr std::uint32_t none = 0xffffffffu;
+  std::vector<std::uint32_t> local_;  // by body index: its local number, or none
+  std::vector<BodyId> members_;       // by local number: the body
+  std::vector<std::uint32_t> parent_;
   std::vector<T> island_min_;
+  std::vector<std::uint32_t> group_start_, group_fill_, grouped_;
+  std::vector<BodyId> falling_;
+  std::vector<IslandIndex> merged_;
 };
 
 }  // namespace rigid::stages

@@ -33,15 +33,21 @@ namespace rigid::stages {
 template <Scalar T>
 class ContactSolve {
  public:
-  void reserve(std::size_t bodies) { bodies_.reserve(bodies); }
+  void reserve(std::size_t bodies) {
+    bodies_.reserve(bodies);
+    level_.reserve(bodies);
+  }
 
   /// Stages 3 and 4 (the file comment).
   void velocities(BodyStore<T>& store, ContactCache<T>& cache, const WorldSettings<T>& settings, T h) {
-    const std::size_t n = store.size();
     std::vector<ContactConstraint<T>>& constraints = cache.constraints();
-    for (auto& b : store.records) b.in_contact = false;
-    bodies_.clear();
-    for (std::size_t i = 0; i < n; ++i) bodies_.push_back(solver_body(store, i));
+    // The solver's bodies by index: the awake ones, and those the constraints reach (fixed,
+    // kinematic, asleep: immovable). Other entries are left as they were and never read.
+    if (bodies_.size() < store.size()) bodies_.resize(store.size()), level_.resize(store.size(), -1);
+    for (const BodyId i : store.awake()) store.records[i].in_contact = false, bodies_[i] = solver_body(store, i);
+    for (const auto& c : constraints)
+      for (const BodyId i : {c.a, c.b})
+        if (store.records[i].type != BodyType::dynamic || store.records[i].sleeping) bodies_[i] = solver_body(store, i);
     ContactSolver<T>::prepare(constraints, bodies_, settings.solver);
     // Contacts between two bodies that cannot respond (a body still asleep against the
     // ground) are kept for the diagnostics but not solved.
@@ -63,9 +69,9 @@ class ContactSolve {
     cache.anchor_friction(bodies_, manifold_starts_, settings, h);
     ContactSolver<T>::resolve_collisions(constraints, bodies_, settings.solver);
     // The velocity update of the bodies in contact (the others fly with the integrator).
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const BodyId i : store.awake()) {
       const BodyRecord<T>& b = store.records[i];
-      if (!b.in_contact || b.sleeping) continue;
+      if (!b.in_contact) continue;
       SolverBody<T>& sb = bodies_[i];
       sb.dyn.v += h * (settings.gravity + b.mass.inverse_mass() * b.force);
       if (b.torque != Vec3<T>::Zero()) sb.dyn.w += h * (sb.dyn.inv_inertia * b.torque);
@@ -90,8 +96,8 @@ class ContactSolve {
     const T after = ContactSolver<T>::solve_positions(constraints, bodies_, settings.solver, shock_ ? &level_ : nullptr,
                                                       shock_ ? &order_scratch_ : nullptr,
                                                       shock_ ? &manifold_starts_ : nullptr);
-    for (std::size_t i = 0; i < store.size(); ++i) {
-      if (!store.records[i].in_contact || store.records[i].sleeping) continue;
+    for (const BodyId i : store.awake()) {
+      if (!store.records[i].in_contact) continue;
       auto& s = store.states[i];
       s.L_world += bodies_[i].L_correction;
       s.x_world = bodies_[i].x;

@@ -131,6 +131,21 @@ class BodyStore {
     ++sleep_changes_;
   }
 
+  /// Wakes body i's whole island if it sleeps (an island wakes as a whole: a sleeping stack
+  /// pushed at the top wakes entirely), else restarts i's time to sleep; appends the bodies
+  /// woken to `woken` if given.
+  void wake_island(BodyId i, std::vector<BodyId>* woken = nullptr) {
+    if (!records[i].sleeping) {
+      records[i].sleep_time = T(0);
+      return;
+    }
+    scratch_.assign(islands_[records[i].island].begin(), islands_[records[i].island].end());
+    for (const BodyId j : scratch_) {
+      wake_body(j);
+      if (woken) woken->push_back(j);
+    }
+  }
+
   /// Puts the awake bodies `bodies` (ascending) to sleep as one island, with the bodies of
   /// every sleeping island `merged` (they touched): momenta zeroed, out of the awake list.
   void fall_asleep(const std::vector<BodyId>& bodies, const std::vector<IslandIndex>& merged) {
@@ -216,6 +231,7 @@ class BodyStore {
   };
   std::vector<BodyId> awake_, kinematic_, half_spaces_, fixed_bounded_;
   std::vector<Wake> wake_log_;
+  std::vector<BodyId> scratch_;
   bool logging_ = false;
   std::vector<std::vector<BodyId>> islands_;
   std::vector<IslandIndex> free_islands_;

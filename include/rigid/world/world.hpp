@@ -256,8 +256,9 @@ class World {
     b.torque += tau;
     wake(id);
   }
-  /// Wakes body id and restarts its time to sleep.
-  void wake(BodyId id) { store_.wake_body(checked(id)); }
+  /// Wakes body id with its whole island (every body it slept with) and restarts their time
+  /// to sleep; restarts an awake body's time to sleep.
+  void wake(BodyId id) { store_.wake_island(checked(id)); }
 
   // ---- energy and momentum now --------------------------------------------------------
 
@@ -344,9 +345,7 @@ class World {
     const stages::Margins<T> margins{settings_, store_, h};
     impacts_scratch_.clear();
     if constexpr (D::enabled) {
-      stages::detect_contacts(detector_, store_, pairs_.find(store_, margins, false), margins, found_);
-      stages::wake_touched(store_, found_);
-      store_.sort_awake();
+      stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_);
     } else {
       found_.clear();
     }
@@ -380,6 +379,7 @@ class World {
   std::vector<std::pair<BodyId, BodyState>> backup_;  // step 0's copy of the moving bodies
   stages::PairFinder<T> pairs_;
   std::vector<Contact<T>> contacts_, found_;       // last step's, this step's
+  std::vector<BodyId> woken_;                      // the bodies stage 1 woke
   stages::ContactCache<T> contact_cache_;
   stages::ContactSolve<T> solve_;
   stages::FreeFlight<T, I, D> flight_;

@@ -21,7 +21,7 @@
 /// are tested against the box of each moving body by their support point.
 
 #include <algorithm>
-#include <bit>
+#include <cstdint>
 #include <iterator>
 #include <vector>
 
@@ -75,10 +75,10 @@ class PairFinder {
       return dyn && (measure_only || store.active(p) || store.active(q));
     };
     pairs_.clear();
-    // The query search costs about a tree descent (log n node visits) per moving body, the
-    // list search about one comparison per fat pair.
-    const std::size_t descent = 4 + std::bit_width(tree_.size());
-    if (!measure_only && moving_.size() * descent < tree_.pairs().size() + tree_.pending()) {
+    // Measured on a settling pile of 1 000 spheres: a query (a descent visiting the nodes its
+    // box overlaps, tens in a pile) costs about what 64 fat pairs of the list search do.
+    constexpr std::size_t query_cost = 64;
+    if (!measure_only && moving_.size() * query_cost < tree_.pairs().size() + tree_.pending()) {
       for (const BodyId i : moving_) {
         const BodyRecord<T>& b = store.records[i];
         if (!b.shape || b.half_space || !store.active(i)) continue;
@@ -118,6 +118,51 @@ class PairFinder {
     return pairs_;
   }
 
+  /// The pairs of bodies woken within the step, woken[from..] (ascending; woken[..from] were
+  /// handed in before), that find() did not see: those with a body neither moving at find()
+  /// nor woken before. Their boxes stay those they fell asleep with, which find() used too.
+  const std::vector<CandidatePair>& find_woken(const BodyStore<T>& store, const std::vector<BodyId>& woken,
+                                               std::size_t from) {
+    if (batch_.size() < store.size()) batch_.resize(store.size(), 0);
+    ++batches_;
+    for (std::size_t k = from; k < woken.size(); ++k) batch_[woken[k]] = batches_;
+    // find() saw every pair with a body moving then: a body active now that was not woken.
+    const auto seen_by_find = [&](BodyId j) { return batch_[j] == 0 && store.active(j); };
+    more_.clear();
+    for (std::size_t k = from; k < woken.size(); ++k) {
+      const BodyId i = woken[k];
+      const BodyRecord<T>& b = store.records[i];
+      if (!b.shape || b.half_space) continue;
+      tree_.query(
+          boxes_[i],
+          [&](ProxyId, BodyId j) {
+            if (j == i || seen_by_find(j) || (batch_[j] != 0 && batch_[j] < batches_) ||
+                (batch_[j] == batches_ && j < i))
+              return;
+            // i is dynamic and moves now: the pair is kept whatever j is.
+            if (overlap(boxes_[i], boxes_[j])) more_.push_back(i < j ? CandidatePair{i, j} : CandidatePair{j, i});
+          },
+          b.filter);
+      for (const BodyId hs : store.half_spaces()) {
+        if (store.active(hs)) continue;  // find() tested it against every body
+        const Pose<T> ph = store.pose(hs);
+        const auto& plane = std::get<HalfSpace<T>>(*store.records[hs].shape);
+        const Vec3<T> nw = ph.rotation * plane.normal;
+        if (filters_accept(b.filter, store.records[hs].filter) &&
+            touches_half_space(boxes_[i], nw, plane.offset + nw.dot(ph.position)))
+          more_.push_back(i < hs ? CandidatePair{i, hs} : CandidatePair{hs, i});
+      }
+    }
+    std::sort(more_.begin(), more_.end());
+    return more_;
+  }
+
+  /// Forgets the bodies find_woken() was given (the end of the step's stage 1).
+  void end_woken(const std::vector<BodyId>& woken) {
+    for (const BodyId i : woken) batch_[i] = 0;
+    batches_ = 0;
+  }
+
   /// Each body's box as last computed (world, m; the margin of the step it was computed in).
   [[nodiscard]] const std::vector<Aabb<T>>& boxes() const { return boxes_; }
 
@@ -125,7 +170,9 @@ class PairFinder {
   AabbTree<T> tree_;
   std::vector<Aabb<T>> boxes_;
   std::vector<BodyId> moving_;
-  std::vector<CandidatePair> pairs_;
+  std::vector<CandidatePair> pairs_, more_;
+  std::vector<std::uint32_t> batch_;  // by body: the find_woken() call that woke it (0: none)
+  std::uint32_t batches_ = 0;
 };
 
 }  // namespace rigid::stages

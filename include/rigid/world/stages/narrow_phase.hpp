@@ -1,16 +1,18 @@
 #pragma once
 /// @file
 /// Stage 1b of the step, the narrow phase: the contacts of the broad phase's pairs at the
-/// positions x_n, and the sleeping bodies those contacts wake.
+/// positions x_n, and the sleeping islands those contacts wake, with their own contacts.
 ///
 /// In:  the pairs (stages/find_pairs.hpp), the bodies' poses, the step's margins, the detector.
-/// Out: the contacts, pair by pair in the pairs' order (normal from b towards a); bodies woken.
+/// Out: the contacts, sorted by pair (normal from b towards a); the islands woken, awake.
 
+#include <algorithm>
 #include <vector>
 
 #include "rigid/collision/contact.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/broad_phase.hpp"
+#include "rigid/world/stages/find_pairs.hpp"
 #include "rigid/world/stages/margins.hpp"
 
 namespace rigid::stages {
@@ -26,12 +28,14 @@ void detect_contacts(D& detector, const BodyStore<T>& store, const std::vector<C
                     margins.speculative(pr.a, pr.b) ? margins.settings.speculative_distance : T(0));
 }
 
-/// Wakes every sleeping dynamic body that a contact joins to an awake dynamic body that was
-/// moving last step (sleep_time 0) or to a moving kinematic body (the awake list is left
-/// unsorted: BodyStore::sort_awake).
+/// Wakes the island of every sleeping dynamic body that a contact joins to an awake dynamic
+/// body that was moving last step (sleep_time 0) or to a moving kinematic body; appends the
+/// bodies woken to `woken` (the awake list is left unsorted: BodyStore::sort_awake).
 template <Scalar T>
-void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found) {
-  for (const auto& c : found) {
+void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found, std::size_t first,
+                  std::vector<BodyId>& woken) {
+  for (std::size_t k = first; k < found.size(); ++k) {
+    const Contact<T>& c = found[k];
     for (int side = 0; side < 2; ++side) {
       const BodyId s = side ? c.body_b : c.body_a, o = side ? c.body_a : c.body_b;
       const BodyRecord<T>& bs = store.records[s];
@@ -39,9 +43,38 @@ void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found) {
       if (bs.type == BodyType::dynamic && bs.sleeping &&
           ((bo.type == BodyType::dynamic && !bo.sleeping && bo.sleep_time == T(0)) ||
            (bo.type == BodyType::kinematic && store.active(o))))
-        store.wake_body(s);
+        store.wake_island(s, &woken);
     }
   }
+}
+
+/// Stage 1 as a whole: the pairs, their contacts, and the islands those contacts wake, whose
+/// own contacts (with each other, with fixed bodies) are found in the same step, so a woken
+/// island is solved with its supports from its first awake step. `found` is sorted by pair.
+template <Scalar T, typename D>
+void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const Margins<T>& margins,
+                   std::vector<Contact<T>>& found, std::vector<BodyId>& woken) {
+  detect_contacts(detector, store, pairs.find(store, margins, false), margins, found);
+  woken.clear();
+  wake_touched(store, found, 0, woken);
+  // Woken islands touch fixed bodies and themselves, rarely another island: until none wakes.
+  std::size_t done = 0;
+  while (done < woken.size()) {
+    std::sort(woken.begin() + static_cast<std::ptrdiff_t>(done), woken.end());
+    const std::size_t first = found.size();
+    const std::vector<CandidatePair>& more = pairs.find_woken(store, woken, done);
+    done = woken.size();
+    for (const auto& pr : more)
+      detector.append(pr.a, store.pose(pr.a), pr.b, store.pose(pr.b), found, margins.pair(pr.a, pr.b),
+                      margins.speculative(pr.a, pr.b) ? margins.settings.speculative_distance : T(0));
+    wake_touched(store, found, first, woken);
+    std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(first), found.end(),
+                       [](const Contact<T>& x, const Contact<T>& y) {
+                         return x.body_a < y.body_a || (x.body_a == y.body_a && x.body_b < y.body_b);
+                       });
+  }
+  pairs.end_woken(woken);
+  store.sort_awake();
 }
 
 }  // namespace rigid::stages

@@ -25,13 +25,13 @@ template <typename W>
 BodyId sphere(W& world, typename W::Scalar radius, typename W::Scalar mass, const Vec3<typename W::Scalar>& x,
               const Material<typename W::Scalar>& m, const Vec3<typename W::Scalar>& v = Vec3<typename W::Scalar>::Zero()) {
   using T = typename W::Scalar;
-  BodyDesc<T> d;
-  d.shape = Shape<T>{Sphere<T>{radius}};
-  d.mass = MassProperties<T>::solid_sphere(mass, radius);
-  d.material = m;
-  d.position = x;
-  d.velocity = v;
-  return world.add_body(d);
+  // Built whole: GCC 12 at -O3 warns (falsely) of an uninitialised variant index when a
+  // BodyDesc's shape is assigned after construction.
+  return world.add_body(BodyDesc<T>{.shape = Shape<T>{Sphere<T>{radius}},
+                                    .mass = MassProperties<T>::solid_sphere(mass, radius),
+                                    .material = m,
+                                    .position = x,
+                                    .velocity = v});
 }
 
 template <typename W>
@@ -39,13 +39,11 @@ BodyId cube(W& world, typename W::Scalar side, typename W::Scalar mass, const Ve
             const Material<typename W::Scalar>& m,
             const Mat3<typename W::Scalar>& R = Mat3<typename W::Scalar>::Identity()) {
   using T = typename W::Scalar;
-  BodyDesc<T> d;
-  d.shape = Shape<T>{Box<T>{side, side, side}};
-  d.mass = MassProperties<T>::solid_box(mass, Vec3<T>::Constant(side));
-  d.material = m;
-  d.position = x;
-  d.orientation = R;
-  return world.add_body(d);
+  return world.add_body(BodyDesc<T>{.shape = Shape<T>{Box<T>{side, side, side}},
+                                    .mass = MassProperties<T>::solid_box(mass, Vec3<T>::Constant(side)),
+                                    .material = m,
+                                    .position = x,
+                                    .orientation = R});
 }
 
 // bounce: a sphere whose lowest point is H above the ground, at rest; contact restitution e,
@@ -55,12 +53,11 @@ BodyId cube(W& world, typename W::Scalar side, typename W::Scalar mass, const Ve
 template <typename W>
 BodyId thin_wall(W& world) {
   using T = typename W::Scalar;
-  BodyDesc<T> d;
-  d.type = BodyType::fixed;
-  d.shape = Shape<T>{Box<T>{T(0.01), T(2), T(2)}};
-  d.position = Vec3<T>(T(0), T(0), T(1));
-  d.material = {T(0.5), T(0)};
-  return world.add_body(d);
+  return world.add_body(BodyDesc<T>{.type = BodyType::fixed,
+                                    .shape = Shape<T>{Box<T>{T(0.01), T(2), T(2)}},
+                                    .mass = {},
+                                    .material = {T(0.5), T(0)},
+                                    .position = Vec3<T>(T(0), T(0), T(1))});
 }
 
 template <typename W>
@@ -159,11 +156,10 @@ BodyId incline(W& world, typename W::Scalar angle_rad, typename W::Scalar mu, ty
   const T s = std::sin(angle_rad), c = std::cos(angle_rad);
   Mat3<T> R;  // rotation about y by the angle: R e_z = n
   R << c, T(0), s, T(0), T(1), T(0), -s, T(0), c;
-  BodyDesc<T> d;
-  d.type = BodyType::fixed;
-  d.shape = Shape<T>{HalfSpace<T>{Vec3<T>(s, T(0), c), T(0)}};
-  d.material = {T(0), mu};
-  world.add_body(d);
+  world.add_body(BodyDesc<T>{.type = BodyType::fixed,
+                             .shape = Shape<T>{HalfSpace<T>{Vec3<T>(s, T(0), c), T(0)}},
+                             .mass = {},
+                             .material = {T(0), mu}});
   return cube(world, side, T(1), Vec3<T>(T(0.5) * side * Vec3<T>(s, T(0), c)), Material<T>{T(0), mu}, R);
 }
 

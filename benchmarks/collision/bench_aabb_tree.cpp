@@ -57,7 +57,7 @@ struct Pile {
       const Vec3<T> d = next - offset[b];
       offset[b] = next;
       boxes[b] = grown(home[b] + next, 0.5);
-      f(BodyId(b), boxes[b], d);
+      f(BodyIndex(b), boxes[b], d);
     }
   }
 };
@@ -69,12 +69,12 @@ void pile_tree(benchmark::State& state) {
   AabbTree<T> tree;
   tree.reserve(pile.boxes.size(), 20 * pile.boxes.size());
   std::vector<ProxyId> ids;
-  for (std::size_t b = 0; b < pile.boxes.size(); ++b) ids.push_back(tree.insert(pile.boxes[b], BodyId(b)));
+  for (std::size_t b = 0; b < pile.boxes.size(); ++b) ids.push_back(tree.insert(pile.boxes[b], BodyIndex(b)));
   tree.update_pairs();
   int s = 0;
   std::size_t reinserted = 0, pairs = 0;
   for (auto _ : state) {
-    pile.step(++s, amplitude, [&](BodyId b, const Aabb<T>& box, const Vec3<T>& d) { reinserted += tree.move(ids[b], box, d); });
+    pile.step(++s, amplitude, [&](BodyIndex b, const Aabb<T>& box, const Vec3<T>& d) { reinserted += tree.move(ids[b], box, d); });
     pairs = tree.update_pairs().size();
     benchmark::DoNotOptimize(pairs);
   }
@@ -90,14 +90,14 @@ void pile_sap(benchmark::State& state) {
   Pile pile(side);
   SweepAndPrune<T> sap;
   sap.reserve(pile.boxes.size());
-  std::vector<BodyId> bounded;
-  for (std::size_t b = 0; b < pile.boxes.size(); ++b) bounded.push_back(BodyId(b));
+  std::vector<BodyIndex> bounded;
+  for (std::size_t b = 0; b < pile.boxes.size(); ++b) bounded.push_back(BodyIndex(b));
   std::vector<CandidatePair> out;
   out.reserve(20 * pile.boxes.size());
   int s = 0;
   for (auto _ : state) {
-    pile.step(++s, amplitude, [](BodyId, const Aabb<T>&, const Vec3<T>&) {});
-    sap.pairs(pile.boxes, bounded, [](BodyId, BodyId) { return true; }, out);
+    pile.step(++s, amplitude, [](BodyIndex, const Aabb<T>&, const Vec3<T>&) {});
+    sap.pairs(pile.boxes, bounded, [](BodyIndex, BodyIndex) { return true; }, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["N"] = double(pile.boxes.size());
@@ -118,7 +118,7 @@ struct Cloud {
       const Vec3<T> c(u(rng), u(rng), u(rng));
       const Vec3<T> half(h(rng), h(rng), h(rng));
       boxes.push_back({c - half, c + half});
-      tree.insert(boxes.back(), BodyId(b));
+      tree.insert(boxes.back(), BodyIndex(b));
     }
     tree.update_pairs();
   }
@@ -170,7 +170,7 @@ void ray_tree(benchmark::State& state) {
     const Ray& ray = rs[r++ % rs.size()];
     const Vec3<T> d = ray.to - ray.from;
     T best = std::numeric_limits<T>::infinity();
-    c.tree.ray_cast(ray.from, ray.to, [&](ProxyId, BodyId body, T) {
+    c.tree.ray_cast(ray.from, ray.to, [&](ProxyId, BodyIndex body, T) {
       const T s = slab(c.boxes[body], ray.from, d);
       best = std::min(best, s);
       return s;
@@ -213,7 +213,7 @@ void overlap_tree(benchmark::State& state) {
   const std::vector<Aabb<T>> qs = queries();
   std::size_t q = 0, hits = 0;
   for (auto _ : state) {
-    c.tree.query(qs[q++ % qs.size()], [&](ProxyId, BodyId) { ++hits; });
+    c.tree.query(qs[q++ % qs.size()], [&](ProxyId, BodyIndex) { ++hits; });
     benchmark::DoNotOptimize(hits);
   }
   state.counters["hits"] = double(hits) / double(state.iterations());

@@ -73,7 +73,7 @@ void narrow(benchmark::State& state, const Entry& a, const Entry& b) {
 void move_all(BroadPhase<T>& bp, std::vector<Pose<T>>& poses, double dz) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     poses[i].position.z() += dz;
-    bp.set_pose(static_cast<BodyId>(i), poses[i]);
+    bp.set_pose(static_cast<BodyIndex>(i), poses[i]);
   }
 }
 
@@ -91,9 +91,9 @@ void broad_narrow(benchmark::State& state) {
   for (int i = 0; i < n; ++i) {
     Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
     poses.push_back({Vec3<T>(u(rng), u(rng), u(rng) + side / 2), q.normalized().toRotationMatrix()});
-    bp.add(static_cast<BodyId>(i), shapes[i % 4], poses.back());
+    bp.add(static_cast<BodyIndex>(i), shapes[i % 4], poses.back());
   }
-  bp.add(static_cast<BodyId>(n), Collider<T>(HalfSpace<T>{}), Pose<T>{}, {Motion::fixed, false, {}});
+  bp.add(static_cast<BodyIndex>(n), Collider<T>(HalfSpace<T>{}), Pose<T>{}, {Motion::fixed, false, {}});
   std::vector<Contact<T>> out;
   out.reserve(static_cast<std::size_t>(n) * 4);
   int step = 0;
@@ -119,7 +119,7 @@ void broad_only(benchmark::State& state) {
   std::vector<Pose<T>> poses;
   for (int i = 0; i < n; ++i) {
     poses.push_back({Vec3<T>(u(rng), u(rng), u(rng)), Mat3<T>::Identity()});
-    bp.add(static_cast<BodyId>(i), box, poses.back());
+    bp.add(static_cast<BodyIndex>(i), box, poses.back());
   }
   std::vector<BodyPair> pairs;
   int step = 0;

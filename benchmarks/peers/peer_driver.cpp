@@ -48,7 +48,7 @@ struct SceneRecorder {
   void reserve(std::size_t n) { bodies.reserve(n); }
   BodyId add_body(const BodyDesc<double>& d) {
     bodies.push_back(d);
-    return static_cast<BodyId>(bodies.size() - 1);
+    return BodyId{static_cast<BodyIndex>(bodies.size() - 1), 0};
   }
 };
 
@@ -100,7 +100,7 @@ nlohmann::json run_pile(PeerEngine& engine, const Options& opt) {
   double vmax = 0;
   int moving = 0;
   for (const BodyId id : ids) {
-    const double v = engine.motion(id).v.norm();
+    const double v = engine.motion(id.index).v.norm();
     vmax = std::max(vmax, v);
     moving += v > 0.01;
   }
@@ -132,7 +132,7 @@ nlohmann::json run_stack(PeerEngine& engine, const Options& opt) {
     max_pen = std::max(max_pen, geometric_penetration(rec.bodies, engine));
   }
   bool stood = true;
-  for (const BodyId id : ids) stood = stood && (engine.motion(id).x - rec.bodies[id].position).norm() < 0.1 * side;
+  for (const BodyId id : ids) stood = stood && (engine.motion(id.index).x - rec.bodies[id.index].position).norm() < 0.1 * side;
   const Vec3<double> d = engine.motion(ids.back()).x - rec.bodies[ids.back()].position;
   nlohmann::json j;
   j["boxes"] = opt.boxes;

@@ -34,7 +34,7 @@ class WorldCsv {
     d.time = world.time();
     d.kinetic_energy = world.kinetic_energy();
     d.potential_energy = world.potential_energy();
-    for (BodyId id = 0; id < world.body_count(); ++id) {
+    for (const BodyId id : world.body_ids()) {
       if (world.type(id) != BodyType::dynamic) continue;
       const auto& s = world.state(id);
       d.linear_momentum += s.p_world;

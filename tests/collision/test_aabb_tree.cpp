@@ -90,7 +90,7 @@ struct Scene {
     return {bits(), bits()};
   }
   void add() {
-    const auto body = static_cast<BodyId>(ids.size());
+    const auto body = static_cast<BodyIndex>(ids.size());
     tight.push_back(random_box());
     filters.push_back(random_filter());
     ids.push_back(tree.insert(tight.back(), body, filters.back()));
@@ -104,7 +104,7 @@ struct Scene {
       for (std::size_t j = i + 1; j < ids.size(); ++j)
         if (live(j) && filters_meet(filters[i], filters[j]) &&
             boxes_meet(tree.fat_box(ids[i]), tree.fat_box(ids[j])))
-          out.push_back({static_cast<BodyId>(i), static_cast<BodyId>(j)});
+          out.push_back({static_cast<BodyIndex>(i), static_cast<BodyIndex>(j)});
     }
     return out;
   }
@@ -184,9 +184,9 @@ TEST_CASE("AABB tree: the pair list depends on the boxes, not on the order of th
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
   AabbTree<T> first, second;
-  for (const int i : order) first.insert(boxes[i], BodyId(i));
+  for (const int i : order) first.insert(boxes[i], BodyIndex(i));
   std::shuffle(order.begin(), order.end(), rng);
-  for (const int i : order) second.insert(boxes[i], BodyId(i));
+  for (const int i : order) second.insert(boxes[i], BodyIndex(i));
   const auto& a = first.update_pairs();
   const auto& b = second.update_pairs();
   CHECK(a.size() > std::size_t(n));  // a meaningful scene: more pairs than boxes
@@ -210,20 +210,20 @@ TEMPLATE_TEST_CASE("AABB tree: box queries equal brute force, with and without a
     TBox<T> box = sc.random_box();
     box.hi.array() += sc.uniform(0, 3);  // some large queries
     const CollisionFilter filter = q % 2 ? CollisionFilter::everything() : sc.random_filter();
-    std::vector<BodyId> got, expected;
-    sc.tree.query(box, [&](ProxyId id, BodyId body) {
+    std::vector<BodyIndex> got, expected;
+    sc.tree.query(box, [&](ProxyId id, BodyIndex body) {
       CHECK(sc.tree.body(id) == body);
       got.push_back(body);
     }, filter);
     for (std::size_t k = 0; k < sc.ids.size(); ++k)
       if (sc.live(k) && filters_meet(filter, sc.filters[k]) && boxes_meet(sc.tree.fat_box(sc.ids[k]), box))
-        expected.push_back(BodyId(k));
+        expected.push_back(BodyIndex(k));
     std::sort(got.begin(), got.end());
     CHECK(got == expected);
   }
   // A callback returning false stops at the first hit.
   int calls = 0;
-  sc.tree.query(TBox<T>{Vec3<T>::Zero(), Vec3<T>::Constant(sc.extent)}, [&](ProxyId, BodyId) {
+  sc.tree.query(TBox<T>{Vec3<T>::Zero(), Vec3<T>::Constant(sc.extent)}, [&](ProxyId, BodyIndex) {
     ++calls;
     return false;
   });
@@ -245,8 +245,8 @@ TEMPLATE_TEST_CASE("AABB tree: ray casts (closest, all, any) equal brute force",
     const Vec3<T> d = e - p;
     // Closest: the callback clips the ray at its exact hit on the tight box.
     T best = std::numeric_limits<T>::infinity();
-    BodyId best_body = 0;
-    sc.tree.ray_cast(p, e, [&](ProxyId id, BodyId body, T enter) {
+    BodyIndex best_body = 0;
+    sc.tree.ray_cast(p, e, [&](ProxyId id, BodyIndex body, T enter) {
       const T fat_enter = face_hit(sc.tree.fat_box(id), p, d);
       // tol of the segment, and tol m of position along a short one.
       CHECK(std::abs(enter - fat_enter) <= tol * (T(1) + T(1) / d.norm()));
@@ -255,12 +255,12 @@ TEMPLATE_TEST_CASE("AABB tree: ray casts (closest, all, any) equal brute force",
       return s;
     });
     T brute = std::numeric_limits<T>::infinity();
-    BodyId brute_body = 0;
-    std::vector<BodyId> brute_all;
+    BodyIndex brute_body = 0;
+    std::vector<BodyIndex> brute_all;
     for (std::size_t k = 0; k < sc.ids.size(); ++k) {
       const T s = face_hit(sc.tight[k], p, d);
-      if (s < brute) brute = s, brute_body = BodyId(k);
-      if (s <= T(1)) brute_all.push_back(BodyId(k));
+      if (s < brute) brute = s, brute_body = BodyIndex(k);
+      if (s <= T(1)) brute_all.push_back(BodyIndex(k));
     }
     CHECK(best == brute);
     if (brute <= T(1)) {
@@ -268,8 +268,8 @@ TEMPLATE_TEST_CASE("AABB tree: ray casts (closest, all, any) equal brute force",
       CHECK(best_body == brute_body);
     }
     // All: the callback never clips; every tight box on the segment is offered.
-    std::vector<BodyId> all;
-    sc.tree.ray_cast(p, e, [&](ProxyId, BodyId body, T) {
+    std::vector<BodyIndex> all;
+    sc.tree.ray_cast(p, e, [&](ProxyId, BodyIndex body, T) {
       if (face_hit(sc.tight[body], p, d) <= T(1)) all.push_back(body);
       return std::numeric_limits<T>::infinity();
     });
@@ -277,7 +277,7 @@ TEMPLATE_TEST_CASE("AABB tree: ray casts (closest, all, any) equal brute force",
     CHECK(all == brute_all);
     // Any: returning 0 stops at the first fat box met.
     int calls = 0;
-    sc.tree.ray_cast(p, e, [&](ProxyId, BodyId, T) {
+    sc.tree.ray_cast(p, e, [&](ProxyId, BodyIndex, T) {
       ++calls;
       return T(0);
     });
@@ -286,13 +286,13 @@ TEMPLATE_TEST_CASE("AABB tree: ray casts (closest, all, any) equal brute force",
   CHECK(hits > 50);  // the scene is dense enough that the closest-hit path is exercised
   // A filter that accepts no group finds nothing; a bad ray is refused.
   int none = 0;
-  sc.tree.ray_cast(Vec3<T>::Zero(), Vec3<T>::Constant(sc.extent), [&](ProxyId, BodyId, T) {
+  sc.tree.ray_cast(Vec3<T>::Zero(), Vec3<T>::Constant(sc.extent), [&](ProxyId, BodyIndex, T) {
     ++none;
     return T(1);
   }, T(1), CollisionFilter{0u, 0u});
   CHECK(none == 0);
   CHECK_THROWS_AS(sc.tree.ray_cast(Vec3<T>::Zero(), Vec3<T>::Constant(std::numeric_limits<T>::quiet_NaN()),
-                                   [](ProxyId, BodyId, T) { return T(1); }),
+                                   [](ProxyId, BodyIndex, T) { return T(1); }),
                   InvalidArgument);
 }
 
@@ -353,7 +353,7 @@ TEST_CASE("AABB tree: height stays logarithmic for sorted inserts", "[aabb_tree]
   SECTION("along a line") {
     AabbTree<T> tree;
     for (int i = 0; i < n; ++i) {
-      tree.insert({Vec3<T>(i, 0, 0), Vec3<T>(i + 0.5, 1, 1)}, BodyId(i));
+      tree.insert({Vec3<T>(i, 0, 0), Vec3<T>(i + 0.5, 1, 1)}, BodyIndex(i));
       if (i % 1000 == 999) CHECK(tree.height() <= slack_bound(tree.size()));
     }
     CAPTURE(tree.height());
@@ -371,7 +371,7 @@ TEST_CASE("AABB tree: height stays logarithmic for sorted inserts", "[aabb_tree]
     for (int i = 0; i < side; ++i)
       for (int j = 0; j < side; ++j)
         for (int k = 0; k < side; ++k)
-          ids.push_back(tree.insert({Vec3<T>(i, j, k), Vec3<T>(i + 0.9, j + 0.9, k + 0.9)}, BodyId(ids.size())));
+          ids.push_back(tree.insert({Vec3<T>(i, j, k), Vec3<T>(i + 0.9, j + 0.9, k + 0.9)}, BodyIndex(ids.size())));
     CAPTURE(tree.height());
     CHECK(tree.height() <= slack_bound(ids.size()));
     CHECK(tree.height() <= two_log2(ids.size()));
@@ -420,9 +420,9 @@ TEST_CASE("AABB tree: pairs and queries obey the collision filter", "[aabb_tree]
   tree.insert(box, 1, {.group = 2, .mask = 1});
   tree.insert(box, 2, {.group = 4, .mask = 0xffffffffu});  // its mask takes all, but neither of the others takes it
   CHECK(tree.update_pairs() == std::vector<CandidatePair>{{0, 1}});
-  std::vector<BodyId> hit;
-  tree.query(box, [&](ProxyId, BodyId body) { hit.push_back(body); }, {.group = 1, .mask = 4});
-  CHECK(hit == std::vector<BodyId>{2});  // 0 and 1 are not in group 4 (and 0's mask refuses group 1)
+  std::vector<BodyIndex> hit;
+  tree.query(box, [&](ProxyId, BodyIndex body) { hit.push_back(body); }, {.group = 1, .mask = 4});
+  CHECK(hit == std::vector<BodyIndex>{2});  // 0 and 1 are not in group 4 (and 0's mask refuses group 1)
   tree.set_filter(a, {.group = 1, .mask = 6});  // a now takes group 4 too, and 2 takes everything
   CHECK(tree.update_pairs() == std::vector<CandidatePair>{{0, 1}, {0, 2}});
   tree.set_filter(a, {.group = 8, .mask = 0xffffffffu});  // only 2's mask takes group 8
@@ -450,11 +450,11 @@ TEMPLATE_TEST_CASE("AABB tree: no allocation once grown", "[aabb_tree]", float, 
     }
     const std::size_t r = std::size_t(1 + s % 7);
     sc.tree.remove(sc.ids[r]);
-    sc.ids[r] = sc.tree.insert(sc.tight[r], BodyId(r), sc.filters[r]);
+    sc.ids[r] = sc.tree.insert(sc.tight[r], BodyIndex(r), sc.filters[r]);
     sc.tree.update_pairs();
     int found = 0;
-    sc.tree.query(sc.tight[3], [&](ProxyId, BodyId) { ++found; });
-    sc.tree.ray_cast(Vec3<T>::Zero(), Vec3<T>::Constant(sc.extent), [&](ProxyId, BodyId, T s0) { return s0; });
+    sc.tree.query(sc.tight[3], [&](ProxyId, BodyIndex) { ++found; });
+    sc.tree.ray_cast(Vec3<T>::Zero(), Vec3<T>::Constant(sc.extent), [&](ProxyId, BodyIndex, T s0) { return s0; });
     return found;
   };
   for (int s = 0; s < 4; ++s) step(s);  // grown

@@ -57,8 +57,8 @@ Scene random_scene(std::uint64_t seed, int n, double extent) {
 std::set<BodyPair> brute_force(const Scene& s) {
   std::set<BodyPair> pairs;
   std::vector<Contact<T>> out;
-  for (BodyId i = 0; i < s.colliders.size(); ++i)
-    for (BodyId j = i + 1; j < s.colliders.size(); ++j) {
+  for (BodyIndex i = 0; i < s.colliders.size(); ++i)
+    for (BodyIndex j = i + 1; j < s.colliders.size(); ++j) {
       if (!may_collide(s.props[i], s.props[j])) continue;
       out.clear();
       if (append_contacts(s.colliders[i], s.poses[i], i, s.colliders[j], s.poses[j], j, out) > 0) pairs.insert({i, j});
@@ -85,7 +85,7 @@ TEST_CASE("broad phase + narrow phase finds exactly the brute-force pairs", "[co
     DYNAMIC_SECTION("seed " << seed) {
       Scene s = random_scene(seed, 150, 3.0);
       BroadPhase<T> bp;
-      for (BodyId i = 0; i < s.colliders.size(); ++i) bp.add(i, s.colliders[i], s.poses[i], s.props[i]);
+      for (BodyIndex i = 0; i < s.colliders.size(); ++i) bp.add(i, s.colliders[i], s.poses[i], s.props[i]);
       std::size_t candidates = 0;
       const auto expected = brute_force(s);
       CHECK(expected.size() > 20);  // a scene dense enough to mean something
@@ -94,11 +94,11 @@ TEST_CASE("broad phase + narrow phase finds exactly the brute-force pairs", "[co
 
       // Move a third of the bodies, wake some and put others to sleep: incremental update.
       std::mt19937_64 rng(seed + 100);
-      for (BodyId i = 0; i + 1 < s.colliders.size(); i += 3) {
+      for (BodyIndex i = 0; i + 1 < s.colliders.size(); i += 3) {
         s.poses[i] = test::random_pose<T>(rng, 3.0);
         bp.set_pose(i, s.poses[i]);
       }
-      for (BodyId i = 1; i + 1 < s.colliders.size(); i += 7) {
+      for (BodyIndex i = 1; i + 1 < s.colliders.size(); i += 7) {
         if (s.props[i].motion == Motion::fixed) continue;
         s.props[i].sleeping = !s.props[i].sleeping;
         bp.set_sleeping(i, s.props[i].sleeping);

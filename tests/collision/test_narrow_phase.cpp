@@ -68,7 +68,7 @@ bool same_set(const std::vector<Contact<T>>& expected, const std::vector<Contact
 }
 
 template <Scalar T>
-void check_well_formed(const std::vector<Contact<T>>& cs, BodyId a, BodyId b) {
+void check_well_formed(const std::vector<Contact<T>>& cs, BodyIndex a, BodyIndex b) {
   for (const auto& c : cs) {
     CHECK(c.body_a == a);
     CHECK(c.body_b == b);

@@ -339,6 +339,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
   glider.angular_velocity_world = Vec3<double>(0, 0, pi);
   world.add_body(glider);
   const std::size_t n = world.body_count();
+  const std::vector<BodyId> ids = world.body_ids();
 
   // Record at 30 frames/s while stepping at 120/s, and keep every step's poses independently.
   const double h = 1.0 / 120.0;
@@ -347,13 +348,13 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
   rec.record(world);
   std::vector<double> times{0.0};
   std::vector<std::vector<Pose<double>>> poses(1);
-  for (BodyId id = 0; id < n; ++id) poses[0].push_back(world.pose(id));
+  for (const BodyId id : ids) poses[0].push_back(world.pose(id));
   for (int i = 0; i < 120; ++i) {
     world.step(h);
     rec.record(world);
     times.push_back(world.time());
     poses.emplace_back();
-    for (BodyId id = 0; id < n; ++id) poses.back().push_back(world.pose(id));
+    for (const BodyId id : ids) poses.back().push_back(world.pose(id));
   }
   rec.record_final(world);
   const tinygltf::Model model = write_and_read_back(rec, "readback.glb");
@@ -371,7 +372,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
     CHECK(root.children[i] == int(i + 1));
     const auto& node = model.nodes[i + 1];
     CHECK(node.extras.Get("rigid_body_id").Get<int>() == int(i));
-    CHECK(node.extras.Get("rigid_body_type").Get<std::string>() == name(world.type(BodyId(i))));
+    CHECK(node.extras.Get("rigid_body_type").Get<std::string>() == name(world.type(ids[i])));
     REQUIRE(node.mesh >= 0);
   }
 
@@ -382,7 +383,7 @@ TEST_CASE("a glTF file read back holds the world's bodies, meshes and poses at i
   for (const auto& ch : anim.channels) {
     const auto body = std::size_t(ch.target_node - 1);
     INFO("body " << body << " " << ch.target_path);
-    CHECK(world.type(BodyId(body)) != BodyType::fixed);
+    CHECK(world.type(ids[body]) != BodyType::fixed);
     const auto& sampler = anim.samplers.at(std::size_t(ch.sampler));
     CHECK(sampler.interpolation == "LINEAR");
     const auto t = read_floats<1>(model, sampler.input);

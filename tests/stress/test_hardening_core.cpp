@@ -62,18 +62,18 @@ TEST_CASE("a world step whose loads overflow throws NumericalError naming the bo
   World<double> world;
   BodyDesc<double> d;
   d.mass = MassProperties<double>::solid_sphere(1.0, 0.5);
-  world.add_body(d);
+  const BodyId first = world.add_body(d);
   d.position = Vec3<double>(3, 0, 0);
   const BodyId id = world.add_body(d);
   world.step(0.01);
-  const auto s0 = world.state(0), s1 = world.state(1);
+  const auto s0 = world.state(first), s1 = world.state(id);
   const double t0 = world.time();
   world.apply_force(id, Vec3<double>(1e308, 0, 0));
   world.apply_force(id, Vec3<double>(1e308, 0, 0));
   for (int attempt = 0; attempt < 2; ++attempt) {
     CHECK_THROWS_WITH(world.step(0.01), Contains("body 1"));
-    CHECK(world.state(0) == s0);
-    CHECK(world.state(1) == s1);
+    CHECK(world.state(first) == s0);
+    CHECK(world.state(id) == s1);
     CHECK(world.time() == t0);
   }
 }

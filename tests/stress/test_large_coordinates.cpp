@@ -36,7 +36,7 @@ Trajectory run(const Vec3<double>& offset) {
   const Vec3<T> o = offset.cast<T>();
   BodyDesc<T> ground;
   ground.type = BodyType::fixed;
-  ground.shape = Shape<T>{HalfSpace<T>(Vec3<T>::UnitZ(), o.z())};
+  ground.shape.emplace(HalfSpace<T>(Vec3<T>::UnitZ(), o.z()));
   ground.position = Vec3<T>(o.x(), o.y(), T(0));
   ground.material = {T(0.5), T(0.5)};
   // The plane z = offset_z, expressed with the body at (o_x, o_y, 0): normal.r <= offset.
@@ -45,7 +45,7 @@ Trajectory run(const Vec3<double>& offset) {
   scenes::cube(w, T(1), T(1), Vec3<T>(o + Vec3<T>(T(0), T(0), T(1))), m);
   scenes::sphere(w, T(0.25), T(1), Vec3<T>(o + Vec3<T>(T(2), T(0), T(1))), m, Vec3<T>(T(1), T(0.5), T(2)));
   BodyDesc<T> spinner;
-  spinner.shape = Shape<T>{Box<T>(T(0.2), T(0.4), T(0.6))};
+  spinner.shape.emplace(Box<T>(T(0.2), T(0.4), T(0.6)));
   spinner.mass = MassProperties<T>::solid_box(T(1), Vec3<T>(T(0.2), T(0.4), T(0.6)));
   spinner.position = o + Vec3<T>(T(-2), T(0), T(20));
   spinner.velocity = Vec3<T>(T(0), T(0), T(5));
@@ -53,7 +53,8 @@ Trajectory run(const Vec3<double>& offset) {
   w.add_body(spinner);
   for (int i = 0; i < steps; ++i) w.step(T(1) / T(60));
   Trajectory out;
-  for (BodyId id = 1; id < w.body_count(); ++id) {
+  for (const BodyId id : w.body_ids()) {
+    if (id.index == 0) continue;  // the ground
     out.x.push_back(w.state(id).x_world.template cast<double>() - offset);
     out.R.push_back(w.state(id).orientation.template cast<double>());
   }

@@ -214,7 +214,7 @@ TEST_CASE("high speed: the same sphere against a static half-space wall with exa
   W w(s);
   BodyDesc<double> d;
   d.type = BodyType::fixed;
-  d.shape = Shape<double>{HalfSpace<double>(Vec3<double>(-1, 0, 0), 0.005)};  // -x <= 0.005
+  d.shape.emplace(HalfSpace<double>(Vec3<double>(-1, 0, 0), 0.005));  // -x <= 0.005
   d.material = {0.5, 0};
   w.add_body(d);
   const auto [ball, furthest] = fly_at_wall(w);

@@ -52,7 +52,7 @@ TEST_CASE("fluent setters place, orient and start the body; angular velocity in 
   const Mat3<double> R = so3_exp<double>(Vec3<double>(0.3, -0.4, 0.5));
   const Vec3<double> w_body(1, -2, 0.5);
   CollisionWorld<double> w;
-  w.add_body(fixed_body(HalfSpace<double>{}));
+  const BodyId ground = w.add_body(fixed_body(HalfSpace<double>{}));
   const BodyId a = w.add_body(
       dynamic_body(Box{1.0, 2.0, 3.0}, TotalMass{2.0}).at({0, 0, 5}).oriented(R).moving({1, 0, 0}).spinning_body(w_body));
   const BodyId b = w.add_body(dynamic_body(Box{1.0, 2.0, 3.0}, TotalMass{2.0})
@@ -61,7 +61,7 @@ TEST_CASE("fluent setters place, orient and start the body; angular velocity in 
                                   .moving({1, 0, 0})
                                   .spinning_world(R * w_body)
                                   .with(Material<double>{.restitution = 0.5, .friction = 0.2}));
-  CHECK(w.type(0) == BodyType::fixed);
+  CHECK(w.type(ground) == BodyType::fixed);
   CHECK(w.state(a).x_world == Vec3<double>(0, 0, 5));
   CHECK(w.velocity(a) == Vec3<double>(1, 0, 0));
   // The same world angular velocity either way: L = R I0 R^T w_world.
@@ -172,10 +172,10 @@ TEST_CASE("state_hash is FNV-1a over x, R row-major, p, L in double, in id order
   s.gravity.setZero();
   World<double> w(s);
   const Mat3<double> R = so3_exp<double>(Vec3<double>(0.1, 0.2, 0.3));
-  w.add_body(dynamic_body(Box{1.0, 2.0, 3.0}, TotalMass{2.0}).at({1, 2, 3}).oriented(R).moving({0.5, 0, 0}));
-  w.add_body(dynamic_body(Sphere{0.5}, TotalMass{1.0}).at({-1, 0, 0}).spinning_world({0, 0, 2}));
+  const BodyId box = w.add_body(dynamic_body(Box{1.0, 2.0, 3.0}, TotalMass{2.0}).at({1, 2, 3}).oriented(R).moving({0.5, 0, 0}));
+  const BodyId ball = w.add_body(dynamic_body(Sphere{0.5}, TotalMass{1.0}).at({-1, 0, 0}).spinning_world({0, 0, 2}));
   std::vector<double> numbers;
-  for (BodyId id = 0; id < 2; ++id) {
+  for (const BodyId id : {box, ball}) {
     const auto& st = w.state(id);
     for (int k = 0; k < 3; ++k) numbers.push_back(st.x_world[k]);
     for (int r = 0; r < 3; ++r)
@@ -193,8 +193,8 @@ TEST_CASE("state_hash is FNV-1a over x, R row-major, p, L in double, in id order
   CHECK(hex16(h).size() == 16);
   // One ulp in one component changes it.
   const std::uint64_t before = state_hash(w);
-  const Vec3<double> x = w.state(1).x_world;
-  w.set_pose(1, Vec3<double>(std::nextafter(x.x(), 1.0), x.y(), x.z()), Mat3<double>::Identity());
+  const Vec3<double> x = w.state(ball).x_world;
+  w.set_pose(ball, Vec3<double>(std::nextafter(x.x(), 1.0), x.y(), x.z()), Mat3<double>::Identity());
   CHECK(state_hash(w) != before);
 }
 

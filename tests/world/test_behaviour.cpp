@@ -48,11 +48,8 @@ TEST_CASE("a closed box of bouncing balls with e <= 1 never gains energy", "[wor
     CollisionWorld<double> w;
     const double L = 1.0;
     auto wall = [&](const Vec3<double>& n) {
-      BodyDesc<double> d;
-      d.type = BodyType::fixed;
-      d.shape = Shape<double>{HalfSpace<double>{Vec3<double>(-n), -L}};  // {-n.r <= -L}: outside the box face
-      d.material = {e, 0.3};
-      w.add_body(d);
+      // {-n.r <= -L}: outside the box face
+      w.add_body(fixed_body(HalfSpace<double>{Vec3<double>(-n), -L}).with({e, 0.3}));
     };
     for (int k = 0; k < 3; ++k) wall(Vec3<double>::Unit(k)), wall(Vec3<double>(-Vec3<double>::Unit(k)));
     std::uint64_t rng = 7;
@@ -70,7 +67,8 @@ TEST_CASE("a closed box of bouncing balls with e <= 1 never gains energy", "[wor
     INFO("e = " << e << ", largest excess over the initial energy " << worst);
     CHECK(worst <= 1e-9 * std::abs(e0));
     // Nothing left the box.
-    for (BodyId id = 6; id < w.body_count(); ++id) CHECK(w.state(id).x_world.cwiseAbs().maxCoeff() < L);
+    for (const BodyId id : w.body_ids())
+      if (id.index >= 6) CHECK(w.state(id).x_world.cwiseAbs().maxCoeff() < L);  // the balls, after the six walls
   }
 }
 
@@ -123,7 +121,7 @@ TEST_CASE("fixed bodies are never integrated, kinematic bodies move at their set
   const BodyId ground = scenes::ground(w);
   BodyDesc<double> k;
   k.type = BodyType::kinematic;
-  k.shape = Shape<double>{Box<double>{2.0, 2.0, 0.2}};
+  k.shape.emplace(Box<double>{2.0, 2.0, 0.2});
   k.position = Vec3<double>(0, 0, 0.5);
   k.velocity = Vec3<double>(0.5, 0, 0);
   const BodyId paddle = w.add_body(k);
@@ -224,7 +222,7 @@ TEST_CASE("friction anchors go with a rolling contact and with a body moved by h
     scenes::ground(w);
     const double r = 0.1, v = 0.3;
     BodyDesc<double> d;
-    d.shape = Shape<double>{Sphere<double>(r)};
+    d.shape.emplace(Sphere<double>(r));
     d.mass = MassProperties<double>::solid_sphere(1, r);
     d.position = Vec3<double>(0, 0, r);
     d.velocity = Vec3<double>(v, 0, 0);

@@ -24,7 +24,7 @@ TEMPLATE_TEST_CASE("free bodies in a collision-free world follow the projectile 
   d.position = Vec3<T>(T(1), T(2), T(3));
   d.velocity = Vec3<T>(T(3), T(-1), T(10));
   d.angular_velocity_world = Vec3<T>(T(0), T(0), T(1));
-  d.shape = Shape<T>{Box<T>{T(1), T(2), T(3)}};  // stored, never tested (no detector)
+  d.shape.emplace(Box<T>{T(1), T(2), T(3)});  // stored, never tested (no detector)
   const BodyId id = world.add_body(d);
   BodyDesc<T> s;
   s.type = BodyType::fixed;
@@ -54,9 +54,10 @@ TEST_CASE("a collision-free world rejects bad input before changing anything", "
   CHECK_THROWS_AS(world.step(0.0), InvalidArgument);
   CHECK_THROWS_AS(world.step(-1.0), InvalidArgument);
   CHECK_THROWS_AS(world.step(std::nan("")), InvalidArgument);
-  CHECK_THROWS_AS(world.apply_force(id + 7, Vec3<double>::UnitX()), InvalidArgument);
+  CHECK_THROWS_AS(world.apply_force(BodyId{id.index + 7, 0}, Vec3<double>::UnitX()), InvalidArgument);
   CHECK_THROWS_AS(world.apply_force(id, Vec3<double>(std::nan(""), 0, 0)), InvalidArgument);
-  CHECK_THROWS_AS(world.state(42), InvalidArgument);
+  CHECK_THROWS_AS(world.state(BodyId{42, 0}), InvalidArgument);
+  CHECK_THROWS_AS(world.state(BodyId{}), InvalidArgument);  // no body
   BodyDesc<double> no_mass;
   CHECK_THROWS_AS(world.add_body(no_mass), InvalidArgument);
   CHECK(world.state(id) == before);
@@ -67,10 +68,10 @@ TEST_CASE("a step that overflows throws, names the body and leaves the world as 
   World<double> world;
   BodyDesc<double> d;
   d.mass = MassProperties<double>::solid_sphere(1.0, 0.5);
-  world.add_body(d);
+  const BodyId first = world.add_body(d);
   const BodyId id = world.add_body(d);
   world.step(0.01);
-  const auto s0 = world.state(0), s1 = world.state(1);
+  const auto s0 = world.state(first), s1 = world.state(id);
   const double t0 = world.time();
   world.apply_force(id, Vec3<double>(1e308, 0, 0));
   try {
@@ -79,7 +80,7 @@ TEST_CASE("a step that overflows throws, names the body and leaves the world as 
   } catch (const NumericalError& e) {
     CHECK(std::string(e.what()).find("body 1") != std::string::npos);
   }
-  CHECK(world.state(0) == s0);
-  CHECK(world.state(1) == s1);
+  CHECK(world.state(first) == s0);
+  CHECK(world.state(id) == s1);
   CHECK(world.time() == t0);
 }

@@ -102,9 +102,9 @@ BodyId add_ground(W& w, Ground kind, double restitution) {
   d.type = BodyType::fixed;
   d.material = {restitution, 0};
   if (kind == Ground::half_space) {
-    d.shape = Shape<double>{HalfSpace<double>{Vec3<double>::UnitZ(), 0}};
+    d.shape.emplace(HalfSpace<double>{Vec3<double>::UnitZ(), 0});
   } else {
-    d.shape = Shape<double>{Box<double>(4, 4, 1)};
+    d.shape.emplace(Box<double>(4, 4, 1));
     d.position = Vec3<double>(0, 0, -0.5);
   }
   return w.add_body(d);
@@ -285,7 +285,7 @@ TEST_CASE("exact_toi: a tilted cube lands on a corner, e = 1 without friction ke
     add_ground(w, kind, 1);
     BodyDesc<double> d;
     const double side = 0.2;
-    d.shape = Shape<double>{Box<double>(side, side, side)};
+    d.shape.emplace(Box<double>(side, side, side));
     d.mass = MassProperties<double>::solid_box(1, Vec3<double>::Constant(side));
     d.material = {1, 0};
     d.orientation = so3_exp(Vec3<double>(0, 0.4, 0)) * so3_exp(Vec3<double>(0.3, 0, 0));

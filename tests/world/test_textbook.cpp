@@ -35,14 +35,14 @@ void add_rolling_cylinder(RollingCylinder& scene, double angle, double e, double
   scene.downhill = Vec3<double>(c, 0, -s);
   BodyDesc<double> ground;
   ground.type = BodyType::fixed;
-  ground.shape = Shape<double>{HalfSpace<double>{scene.normal, 0}};
+  ground.shape.emplace(HalfSpace<double>{scene.normal, 0});
   ground.material = {e, 0.6};
   scene.world.add_body(ground);
   Mat3<double> tilt, lie;
   tilt << c, 0, s, 0, 1, 0, -s, 0, c;  // about y by the angle
   lie << 1, 0, 0, 0, 0, -1, 0, 1, 0;   // body z (the axis) to world -y
   BodyDesc<double> d;
-  d.shape = Shape<double>{Cylinder<double>{radius, length}};
+  d.shape.emplace(Cylinder<double>{radius, length});
   d.mass = MassProperties<double>::solid_cylinder(1.0, radius, length);
   d.material = {e, 0.6};
   d.orientation = tilt * lie;
@@ -271,7 +271,7 @@ TEST_CASE("a restitution of 0.01 and one of 0 rest alike: slow pairs get specula
       CollisionWorld<double> w(s);
       BodyDesc<double> base;
       base.type = BodyType::fixed;
-      base.shape = Shape<double>{Box<double>{2, 2, 1}};
+      base.shape.emplace(Box<double>{2, 2, 1});
       base.position = Vec3<double>(0, 0, -0.5);
       base.material = {e, 0.5};
       w.add_body(base);
@@ -295,7 +295,7 @@ TEST_CASE("contact_count includes the speculative contacts that hold a body", "[
   CollisionWorld<double> w;
   BodyDesc<double> base;
   base.type = BodyType::fixed;
-  base.shape = Shape<double>{Box<double>{2, 2, 1}};
+  base.shape.emplace(Box<double>{2, 2, 1});
   base.position = Vec3<double>(0, 0, -0.5);
   w.add_body(base);
   const BodyId ball = scenes::sphere(w, 0.1, 1.0, Vec3<double>(0, 0, 0.13), Material<double>{0, 0.5},

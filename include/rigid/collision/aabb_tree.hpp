@@ -105,7 +105,7 @@ class AabbTree {
 
   /// Adds a proxy for body `body` with tight box `tight` (finite, lo <= hi) and its filter; it
   /// pairs at the next update_pairs(). Throws InvalidArgument for a bad box.
-  ProxyId insert(const Box& tight, BodyId body, CollisionFilter filter = {}) {
+  ProxyId insert(const Box& tight, BodyIndex body, CollisionFilter filter = {}) {
     require_box(tight, "box inserted into the AABB tree");
     std::uint32_t slot;
     if (!free_proxies_.empty()) {
@@ -191,7 +191,7 @@ class AabbTree {
            proxies_[id.index].generation == id.generation;
   }
   /// The body proxy `id` stands for; throws InvalidArgument for an id not in the tree.
-  [[nodiscard]] BodyId body(ProxyId id) const { return proxies_[slot_of(id, "body")].body; }
+  [[nodiscard]] BodyIndex body(ProxyId id) const { return proxies_[slot_of(id, "body")].body; }
   /// Proxy `id`'s fat box (world, m); throws InvalidArgument for an id not in the tree.
   [[nodiscard]] const Box& fat_box(ProxyId id) const { return nodes_[proxies_[slot_of(id, "fat_box")].node].box; }
   /// Proxy `id`'s filter; throws InvalidArgument for an id not in the tree.
@@ -272,14 +272,14 @@ class AabbTree {
   /// sorted, no duplicate: what a cache of persistent contacts would add.
   [[nodiscard]] const std::vector<CandidatePair>& moved_pairs() const { return moved_pairs_; }
 
-  /// Calls f(ProxyId, BodyId) for every proxy whose fat box overlaps `box` (touching counts)
+  /// Calls f(ProxyId, BodyIndex) for every proxy whose fat box overlaps `box` (touching counts)
   /// and whose filter and `filter` accept each other; f returns void, or bool (false stops).
   template <typename F>
   void query(const Box& box, F&& f, CollisionFilter filter = CollisionFilter::everything()) const {
     require_box(box, "box given to AabbTree::query");
     visit(box, filter, [&](std::uint32_t slot) {
       const ProxyId id{slot, proxies_[slot].generation};
-      if constexpr (std::is_void_v<std::invoke_result_t<F&, ProxyId, BodyId>>) {
+      if constexpr (std::is_void_v<std::invoke_result_t<F&, ProxyId, BodyIndex>>) {
         f(id, proxies_[slot].body);
         return true;
       } else {
@@ -289,7 +289,7 @@ class AabbTree {
   }
 
   /// Casts the segment from + s (to - from), s in [0, max_fraction] (world, m), through the fat
-  /// boxes nearest first, calling f(ProxyId, BodyId, s_enter) for each proxy whose fat box it
+  /// boxes nearest first, calling f(ProxyId, BodyIndex, s_enter) for each proxy whose fat box it
   /// enters at s_enter <= the current maximum and whose filter and `filter` accept each other.
   /// f returns the new maximum: its hit's fraction to clip the ray (a closest-hit query then
   /// skips everything behind it), +infinity to go on as before, 0 to stop (any hit).
@@ -426,7 +426,7 @@ class AabbTree {
   struct Proxy {
     std::int32_t node = null;  // null: a free slot
     std::uint32_t generation = 0;
-    BodyId body = 0;
+    BodyIndex body = 0;
     CollisionFilter filter{};
     bool moved = false;  // in moved_
   };

@@ -34,8 +34,8 @@ enum class Motion : std::uint8_t { dynamic, kinematic, fixed };
 
 /// A candidate pair of body ids, ordered.
 struct BodyPair {
-  BodyId a;  ///< the smaller id
-  BodyId b;  ///< the larger id
+  BodyIndex a;  ///< the smaller id
+  BodyIndex b;  ///< the larger id
   /// Equal ids.
   friend bool operator==(const BodyPair&, const BodyPair&) = default;
   /// Ordered by a, then b.
@@ -74,7 +74,7 @@ class BroadPhase {
   BroadPhase& operator=(const BroadPhase&) = delete;
 
   /// Adds body id with its collider at pose (world); throws InvalidArgument if id is taken.
-  void add(BodyId id, const Collider<T>& collider, const Pose<T>& pose, BroadPhaseBody props = {}) {
+  void add(BodyIndex id, const Collider<T>& collider, const Pose<T>& pose, BroadPhaseBody props = {}) {
     if (slot_of_.count(id)) throw InvalidArgument(detail::concat("body ", id, " is already in the broad phase"));
     require_valid_pose(pose, "pose of a body added to the broad phase");
     const bool bounded = is_bounded(collider.shape());
@@ -101,7 +101,7 @@ class BroadPhase {
   }
 
   /// Removes body id.
-  void remove(BodyId id) {
+  void remove(BodyIndex id) {
     const std::uint32_t slot = slot_at(id);
     Entry& e = entries_[slot];
     if (e.bounded) manager_.unregisterObject(e.object.get());
@@ -114,7 +114,7 @@ class BroadPhase {
   }
 
   /// Moves body id to pose (world).
-  void set_pose(BodyId id, const Pose<T>& pose) {
+  void set_pose(BodyIndex id, const Pose<T>& pose) {
     require_valid_pose(pose, "pose given to the broad phase");
     const std::uint32_t slot = slot_at(id);
     Entry& e = entries_[slot];
@@ -123,26 +123,26 @@ class BroadPhase {
     if (!e.dirty) e.dirty = true, dirty_.push_back(slot);
   }
   /// Marks body id asleep or awake.
-  void set_sleeping(BodyId id, bool sleeping) { entries_[slot_at(id)].props.sleeping = sleeping; }
+  void set_sleeping(BodyIndex id, bool sleeping) { entries_[slot_at(id)].props.sleeping = sleeping; }
   /// Changes how body id moves.
-  void set_motion(BodyId id, Motion m) {
+  void set_motion(BodyIndex id, Motion m) {
     Entry& e = entries_[slot_at(id)];
     if (!e.bounded && m == Motion::dynamic) throw InvalidArgument("a half-space cannot be dynamic");
     e.props.motion = m;
   }
   /// Changes body id's groups and mask.
-  void set_filter(BodyId id, CollisionFilter f) { entries_[slot_at(id)].props.filter = f; }
+  void set_filter(BodyIndex id, CollisionFilter f) { entries_[slot_at(id)].props.filter = f; }
 
   /// The number of bodies.
   [[nodiscard]] std::size_t size() const { return count_; }
   /// Body id is in the broad phase.
-  [[nodiscard]] bool contains(BodyId id) const { return slot_of_.count(id) != 0; }
+  [[nodiscard]] bool contains(BodyIndex id) const { return slot_of_.count(id) != 0; }
   /// Body id's motion, sleeping flag and filter.
-  [[nodiscard]] const BroadPhaseBody& properties(BodyId id) const { return entries_[slot_at(id)].props; }
+  [[nodiscard]] const BroadPhaseBody& properties(BodyIndex id) const { return entries_[slot_at(id)].props; }
   /// Body id's pose (world).
-  [[nodiscard]] const Pose<T>& pose(BodyId id) const { return entries_[slot_at(id)].pose; }
+  [[nodiscard]] const Pose<T>& pose(BodyIndex id) const { return entries_[slot_at(id)].pose; }
   /// Body id's collider.
-  [[nodiscard]] const Collider<T>& collider(BodyId id) const { return *entries_[slot_at(id)].collider; }
+  [[nodiscard]] const Collider<T>& collider(BodyIndex id) const { return *entries_[slot_at(id)].collider; }
 
   /// Refits the boxes of the bodies moved since the last call.
   void update() {
@@ -214,7 +214,7 @@ class BroadPhase {
     }
   };
   struct Entry {
-    BodyId id{};
+    BodyIndex id{};
     BroadPhaseBody props{};
     std::unique_ptr<Collider<T>> collider;
     Pose<T> pose{};
@@ -228,7 +228,7 @@ class BroadPhase {
     std::vector<BodyPair>* out;
   };
 
-  static void push_pair(std::vector<BodyPair>& out, BodyId x, BodyId y) {
+  static void push_pair(std::vector<BodyPair>& out, BodyIndex x, BodyIndex y) {
     out.push_back(x < y ? BodyPair{x, y} : BodyPair{y, x});
   }
 
@@ -243,7 +243,7 @@ class BroadPhase {
     return false;  // false: keep going
   }
 
-  [[nodiscard]] std::uint32_t slot_at(BodyId id) const {
+  [[nodiscard]] std::uint32_t slot_at(BodyIndex id) const {
     const auto it = slot_of_.find(id);
     if (it == slot_of_.end()) throw InvalidArgument(detail::concat("body ", id, " is not in the broad phase"));
     return it->second;
@@ -255,7 +255,7 @@ class BroadPhase {
   std::vector<std::uint32_t> free_;
   std::vector<std::uint32_t> unbounded_;
   std::vector<std::uint32_t> dirty_;
-  std::unordered_map<BodyId, std::uint32_t> slot_of_;
+  std::unordered_map<BodyIndex, std::uint32_t> slot_of_;
   std::vector<BodyPair> pairs_;
   std::size_t count_ = 0;
 };

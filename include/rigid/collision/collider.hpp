@@ -203,8 +203,8 @@ inline fcl::CollisionRequestd fcl_collision_request(std::size_t max_contacts = f
 /// Appends FCL's contacts for (a at pa, b at pb) in our convention (normal B -> A). The FCL
 /// result object is reused per thread, so the hot path does not allocate once warmed up.
 template <Scalar T>
-std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
-                         const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out) {
+std::size_t fcl_contacts(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b,
+                         const Pose<T>& pb, BodyIndex id_b, std::vector<Contact<T>>& out) {
   static const fcl::CollisionRequestd request = fcl_collision_request();
   thread_local fcl::CollisionResultd result;
   result.clear();
@@ -262,8 +262,8 @@ void fcl_primitive_pairs(const Collider<T>& a, const Pose<T>& pa, const Collider
 /// shapes the nearest points coincide and give no direction, so A is first moved away from B
 /// along the line between their origins by 2 margin, and the normal is taken there.
 template <Scalar T>
-bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b, const Pose<T>& pb,
-                        BodyId id_b, double margin, std::vector<Contact<T>>& out) {
+bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b, const Pose<T>& pb,
+                        BodyIndex id_b, double margin, std::vector<Contact<T>>& out) {
   fcl::DistanceRequestd request(/*enable_nearest_points=*/true);
   request.gjk_solver_type = fcl::GST_LIBCCD;
   const bool same_geometry = a.geometry() == b.geometry();

@@ -11,16 +11,17 @@
 
 namespace rigid {
 
-/// A body's id: its index in a World or a BroadPhase, valid for the owner's life.
-using BodyId = std::uint32_t;
+/// A body's index: its slot in a World (World::id turns it into the body's BodyId, which also
+/// knows when it is stale), or the label a BroadPhase or AabbTree was given for it.
+using BodyIndex = std::uint32_t;
 
 /// One contact point: normal from B towards A, depth >= 0 (docs/conventions.md).
 template <Scalar T>
 struct Contact {
   /// Body A, the one the normal points towards.
-  BodyId body_a{};
+  BodyIndex body_a{};
   /// Body B.
-  BodyId body_b{};
+  BodyIndex body_b{};
   /// The contact point (world frame, m).
   Vec3<T> point_world = Vec3<T>::Zero();
   Vec3<T> normal_world = Vec3<T>::UnitZ();  ///< unit, from B towards A

@@ -68,7 +68,7 @@ namespace detail {
 template <Scalar T>
 struct Sink {
   std::vector<Contact<T>>& out;
-  BodyId a, b;
+  BodyIndex a, b;
   T margin;
   T reach = T(0);  // ContactOptions::manifold_reach
   bool flip = false;
@@ -530,8 +530,8 @@ bool analytic(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pos
 /// are checked when set and after every step): the two pose checks, 5 % of a 1 000-sphere pile's
 /// step, become debug asserts. Ids and options are still checked.
 template <Scalar T>
-std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
-                                           const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
+std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b,
+                                           const Pose<T>& pb, BodyIndex id_b, std::vector<Contact<T>>& out,
                                            const ContactOptions<T>& options = {}) {
   if (id_a == id_b) throw InvalidArgument(detail::concat("contacts of body ", id_a, " with itself were asked for"));
   RIGID_ASSERT(pa.all_finite() && orthonormality_error(pa.rotation) <= T(1e-3));
@@ -625,8 +625,8 @@ std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& 
 /// InvalidArgument for A == B, a non-finite or non-rotation pose, or a negative or non-finite
 /// margin or merge distance, before anything is appended.
 template <Scalar T>
-std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
-                            const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
+std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b,
+                            const Pose<T>& pb, BodyIndex id_b, std::vector<Contact<T>>& out,
                             const ContactOptions<T>& options = {}) {
   if (id_a == id_b) throw InvalidArgument(detail::concat("contacts of body ", id_a, " with itself were asked for"));
   require_valid_pose(pa, "pose of body A");
@@ -637,7 +637,7 @@ std::size_t append_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a
 /// Convenience: the contact set as a new vector (allocates; for tests and one-off queries).
 template <Scalar T>
 [[nodiscard]] std::vector<Contact<T>> contacts(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b,
-                                               const Pose<T>& pb, BodyId id_a = 0, BodyId id_b = 1,
+                                               const Pose<T>& pb, BodyIndex id_a = 0, BodyIndex id_b = 1,
                                                const ContactOptions<T>& options = {}) {
   std::vector<Contact<T>> out;
   append_contacts(a, pa, id_a, b, pb, id_b, out, options);

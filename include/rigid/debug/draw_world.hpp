@@ -13,22 +13,21 @@ template <typename W, typename D>
   requires DebugDrawer<D, typename W::Scalar>
 void debug_draw(const W& world, D& drawer, const DebugDrawOptions& options = {}) {
   using T = typename W::Scalar;
-  const auto n = static_cast<BodyId>(world.body_count());
   if (options.bodies) {
-    for (BodyId id = 0; id < n; ++id) {
+    world.for_each_body([&](BodyId id) {
       const BodyType type = world.type(id);
-      if (type == BodyType::fixed && !options.static_bodies) continue;
+      if (type == BodyType::fixed && !options.static_bodies) return;
       const auto& shape = world.shape(id);
       drawer.draw_body(DrawnBody<T>{id, type, world.sleeping(id), shape ? &*shape : nullptr, world.pose(id)});
-    }
+    });
   }
   if (options.contacts)
     for (const Contact<T>& c : world.contacts()) drawer.draw_contact(c);
   if (options.velocities) {
-    for (BodyId id = 0; id < n; ++id) {
-      if (world.type(id) == BodyType::fixed) continue;
+    world.for_each_body([&](BodyId id) {
+      if (world.type(id) == BodyType::fixed) return;
       drawer.draw_velocity(DrawnVelocity<T>{id, world.state(id).x_world, world.velocity(id), world.angular_velocity(id)});
-    }
+    });
   }
 }
 

@@ -21,6 +21,7 @@
 #include "rigid/collision/pose.hpp"
 #include "rigid/collision/shapes.hpp"
 #include "rigid/world/body.hpp"
+#include "rigid/world/body_id.hpp"
 
 namespace rigid {
 

@@ -126,7 +126,7 @@ inline void apply_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>
 template <Scalar T>
 struct ContactConstraint {
   ///@{
-  BodyId a{}, b{};                         ///< body indices, n from b towards a
+  BodyIndex a{}, b{};                         ///< body indices, n from b towards a
   ///@}
   ///@{
   Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  ///< world unit vectors: the normal, two tangents
@@ -272,7 +272,9 @@ class ContactSolver {
         // solve, which lets it close the gap exactly; the world makes them for plastic pairs only.
         if (c.bias < T(0)) continue;
         if (!(row_velocity(c.row_n, A, B) < -s.restitution_threshold)) continue;
-        resolve_impact(A, c.ra, B, c.rb, c.n, c.restitution, c.friction);
+        // A pair neither body of which can respond gets no impulse (j = 0): not counted, and
+        // it must not keep the sweeps going.
+        if (resolve_impact(A, c.ra, B, c.rb, c.n, c.restitution, c.friction) == T(0)) continue;
         any = true;
         ++applied;
       }

@@ -15,7 +15,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "rigid/body/state.hpp"
@@ -26,6 +28,7 @@
 #include "rigid/error.hpp"
 #include "rigid/response/material.hpp"
 #include "rigid/world/body.hpp"
+#include "rigid/world/body_id.hpp"
 
 namespace rigid {
 
@@ -71,28 +74,83 @@ class BodyStore {
   void reserve(std::size_t n) {
     records.reserve(n);
     states.reserve(n);
+    generations_.reserve(n);
+    alive_.reserve(n);
     awake_.reserve(n);
   }
 
-  /// Appends a body (awake if dynamic) and returns its index.
-  BodyId add(BodyRecord<T> record, const State& state) {
-    const auto i = static_cast<BodyId>(records.size());
-    const BodyType type = record.type;
-    const bool half_space = record.half_space, bounded = record.shape && !record.half_space;
-    records.push_back(std::move(record));
-    states.push_back(state);
-    if (type == BodyType::dynamic) awake_.push_back(i);  // the largest index: still ascending
-    if (type == BodyType::kinematic) kinematic_.push_back(i);
-    if (half_space) half_spaces_.push_back(i);
-    if (type == BodyType::fixed && bounded) fixed_bounded_.push_back(i);
+  /// Adds a body (awake if dynamic) in the last freed slot, or a new one; returns its index.
+  BodyIndex add(BodyRecord<T> record, const State& state) {
+    BodyIndex i;
+    if (!free_slots_.empty()) {
+      i = free_slots_.back();
+      free_slots_.pop_back();
+      // Built in place, not assigned: GCC 12 at -O3 warns (falsely) that a shape variant's
+      // index may be uninitialised in a move-assignment.
+      std::destroy_at(&records[i]);
+      std::construct_at(&records[i], std::move(record));
+      states[i] = state;
+      alive_[i] = true;
+    } else {
+      i = static_cast<BodyIndex>(records.size());
+      records.push_back(std::move(record));
+      states.push_back(state);
+      generations_.push_back(0);
+      alive_.push_back(true);
+    }
+    ++count_;
+    const BodyRecord<T>& b = records[i];
+    if (b.type == BodyType::dynamic) {
+      if (!awake_.empty() && awake_.back() > i) awake_sorted_ = false;
+      awake_.push_back(i);
+    }
+    if (b.type == BodyType::kinematic) insert_sorted(kinematic_, i);
+    if (b.half_space) insert_sorted(half_spaces_, i);
+    if (b.type == BodyType::fixed && b.shape && !b.half_space) insert_sorted(fixed_bounded_, i);
     return i;
   }
 
+  /// Removes body i (awake, fixed or kinematic: a sleeping body's island is woken first by the
+  /// caller); its slot's generation moves on, so its id is stale from now on.
+  void remove(BodyIndex i) {
+    RIGID_ASSERT(alive_[i] && !records[i].sleeping);
+    erase_value(awake_, i);
+    erase_value(kinematic_, i);
+    erase_value(half_spaces_, i);
+    erase_value(fixed_bounded_, i);
+    records[i] = BodyRecord<T>{};
+    alive_[i] = false;
+    ++generations_[i];
+    free_slots_.push_back(i);
+    --count_;
+    ++sleep_changes_;
+  }
+
+  /// Whether slot i holds a body.
+  [[nodiscard]] bool alive(BodyIndex i) const { return i < alive_.size() && alive_[i]; }
+  /// The id of the body in slot i (alive(i)).
+  [[nodiscard]] BodyId id(BodyIndex i) const { return {i, generations_[i]}; }
+  /// The number of bodies.
+  [[nodiscard]] std::size_t count() const { return count_; }
+  /// The slot of body `id`; throws InvalidArgument naming it if the world has no such body
+  /// (never had it, or it was removed).
+  [[nodiscard]] BodyIndex index(BodyId id) const {
+    if (id.index >= records.size())
+      throw InvalidArgument(detail::concat("unknown body id ", id, " (the world has ", count_, " bodies, in slots 0 to ",
+                                           records.size(), ")"));
+    if (!alive_[id.index] || generations_[id.index] != id.generation)
+      throw InvalidArgument(detail::concat("body id ", id, " is stale: that body was removed",
+                                           alive_[id.index] ? detail::concat("; its slot now holds body ", this->id(id.index))
+                                                            : std::string()));
+    return id.index;
+  }
+
+  /// The number of slots (bodies and freed slots): every index is below it.
   [[nodiscard]] std::size_t size() const { return records.size(); }
   /// Body i's pose: its centre of mass (world, m) and R_wb.
-  [[nodiscard]] Pose<T> pose(BodyId i) const { return {states[i].x_world, states[i].orientation}; }
+  [[nodiscard]] Pose<T> pose(BodyIndex i) const { return {states[i].x_world, states[i].orientation}; }
   /// Whether body i moves this step: an awake dynamic body, or a kinematic one with a velocity.
-  [[nodiscard]] bool active(BodyId i) const {
+  [[nodiscard]] bool active(BodyIndex i) const {
     const BodyRecord<T>& b = records[i];
     if (b.type == BodyType::dynamic) return !b.sleeping;
     if (b.type == BodyType::kinematic) return states[i].p_world != Vec3<T>::Zero() || states[i].L_world != Vec3<T>::Zero();
@@ -100,19 +158,19 @@ class BodyStore {
   }
 
   /// The awake dynamic bodies, ascending (sort_awake() after waking bodies).
-  [[nodiscard]] const std::vector<BodyId>& awake() const { return awake_; }
+  [[nodiscard]] const std::vector<BodyIndex>& awake() const { return awake_; }
   /// Every kinematic body, ascending.
-  [[nodiscard]] const std::vector<BodyId>& kinematic() const { return kinematic_; }
+  [[nodiscard]] const std::vector<BodyIndex>& kinematic() const { return kinematic_; }
   /// Every half-space, ascending.
-  [[nodiscard]] const std::vector<BodyId>& half_spaces() const { return half_spaces_; }
+  [[nodiscard]] const std::vector<BodyIndex>& half_spaces() const { return half_spaces_; }
   /// Every fixed body with a bounded shape, ascending.
-  [[nodiscard]] const std::vector<BodyId>& fixed_bounded() const { return fixed_bounded_; }
+  [[nodiscard]] const std::vector<BodyIndex>& fixed_bounded() const { return fixed_bounded_; }
   /// The bodies of sleeping island k, ascending.
-  [[nodiscard]] const std::vector<BodyId>& island(IslandIndex k) const { return islands_[k]; }
+  [[nodiscard]] const std::vector<BodyIndex>& island(IslandIndex k) const { return islands_[k]; }
 
   /// Wakes sleeping body i alone (it leaves its island) and restarts its time to sleep; an
   /// awake body only restarts its time. The awake list is left unsorted: sort_awake().
-  void wake_body(BodyId i) {
+  void wake_body(BodyIndex i) {
     BodyRecord<T>& b = records[i];
     if (!b.sleeping) {
       b.sleep_time = T(0);
@@ -120,7 +178,7 @@ class BodyStore {
     }
     RIGID_ASSERT(b.island != no_island);
     if (logging_) wake_log_.push_back({i, b.island, b.sleep_time, states[i]});
-    std::vector<BodyId>& members = islands_[b.island];
+    std::vector<BodyIndex>& members = islands_[b.island];
     members.erase(std::find(members.begin(), members.end(), i));
     if (members.empty()) free_islands_.push_back(b.island);
     b.sleep_time = T(0);
@@ -134,13 +192,13 @@ class BodyStore {
   /// Wakes body i's whole island if it sleeps (an island wakes as a whole: a sleeping stack
   /// pushed at the top wakes entirely), else restarts i's time to sleep; appends the bodies
   /// woken to `woken` if given.
-  void wake_island(BodyId i, std::vector<BodyId>* woken = nullptr) {
+  void wake_island(BodyIndex i, std::vector<BodyIndex>* woken = nullptr) {
     if (!records[i].sleeping) {
       records[i].sleep_time = T(0);
       return;
     }
     scratch_.assign(islands_[records[i].island].begin(), islands_[records[i].island].end());
-    for (const BodyId j : scratch_) {
+    for (const BodyIndex j : scratch_) {
       wake_body(j);
       if (woken) woken->push_back(j);
     }
@@ -148,10 +206,10 @@ class BodyStore {
 
   /// Puts the awake bodies `bodies` (ascending) to sleep as one island, with the bodies of
   /// every sleeping island `merged` (they touched): momenta zeroed, out of the awake list.
-  void fall_asleep(const std::vector<BodyId>& bodies, const std::vector<IslandIndex>& merged) {
+  void fall_asleep(const std::vector<BodyIndex>& bodies, const std::vector<IslandIndex>& merged) {
     const IslandIndex k = new_island();
-    std::vector<BodyId>& members = islands_[k];
-    for (const BodyId i : bodies) {
+    std::vector<BodyIndex>& members = islands_[k];
+    for (const BodyIndex i : bodies) {
       BodyRecord<T>& b = records[i];
       RIGID_ASSERT(b.type == BodyType::dynamic && !b.sleeping);
       b.sleeping = true;
@@ -161,7 +219,7 @@ class BodyStore {
       members.push_back(i);
     }
     for (const IslandIndex m : merged) {
-      for (const BodyId i : islands_[m]) records[i].island = k, members.push_back(i);
+      for (const BodyIndex i : islands_[m]) records[i].island = k, members.push_back(i);
       islands_[m].clear();
       free_islands_.push_back(m);
     }
@@ -174,7 +232,7 @@ class BodyStore {
   /// step), and sorts it if bodies were woken.
   void sort_awake() {
     if (leaving_ > 0) {
-      awake_.erase(std::remove_if(awake_.begin(), awake_.end(), [&](BodyId i) { return records[i].sleeping; }),
+      awake_.erase(std::remove_if(awake_.begin(), awake_.end(), [&](BodyIndex i) { return records[i].sleeping; }),
                    awake_.end());
       leaving_ = 0;
     }
@@ -194,7 +252,7 @@ class BodyStore {
   void undo_wakes() {
     for (auto e = wake_log_.rbegin(); e != wake_log_.rend(); ++e) {
       BodyRecord<T>& b = records[e->body];
-      std::vector<BodyId>& members = islands_[e->island];
+      std::vector<BodyIndex>& members = islands_[e->island];
       if (members.empty()) free_islands_.erase(std::find(free_islands_.begin(), free_islands_.end(), e->island));
       members.insert(std::lower_bound(members.begin(), members.end(), e->body), e->body);
       b.sleeping = true;
@@ -213,6 +271,12 @@ class BodyStore {
   [[nodiscard]] std::uint64_t sleep_changes() const { return sleep_changes_; }
 
  private:
+  static void insert_sorted(std::vector<BodyIndex>& v, BodyIndex i) { v.insert(std::lower_bound(v.begin(), v.end(), i), i); }
+  static void erase_value(std::vector<BodyIndex>& v, BodyIndex i) {
+    const auto it = std::find(v.begin(), v.end(), i);
+    if (it != v.end()) v.erase(it);
+  }
+
   IslandIndex new_island() {
     if (!free_islands_.empty()) {
       const IslandIndex k = free_islands_.back();
@@ -224,16 +288,20 @@ class BodyStore {
   }
 
   struct Wake {
-    BodyId body;
+    BodyIndex body;
     IslandIndex island;
     T sleep_time;
     State state;
   };
-  std::vector<BodyId> awake_, kinematic_, half_spaces_, fixed_bounded_;
+  std::vector<std::uint32_t> generations_;  // by slot
+  std::vector<bool> alive_;                  // by slot
+  std::vector<BodyIndex> free_slots_;
+  std::size_t count_ = 0;
+  std::vector<BodyIndex> awake_, kinematic_, half_spaces_, fixed_bounded_;
   std::vector<Wake> wake_log_;
-  std::vector<BodyId> scratch_;
+  std::vector<BodyIndex> scratch_;
   bool logging_ = false;
-  std::vector<std::vector<BodyId>> islands_;
+  std::vector<std::vector<BodyIndex>> islands_;
   std::vector<IslandIndex> free_islands_;
   bool awake_sorted_ = true;
   std::size_t leaving_ = 0;

@@ -54,7 +54,7 @@ template <Scalar T>
 /// A pair of body ids whose boxes overlap.
 struct CandidatePair {
   ///@{
-  BodyId a, b;  ///< a < b
+  BodyIndex a, b;  ///< a < b
   ///@}
   /// Equal ids.
   friend bool operator==(const CandidatePair&, const CandidatePair&) = default;
@@ -75,12 +75,12 @@ class SweepAndPrune {
   /// body's interval. The boxes are copied into one array in sweep order, so the inner loop
   /// reads memory in sequence.
   template <typename Keep>
-  void pairs(const std::vector<Aabb<T>>& boxes, const std::vector<BodyId>& bounded, Keep&& keep,
+  void pairs(const std::vector<Aabb<T>>& boxes, const std::vector<BodyIndex>& bounded, Keep&& keep,
              std::vector<CandidatePair>& out) {
     out.clear();
     if (bounded.empty()) return;
     Vec3<T> mean = Vec3<T>::Zero(), mean2 = Vec3<T>::Zero();
-    for (const BodyId id : bounded) {
+    for (const BodyIndex id : bounded) {
       const Vec3<T> c = boxes[id].lo + boxes[id].hi;
       mean += c;
       mean2 += c.cwiseProduct(c);
@@ -89,7 +89,7 @@ class SweepAndPrune {
     (mean2 - mean.cwiseProduct(mean) / T(bounded.size())).maxCoeff(&axis);
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
     sweep_.clear();
-    for (const BodyId id : bounded) {
+    for (const BodyIndex id : bounded) {
       const Aabb<T>& b = boxes[id];
       sweep_.push_back({b.lo[axis], b.hi[axis], b.lo[u], b.hi[u], b.lo[v], b.hi[v], id});
     }
@@ -109,7 +109,7 @@ class SweepAndPrune {
  private:
   struct Entry {
     T lo, hi, lo_u, hi_u, lo_v, hi_v;  // the sweep axis, then the other two
-    BodyId id;
+    BodyIndex id;
   };
   std::vector<Entry> sweep_;
 };

@@ -26,19 +26,24 @@ class FclDetector {
   explicit FclDetector(ContactOptions<T> options) : options_(options) {}
 
   /// Builds body id's Collider for its shape (body frame), replacing any it had.
-  void add(BodyId id, const Shape<T>& shape) {
+  void add(BodyIndex id, const Shape<T>& shape) {
     if (colliders_.size() <= id) colliders_.resize(id + 1);
     colliders_[id] = std::make_shared<const Collider<T>>(shape);
   }
 
+  /// Frees body id's collider (the body was removed; a body added in its slot brings its own).
+  void remove(BodyIndex id) {
+    if (id < colliders_.size()) colliders_[id].reset();
+  }
+
   /// Appends the contacts of bodies a and b at poses pa, pb (world) to out, normal from b towards
   /// a, with the options' margin; returns how many.
-  std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out) {
+  std::size_t append(BodyIndex a, const Pose<T>& pa, BodyIndex b, const Pose<T>& pb, std::vector<Contact<T>>& out) {
     return append_contacts_at_valid_poses(*colliders_[a], pa, a, *colliders_[b], pb, b, out, options_);
   }
   /// The same with the pair's own contact margin (the world's speculative distance, m) and
   /// manifold reach (ContactOptions::manifold_reach, m).
-  std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb, std::vector<Contact<T>>& out, T margin,
+  std::size_t append(BodyIndex a, const Pose<T>& pa, BodyIndex b, const Pose<T>& pb, std::vector<Contact<T>>& out, T margin,
                      T reach = T(0)) {
     ContactOptions<T> o = options_;
     o.margin = margin;

@@ -6,8 +6,8 @@
 /// A detector is any type with
 ///
 ///     static constexpr bool enabled;                         // false: detection is skipped
-///     void add(BodyId, const Shape<T>&);                     // a body with a shape was added
-///     std::size_t append(BodyId a, const Pose<T>& pa, BodyId b, const Pose<T>& pb,
+///     void add(BodyIndex, const Shape<T>&);                     // a body with a shape was added
+///     std::size_t append(BodyIndex a, const Pose<T>& pa, BodyIndex b, const Pose<T>& pb,
 ///                        std::vector<Contact<T>>& out);      // the pair's contacts, n from b to a
 ///
 /// and, where enabled, the same append with the pair's contact margin and manifold reach (m)
@@ -26,10 +26,12 @@ template <Scalar T>
 struct NoContacts {
   static constexpr bool enabled = false;  ///< false: the world skips detection
   /// Nothing to build for a shape.
-  void add(BodyId, const Shape<T>&) {}
+  void add(BodyIndex, const Shape<T>&) {}
+  /// Nothing to free.
+  void remove(BodyIndex) {}
   /// No contacts: appends nothing, returns 0.
   template <typename Pose>
-  std::size_t append(BodyId, const Pose&, BodyId, const Pose&, std::vector<Contact<T>>&) {
+  std::size_t append(BodyIndex, const Pose&, BodyIndex, const Pose&, std::vector<Contact<T>>&) {
     return 0;
   }
 };

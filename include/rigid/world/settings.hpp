@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "rigid/collision/contact.hpp"
+#include "rigid/world/body_id.hpp"
 #include "rigid/error.hpp"
 #include "rigid/math/types.hpp"
 #include "rigid/response/contact_solver.hpp"

@@ -12,9 +12,9 @@
 namespace rigid {
 
 /// The 64-bit FNV-1a hash of the bytes of every body's x_world, R_wb (row-major), p_world and
-/// L_world, each component converted to `double`, in body id order (ids 0 .. body_count() - 1).
+/// L_world, each component converted to `double`, in body id order (world.for_each_body).
 /// Equal states hash equal; a change of one bit in any component changes the hash (up to FNV's
-/// collisions). Works for any world type with body_count() and state(id).
+/// collisions). Works for any world type with for_each_body(f) and state(id).
 template <typename W>
 [[nodiscard]] std::uint64_t state_hash(const W& world) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64-bit offset basis
@@ -23,15 +23,15 @@ template <typename W>
     std::memcpy(bytes, &value, sizeof(double));
     for (const unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;  // FNV-1a 64-bit prime
   };
-  for (std::size_t i = 0; i < world.body_count(); ++i) {
-    const auto& s = world.state(static_cast<BodyId>(i));
+  world.for_each_body([&](const auto id) {
+    const auto& s = world.state(id);
     for (int k = 0; k < 3; ++k) add(static_cast<double>(s.x_world[k]));
     const auto& R = s.orientation;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) add(static_cast<double>(R(r, c)));
     for (int k = 0; k < 3; ++k) add(static_cast<double>(s.p_world[k]));
     for (int k = 0; k < 3; ++k) add(static_cast<double>(s.L_world[k]));
-  }
+  });
   return h;
 }
 

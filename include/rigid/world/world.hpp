@@ -31,7 +31,8 @@
 /// The velocity-first order (3 before 5) is what makes resting contact exact: gravity's kick is
 /// cancelled by the contact impulse before it can move the body into the ground (GBF 2003 §3).
 ///
-/// Bodies are referred to by ids, indices that stay valid for the life of the world.
+/// Bodies are referred to by ids (world/body_id.hpp) that know when they are stale: a removed
+/// body's id is refused, even once its slot holds a new body.
 
 #include <algorithm>
 #include <cmath>
@@ -50,6 +51,7 @@
 #include "rigid/integrate/semi_implicit_euler.hpp"
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/world/body.hpp"
+#include "rigid/world/body_id.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/no_contacts.hpp"
 #include "rigid/world/settings.hpp"
@@ -106,36 +108,38 @@ class World {
     sleep_.reserve(bodies);
   }
 
-  /// Adds the body d describes and returns its id (0, 1, ... in order). Throws InvalidArgument,
-  /// naming the body, for a non-finite or invalid pose or velocity, an angular velocity given in
-  /// both frames, an invalid material, a dynamic body without mass properties or with a
-  /// half-space, or a fixed body that moves.
+  /// Adds the body d describes and returns its id. Throws InvalidArgument, naming the body,
+  /// for a non-finite or invalid pose or velocity, an angular velocity given in both frames,
+  /// an invalid material, a dynamic body without mass properties or with a half-space, or a
+  /// fixed body that moves; the world is then unchanged. Bodies may be added between any two
+  /// steps; a new body takes the slot of the last one removed, with a new generation.
   BodyId add_body(const BodyDesc<T>& d) {
+    const std::size_t n = store_.count();  // the new body, in the messages
     if (!d.position.allFinite() || !d.orientation.allFinite() || !d.velocity.allFinite() ||
         !d.angular_velocity_world.allFinite() || !d.angular_velocity_body.allFinite())
-      throw InvalidArgument(detail::concat("body ", store_.size(), ": non-finite initial pose or velocity"));
+      throw InvalidArgument(detail::concat("body ", n, ": non-finite initial pose or velocity"));
     if (d.angular_velocity_world != Vec3<T>::Zero() && d.angular_velocity_body != Vec3<T>::Zero())
-      throw InvalidArgument(detail::concat("body ", store_.size(), ": angular velocity given in both frames (world ",
+      throw InvalidArgument(detail::concat("body ", n, ": angular velocity given in both frames (world ",
                                            d.angular_velocity_world.transpose(), ", body ",
                                            d.angular_velocity_body.transpose(), "): give one"));
     require_valid_pose(Pose<T>{d.position, d.orientation}, "initial pose");
     require_valid(d.material);
     if (d.type == BodyType::dynamic && !d.mass)
-      throw InvalidArgument(detail::concat("body ", store_.size(), ": a dynamic body needs mass properties"));
+      throw InvalidArgument(detail::concat("body ", n, ": a dynamic body needs mass properties"));
     if (d.shape && d.type == BodyType::dynamic && !is_bounded(*d.shape))
-      throw InvalidArgument(detail::concat("body ", store_.size(), ": a half-space can only be fixed or kinematic"));
+      throw InvalidArgument(detail::concat("body ", n, ": a half-space can only be fixed or kinematic"));
     const Vec3<T> w_world = d.angular_velocity_world + d.orientation * d.angular_velocity_body;
     if (d.type == BodyType::fixed && (d.velocity != Vec3<T>::Zero() || w_world != Vec3<T>::Zero()))
-      throw InvalidArgument(detail::concat("body ", store_.size(), ": a fixed body cannot move"));
-    const auto id = static_cast<BodyId>(store_.size());
-    BodyRecord<T> b;
-    b.type = d.type;
-    b.material = d.material;
-    b.filter = d.filter;
+      throw InvalidArgument(detail::concat("body ", n, ": a fixed body cannot move"));
     // Fixed and kinematic bodies carry unit mass properties so that their state stores the
-    // velocities as p = v and L = w; contacts see them as infinitely heavy.
-    b.mass = d.type == BodyType::dynamic ? *d.mass : MassProperties<T>::from_principal(T(1), Vec3<T>::Ones());
-    b.shape = d.shape;
+    // velocities as p = v and L = w; contacts see them as infinitely heavy. The shape is
+    // copy-constructed, not assigned: GCC 12 at -O3 warns (falsely) that an assigned shape
+    // variant's index may be uninitialised.
+    BodyRecord<T> b{.type = d.type,
+                    .mass = d.type == BodyType::dynamic ? *d.mass : MassProperties<T>::from_principal(T(1), Vec3<T>::Ones()),
+                    .shape = d.shape,
+                    .material = d.material,
+                    .filter = d.filter};
     if (d.shape) {
       b.half_space = !is_bounded(*d.shape);
       b.radius = std::holds_alternative<Sphere<T>>(*d.shape) ? std::get<Sphere<T>>(*d.shape).radius : T(0);
@@ -146,16 +150,62 @@ class World {
     s.orientation = d.orientation;
     s.p_world = b.mass.mass() * d.velocity;
     s.L_world = inertia_world(b.mass, s) * w_world;
+    const BodyIndex i = store_.add(std::move(b), s);
     if constexpr (D::enabled) {
-      if (d.shape) detector_.add(id, *d.shape);
+      if (d.shape) detector_.add(i, *d.shape);
     }
-    store_.add(std::move(b), s);
-    pairs_.add(id, store_.records.back(), store_.pose(id), settings_.broad_phase_margin);
-    return id;
+    pairs_.add(i, store_.records[i], store_.pose(i), settings_.broad_phase_margin);
+    return store_.id(i);
   }
 
-  /// The number of bodies added (ids are 0 to body_count() - 1).
-  [[nodiscard]] std::size_t body_count() const { return store_.size(); }
+  /// Removes body id between steps, with its contacts and their warm-start impulses; the
+  /// bodies it slept with, or that touched it, wake (an island that loses a body wakes as a
+  /// whole). Its id is stale from now on: every function refuses it. Throws InvalidArgument
+  /// for an id the world does not have, before anything changes.
+  void remove_body(BodyId id) {
+    const BodyIndex i = checked(id);
+    store_.wake_island(i);
+    // What it touched last step wakes: its support may be gone.
+    for (const auto& c : contact_cache_.cache())
+      if (c.a == i || c.b == i) store_.wake_island(c.a == i ? c.b : c.a);
+    if (store_.records[i].shape && !store_.records[i].half_space) pairs_.remove(store_.records[i]);
+    if constexpr (D::enabled) {
+      if (store_.records[i].shape) detector_.remove(i);
+    }
+    contact_cache_.forget(i);
+    contacts_.erase(std::remove_if(contacts_.begin(), contacts_.end(),
+                                   [i](const Contact<T>& c) { return c.body_a == i || c.body_b == i; }),
+                    contacts_.end());
+    store_.sort_awake();
+    store_.remove(i);
+  }
+
+  /// The number of bodies in the world (added and not removed).
+  [[nodiscard]] std::size_t body_count() const { return store_.count(); }
+  /// Every body's id, in slot order (the order of state_hash and of the contacts' indices).
+  [[nodiscard]] std::vector<BodyId> body_ids() const {
+    std::vector<BodyId> ids;
+    ids.reserve(store_.count());
+    for (std::size_t i = 0; i < store_.size(); ++i)
+      if (store_.alive(static_cast<BodyIndex>(i))) ids.push_back(store_.id(static_cast<BodyIndex>(i)));
+    return ids;
+  }
+  /// Calls f(BodyId) for every body, in slot order (as body_ids(), without allocating).
+  template <typename F>
+  void for_each_body(F&& f) const {
+    for (std::size_t i = 0; i < store_.size(); ++i)
+      if (store_.alive(static_cast<BodyIndex>(i))) f(store_.id(static_cast<BodyIndex>(i)));
+  }
+  /// Whether the world has body id (false once it was removed).
+  [[nodiscard]] bool contains(BodyId id) const {
+    return store_.alive(id.index) && store_.id(id.index) == id;
+  }
+  /// The id of the body in slot `index` (Contact::body_a, ContactConstraint::a ...); throws
+  /// InvalidArgument for an empty slot.
+  [[nodiscard]] BodyId id(BodyIndex index) const {
+    if (!store_.alive(index)) throw InvalidArgument(detail::concat("no body in slot ", index));
+    return store_.id(index);
+  }
   /// Body id's state: x_world (m), orientation R_wb, p_world (kg m/s), L_world (kg m^2/s).
   [[nodiscard]] const BodyState& state(BodyId id) const { return store_.states[checked(id)]; }
   /// How body id moves.
@@ -168,12 +218,13 @@ class World {
   [[nodiscard]] const Material<T>& material(BodyId id) const { return store_.records[checked(id)].material; }
   /// Velocity of body id's centre of mass, world frame (m/s).
   [[nodiscard]] Vec3<T> velocity(BodyId id) const {
-    const BodyRecord<T>& b = store_.records[checked(id)];
-    return store_.states[id].p_world * b.mass.inverse_mass();
+    const BodyIndex i = checked(id);
+    return store_.states[i].p_world * store_.records[i].mass.inverse_mass();
   }
   /// Body id's angular velocity, world frame (rad/s).
   [[nodiscard]] Vec3<T> angular_velocity(BodyId id) const {
-    return rigid::angular_velocity(store_.records[checked(id)].mass, store_.states[id]);
+    const BodyIndex i = checked(id);
+    return rigid::angular_velocity(store_.records[i].mass, store_.states[i]);
   }
   /// Body id's pose: its centre of mass (world, m) and R_wb.
   [[nodiscard]] Pose<T> pose(BodyId id) const { return store_.pose(checked(id)); }
@@ -185,9 +236,11 @@ class World {
   [[nodiscard]] const WorldSettings<T>& settings() const { return settings_; }
   /// What the last step did.
   [[nodiscard]] const StepDiagnostics<T>& diagnostics() const { return diagnostics_; }
-  /// The contacts detected at the start of the last step (n from body_b towards body_a).
+  /// The contacts detected at the start of the last step (n from body_b towards body_a; the
+  /// bodies by index: id(index) gives their ids).
   [[nodiscard]] const std::vector<Contact<T>>& contacts() const { return contacts_; }
-  /// The solver's constraints of the last step, with their accumulated impulses.
+  /// The solver's constraints of the last step, with their accumulated impulses (bodies by
+  /// index, as contacts()).
   [[nodiscard]] const std::vector<ContactConstraint<T>>& constraints() const { return contact_cache_.cache(); }
   /// The exact-time impacts of the last step, in the order they were resolved.
   [[nodiscard]] const std::vector<Impact<T>>& impacts() const { return impacts_; }
@@ -199,38 +252,39 @@ class World {
   }
   /// Gives body id the material m (validated: require_valid); drops its static friction anchors.
   void set_material(BodyId id, const Material<T>& m) {
-    checked(id);
+    const BodyIndex i = checked(id);
     require_valid(m);
-    store_.records[id].material = m;
-    contact_cache_.drop_anchors(id);
+    store_.records[i].material = m;
+    contact_cache_.drop_anchors(i);
   }
   /// World-frame velocities: v of the centre of mass (m/s) and w (rad/s); wakes the body. For a
   /// kinematic body this is its prescribed motion. Throws InvalidArgument for a fixed body or
   /// a non-finite velocity.
   void set_velocity(BodyId id, const Vec3<T>& v, const Vec3<T>& w) {
-    BodyRecord<T>& b = store_.records[checked(id)];
+    const BodyIndex i = checked(id);
+    const BodyRecord<T>& b = store_.records[i];
     if (!v.allFinite() || !w.allFinite())
       throw InvalidArgument(detail::concat("body ", id, ": non-finite velocity ", v.transpose(), " / ", w.transpose()));
     if (b.type == BodyType::fixed) throw InvalidArgument(detail::concat("body ", id, " is fixed: it cannot move"));
-    store_.states[id].p_world = b.mass.mass() * v;
-    store_.states[id].L_world = inertia_world(b.mass, store_.states[id]) * w;
-    contact_cache_.drop_anchors(id);
-    wake(id);
+    store_.wake_island(i);
+    store_.states[i].p_world = b.mass.mass() * v;
+    store_.states[i].L_world = inertia_world(b.mass, store_.states[i]) * w;
+    contact_cache_.drop_anchors(i);
   }
   /// Moves body id's centre of mass to x (world, m) and its orientation to R (R_wb), keeping
   /// its velocities; wakes it. Throws InvalidArgument for a fixed body or an invalid pose.
   void set_pose(BodyId id, const Vec3<T>& x, const Mat3<T>& R) {
-    checked(id);
+    const BodyIndex i = checked(id);
     require_valid_pose(Pose<T>{x, R}, detail::concat("pose of body ", id));
-    if (store_.records[id].type == BodyType::fixed)
+    if (store_.records[i].type == BodyType::fixed)
       throw InvalidArgument(detail::concat("body ", id, " is fixed: it cannot move"));
     // L = I w must keep w: re-express it with the new orientation.
     const Vec3<T> w = angular_velocity(id);
-    store_.states[id].x_world = x;
-    store_.states[id].orientation = R;
-    store_.states[id].L_world = inertia_world(store_.records[id].mass, store_.states[id]) * w;
-    contact_cache_.drop_anchors(id);
-    wake(id);
+    store_.wake_island(i);
+    store_.states[i].x_world = x;
+    store_.states[i].orientation = R;
+    store_.states[i].L_world = inertia_world(store_.records[i].mass, store_.states[i]) * w;
+    contact_cache_.drop_anchors(i);
   }
 
   /// The force f (N) at the centre of mass. Loads for the next step only (cleared after it),
@@ -240,21 +294,23 @@ class World {
   /// The force f (N) at point_world (world, m): f on the centre of mass and the torque
   /// (point_world - x_world) x f.
   void apply_force_at_point(BodyId id, const Vec3<T>& f, const Vec3<T>& point_world) {
-    BodyRecord<T>& b = store_.records[checked(id)];
+    const BodyIndex i = checked(id);
+    BodyRecord<T>& b = store_.records[i];
     if (!f.allFinite() || !point_world.allFinite())
       throw InvalidArgument(detail::concat("body ", id, ": non-finite force ", f.transpose(), " at ", point_world.transpose()));
     if (b.type != BodyType::dynamic) throw InvalidArgument(detail::concat("body ", id, " is ", name(b.type), ": forces do not move it"));
+    store_.wake_island(i);
     b.force += f;
-    b.torque += (point_world - store_.states[id].x_world).cross(f);
-    wake(id);
+    b.torque += (point_world - store_.states[i].x_world).cross(f);
   }
   /// The torque tau (N m, world frame) about the centre of mass.
   void apply_torque(BodyId id, const Vec3<T>& tau) {
-    BodyRecord<T>& b = store_.records[checked(id)];
+    const BodyIndex i = checked(id);
+    BodyRecord<T>& b = store_.records[i];
     if (!tau.allFinite()) throw InvalidArgument(detail::concat("body ", id, ": non-finite torque ", tau.transpose()));
     if (b.type != BodyType::dynamic) throw InvalidArgument(detail::concat("body ", id, " is ", name(b.type), ": torques do not move it"));
+    store_.wake_island(i);
     b.torque += tau;
-    wake(id);
   }
   /// Wakes body id with its whole island (every body it slept with) and restarts their time
   /// to sleep; restarts an awake body's time to sleep.
@@ -266,14 +322,16 @@ class World {
   [[nodiscard]] T kinetic_energy() const {
     T e = 0;
     for (std::size_t i = 0; i < store_.size(); ++i)
-      if (store_.records[i].type == BodyType::dynamic) e += rigid::kinetic_energy(store_.records[i].mass, store_.states[i]);
+      if (store_.alive(BodyIndex(i)) && store_.records[i].type == BodyType::dynamic)
+        e += rigid::kinetic_energy(store_.records[i].mass, store_.states[i]);
     return e;
   }
   /// Gravity's potential energy now, the sum of -m g.x over dynamic bodies (J; zero at the origin).
   [[nodiscard]] T potential_energy() const {
     T e = 0;
     for (std::size_t i = 0; i < store_.size(); ++i)
-      if (store_.records[i].type == BodyType::dynamic) e -= store_.records[i].mass.mass() * settings_.gravity.dot(store_.states[i].x_world);
+      if (store_.alive(BodyIndex(i)) && store_.records[i].type == BodyType::dynamic)
+        e -= store_.records[i].mass.mass() * settings_.gravity.dot(store_.states[i].x_world);
     return e;
   }
 
@@ -289,7 +347,7 @@ class World {
     // here, naming the body, before anything changes (the contact solver would otherwise
     // carry the NaN to a neighbour, which the check at the end of the step names instead).
     // Only awake bodies carry loads: applying one wakes the body.
-    for (const BodyId i : store_.awake())
+    for (const BodyIndex i : store_.awake())
       if (!store_.records[i].force.allFinite() || !store_.records[i].torque.allFinite())
         throw NumericalError(detail::concat("body ", i, ": the loads applied for this step sum to a non-finite force (",
                                             store_.records[i].force.transpose(), ") or torque (", store_.records[i].torque.transpose(),
@@ -297,8 +355,8 @@ class World {
     // 0. the copy a failed step restores: the states of the bodies that move (a body woken
     //    within the step is logged by the store as it wakes)
     backup_.clear();
-    for (const BodyId i : store_.awake()) backup_.emplace_back(i, store_.states[i]);
-    for (const BodyId i : store_.kinematic()) backup_.emplace_back(i, store_.states[i]);
+    for (const BodyIndex i : store_.awake()) backup_.emplace_back(i, store_.states[i]);
+    for (const BodyIndex i : store_.kinematic()) backup_.emplace_back(i, store_.states[i]);
     store_.begin_wake_log();
     try {
       advance(h);
@@ -335,10 +393,8 @@ class World {
   [[nodiscard]] T measure_max_penetration() { return measure_contacts().max_penetration; }
 
  private:
-  BodyId checked(BodyId id) const {
-    if (id >= store_.size()) throw InvalidArgument(detail::concat("unknown body id ", id, " (the world has ", store_.size(), " bodies)"));
-    return id;
-  }
+  // The slot of body id; InvalidArgument names an id the world does not have, or a stale one.
+  BodyIndex checked(BodyId id) const { return store_.index(id); }
 
   // Stages 1-9 of the file comment. A throw leaves step() to restore the states.
   void advance(T h) {
@@ -354,17 +410,17 @@ class World {
     const T t0 = time_;
     flight_.begin({store_, settings_, integrator_, detector_, pairs_.boxes(),
                    impacts_scratch_});
-    stages::integrate_positions(store_, solve_.bodies(), h, [&](BodyId i) { flight_.fly(i, t0, h); });
+    stages::integrate_positions(store_, solve_.bodies(), h, [&](BodyIndex i) { flight_.fly(i, t0, h); });
     const T penetration_after = solve_.positions(store_, contact_cache_.constraints(), settings_);
     for (const auto& set : {&store_.awake(), &store_.kinematic()})
-      for (const BodyId i : *set)
+      for (const BodyIndex i : *set)
         if (!store_.states[i].all_finite())
           throw NumericalError(detail::concat("step from t = ", time_, " (h = ", h, ") made the state of body ", i,
                                             " non-finite; the world was left as it was"));
     contact_cache_.commit();
     contacts_.swap(found_);
     impacts_.swap(impacts_scratch_);
-    for (const BodyId i : store_.awake()) store_.records[i].force.setZero(), store_.records[i].torque.setZero();
+    for (const BodyIndex i : store_.awake()) store_.records[i].force.setZero(), store_.records[i].torque.setZero();
     time_ = t0 + h;
     if (settings_.sleeping) sleep_.update(store_, contact_cache_.cache(), settings_, h);
     diagnostics_ = diagnose_(store_, contacts_, contact_cache_.cache(), impacts_, settings_, time_,
@@ -376,10 +432,10 @@ class World {
   D detector_;
   T time_ = 0;
   BodyStore<T> store_;
-  std::vector<std::pair<BodyId, BodyState>> backup_;  // step 0's copy of the moving bodies
+  std::vector<std::pair<BodyIndex, BodyState>> backup_;  // step 0's copy of the moving bodies
   stages::PairFinder<T> pairs_;
   std::vector<Contact<T>> contacts_, found_;       // last step's, this step's
-  std::vector<BodyId> woken_;                      // the bodies stage 1 woke
+  std::vector<BodyIndex> woken_;                     // the bodies stage 1 woke
   stages::ContactCache<T> contact_cache_;
   stages::ContactSolve<T> solve_;
   stages::FreeFlight<T, I, D> flight_;

@@ -27,15 +27,18 @@
 
 namespace rigid::stages {
 
+/// Stage 2 (the file comment): this step's constraints and the cache of last step's.
 template <Scalar T>
 class ContactCache {
  public:
+  /// Room for this many contacts, so that a step does not allocate.
   void reserve(std::size_t contacts) {
     constraints_.reserve(contacts);
     cache_.reserve(contacts);
   }
 
-  // Builds constraints_ from found, inheriting impulses from cache_ (last step's).
+  /// This step's constraints from the contacts `found` (sorted by pair), each anchored on its
+  /// bodies and inheriting the impulses of its match in last step's constraints.
   void build(const std::vector<Contact<T>>& found, const BodyStore<T>& store, const WorldSettings<T>& settings) {
     constraints_.clear();
     std::size_t old = 0;
@@ -97,10 +100,10 @@ class ContactCache {
     }
   }
 
-  // The friction rows' targets from the static friction anchors (WorldSettings::
-  // friction_anchor_distance), on the constraint that carries each pair's friction; a pair
-  // without a live anchor gets one at its friction point, target 0. Call after
-  // prepare_friction.
+  /// The friction rows' targets from the static friction anchors (WorldSettings::
+  /// friction_anchor_distance), on the constraint that carries each pair's friction (`starts`:
+  /// the manifolds' first constraints); a pair without a live anchor gets one at its friction
+  /// point, target 0. Call after ContactSolver::prepare_friction.
   void anchor_friction(const std::vector<SolverBody<T>>& bodies, const std::vector<std::uint32_t>& starts,
                       const WorldSettings<T>& settings, T h) {
     if (!(settings.friction_anchor_distance > T(0))) return;
@@ -139,23 +142,23 @@ class ContactCache {
     }
   }
 
-  // After a body is moved, its velocity set or its material changed by hand, its pairs start
-  // sticking afresh.
-  void drop_anchors(BodyId id) {
+  /// After a body is moved, its velocity set or its material changed by hand, its pairs start
+  /// sticking afresh.
+  void drop_anchors(BodyIndex id) {
     for (auto& c : cache_)
       if (c.a == id || c.b == id) c.anchored = false;
   }
 
-  // A contact's anchor on body i (see ContactConstraint::local_a): the surface point itself,
-  // or for a round surface, whose points under a rolling contact change every step, the core
-  // point under it and the radius: a sphere's centre, a capsule's axis point; a cylinder's axis
-  // point for a contact on its side (the outward normal `out`, from i towards the other body,
-  // orthogonal to the axis) and a cap's centre for one on a rim (out tilted against the axis;
-  // rim = true). A cap lying flat keeps its material points: a flat face does not roll.
-  // Anchored on its material rim points a rolling cylinder measured the lift of the point that
-  // had rolled up, r (1 - cos(w h)), and kept that much penetration under the point that had
-  // rolled down.
-  static void anchor(const BodyStore<T>& store, BodyId i, const Vec3<T>& surface_world, const Vec3<T>& out, Vec3<T>& local, T& round, bool& rim) {
+  /// A contact's anchor on body i (see ContactConstraint::local_a): the surface point itself,
+  /// or for a round surface, whose points under a rolling contact change every step, the core
+  /// point under it and the radius: a sphere's centre, a capsule's axis point; a cylinder's axis
+  /// point for a contact on its side (the outward normal `out`, from i towards the other body,
+  /// orthogonal to the axis) and a cap's centre for one on a rim (out tilted against the axis;
+  /// rim = true). A cap lying flat keeps its material points: a flat face does not roll.
+  /// Anchored on its material rim points a rolling cylinder measured the lift of the point that
+  /// had rolled up, r (1 - cos(w h)), and kept that much penetration under the point that had
+  /// rolled down.
+  static void anchor(const BodyStore<T>& store, BodyIndex i, const Vec3<T>& surface_world, const Vec3<T>& out, Vec3<T>& local, T& round, bool& rim) {
     const auto& s = store.states[i];
     local = s.orientation.transpose() * (surface_world - s.x_world);
     round = T(0);
@@ -193,6 +196,13 @@ class ContactCache {
         rim = true;
       }
     }
+  }
+
+  /// Drops every cached constraint of body i (removed: a body that takes its slot must not
+  /// inherit its impulses).
+  void forget(BodyIndex i) {
+    cache_.erase(std::remove_if(cache_.begin(), cache_.end(), [i](const ContactConstraint<T>& c) { return c.a == i || c.b == i; }),
+                 cache_.end());
   }
 
   /// This step's constraints become the cache the next step matches against.

@@ -18,8 +18,11 @@ namespace rigid::stages {
 struct ContactLevelScratch {
   static constexpr std::uint32_t none = 0xffffffffu;  ///< no local number
   std::vector<std::uint32_t> local;  ///< by body index: its local number, or none
-  std::vector<std::uint32_t> start, fill;
-  std::vector<BodyId> bodies, adjacent, queue;
+  std::vector<std::uint32_t> start;            ///< by local number: its first entry in adjacent
+  std::vector<std::uint32_t> fill;             ///< scratch of the adjacency's construction
+  std::vector<BodyIndex> bodies;               ///< by local number: the body
+  std::vector<BodyIndex> adjacent;             ///< the neighbours of each body, by start
+  std::vector<BodyIndex> queue;                ///< the breadth-first search's queue
 };
 
 /// Writes level[i] for every body i a constraint reaches (the file comment); other entries
@@ -31,7 +34,7 @@ void contact_levels(const std::vector<ContactConstraint<T>>& constraints, const 
   if (scratch.local.size() < bodies.size()) scratch.local.resize(bodies.size(), ContactLevelScratch::none);
   scratch.bodies.clear();
   for (const auto& c : constraints)
-    for (const BodyId i : {c.a, c.b})
+    for (const BodyIndex i : {c.a, c.b})
       if (scratch.local[i] == ContactLevelScratch::none) scratch.local[i] = static_cast<std::uint32_t>(scratch.bodies.size()), scratch.bodies.push_back(i);
   const std::size_t m = scratch.bodies.size();
   scratch.start.assign(m + 1, 0);
@@ -44,20 +47,20 @@ void contact_levels(const std::vector<ContactConstraint<T>>& constraints, const 
     scratch.adjacent[scratch.fill[scratch.local[c.b]]++] = c.a;
   }
   scratch.queue.clear();
-  for (const BodyId i : scratch.bodies) {
+  for (const BodyIndex i : scratch.bodies) {
     level[i] = -1;
     if (bodies[i].dyn.inv_mass == T(0)) level[i] = 0, scratch.queue.push_back(i);
   }
   // Breadth first: a body's level is its distance, whatever the order of the search.
   for (std::size_t q = 0; q < scratch.queue.size(); ++q) {
-    const BodyId u = scratch.queue[q];
+    const BodyIndex u = scratch.queue[q];
     const std::uint32_t lu = scratch.local[u];
     for (std::uint32_t k = scratch.start[lu]; k < scratch.start[lu + 1]; ++k) {
-      const BodyId v = scratch.adjacent[k];
+      const BodyIndex v = scratch.adjacent[k];
       if (level[v] < 0 && bodies[v].dyn.inv_mass > T(0)) level[v] = level[u] + 1, scratch.queue.push_back(v);
     }
   }
-  for (const BodyId i : scratch.bodies) scratch.local[i] = ContactLevelScratch::none;
+  for (const BodyIndex i : scratch.bodies) scratch.local[i] = ContactLevelScratch::none;
 }
 
 }  // namespace rigid::stages

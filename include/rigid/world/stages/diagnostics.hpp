@@ -24,6 +24,8 @@ namespace rigid::stages {
 template <Scalar T>
 class Diagnostics {
  public:
+  /// The step's diagnostics, at world time `time`, with the deepest penetration the position
+  /// projection left (m).
   [[nodiscard]] StepDiagnostics<T> operator()(const BodyStore<T>& store, const std::vector<Contact<T>>& contacts,
                                               const std::vector<ContactConstraint<T>>& constraints,
                                               const std::vector<Impact<T>>& impacts, const WorldSettings<T>& settings,
@@ -33,13 +35,13 @@ class Diagnostics {
     if (store.sleep_changes() != changes_seen_ || settings.gravity != gravity_seen_) {
       sleeping_potential_ = T(0);
       for (std::size_t i = 0; i < store.size(); ++i)
-        if (store.records[i].sleeping)
+        if (store.alive(BodyIndex(i)) && store.records[i].sleeping)
           sleeping_potential_ -= store.records[i].mass.mass() * settings.gravity.dot(store.states[i].x_world);
       changes_seen_ = store.sleep_changes();
       gravity_seen_ = settings.gravity;
     }
     d.potential_energy = sleeping_potential_;
-    for (const BodyId i : store.awake()) {
+    for (const BodyIndex i : store.awake()) {
       const BodyRecord<T>& b = store.records[i];
       const auto& s = store.states[i];
       d.kinetic_energy += rigid::kinetic_energy(b.mass, s);

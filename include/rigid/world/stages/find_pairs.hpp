@@ -32,6 +32,7 @@
 
 namespace rigid::stages {
 
+/// Stage 1a (the file comment): the AABB tree, each body's box, and the pairs.
 template <Scalar T>
 class PairFinder {
  public:
@@ -44,12 +45,18 @@ class PairFinder {
   }
 
   /// Body i was just added with this record and state: its box and leaf (half-spaces: none).
-  void add(BodyId i, BodyRecord<T>& b, const Pose<T>& pose, T margin) {
+  void add(BodyIndex i, BodyRecord<T>& b, const Pose<T>& pose, T margin) {
     if (boxes_.size() <= i) boxes_.resize(i + 1);
     if (b.shape && !b.half_space) {
       boxes_[i] = world_aabb(*b.shape, pose, margin);
       b.proxy = tree_.insert(boxes_[i], i, b.filter);
     }
+  }
+
+  /// A body with a bounded shape leaves the tree (remove_body).
+  void remove(BodyRecord<T>& b) {
+    tree_.remove(b.proxy);
+    b.proxy = ProxyId{};
   }
 
   /// The pairs of the file comment (measure_only: every pair that can touch, sleeping included).
@@ -59,18 +66,18 @@ class PairFinder {
     moving_.clear();
     if (measure_only) {
       for (std::size_t i = 0; i < store.size(); ++i)
-        if (store.records[i].type != BodyType::fixed) moving_.push_back(static_cast<BodyId>(i));
+        if (store.alive(BodyIndex(i)) && store.records[i].type != BodyType::fixed) moving_.push_back(BodyIndex(i));
     } else {
       std::merge(store.awake().begin(), store.awake().end(), store.kinematic().begin(), store.kinematic().end(),
                  std::back_inserter(moving_));
     }
-    for (const BodyId i : moving_) {
+    for (const BodyIndex i : moving_) {
       const BodyRecord<T>& b = store.records[i];
       if (!b.shape || b.half_space) continue;
       boxes_[i] = world_aabb(*b.shape, store.pose(i), margins.box(i));
       tree_.move(b.proxy, boxes_[i], Vec3<T>(margins.h * b.mass.inverse_mass() * store.states[i].p_world));
     }
-    auto keep = [&](BodyId p, BodyId q) {
+    auto keep = [&](BodyIndex p, BodyIndex q) {
       const bool dyn = store.records[p].type == BodyType::dynamic || store.records[q].type == BodyType::dynamic;
       return dyn && (measure_only || store.active(p) || store.active(q));
     };
@@ -79,12 +86,12 @@ class PairFinder {
     // box overlaps, tens in a pile) costs about what 64 fat pairs of the list search do.
     constexpr std::size_t query_cost = 64;
     if (!measure_only && moving_.size() * query_cost < tree_.pairs().size() + tree_.pending()) {
-      for (const BodyId i : moving_) {
+      for (const BodyIndex i : moving_) {
         const BodyRecord<T>& b = store.records[i];
         if (!b.shape || b.half_space || !store.active(i)) continue;
         tree_.query(
             boxes_[i],
-            [&](ProxyId, BodyId j) {
+            [&](ProxyId, BodyIndex j) {
               // A pair of two moving bodies is found from both: kept from the smaller index.
               if (j == i || (store.active(j) && j < i)) return;
               if (overlap(boxes_[i], boxes_[j]) && keep(i, j))
@@ -96,12 +103,12 @@ class PairFinder {
       for (const CandidatePair& pr : tree_.update_pairs())
         if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
     }
-    for (const BodyId hs : store.half_spaces()) {
+    for (const BodyIndex hs : store.half_spaces()) {
       const Pose<T> ph = store.pose(hs);
       const auto& plane = std::get<HalfSpace<T>>(*store.records[hs].shape);
       const Vec3<T> nw = ph.rotation * plane.normal;
       const T off = plane.offset + nw.dot(ph.position);
-      const auto test = [&](BodyId i) {
+      const auto test = [&](BodyIndex i) {
         const BodyRecord<T>& b = store.records[i];
         if (b.shape && !b.half_space && keep(i, hs) && filters_accept(b.filter, store.records[hs].filter) &&
             touches_half_space(boxes_[i], nw, off))
@@ -109,9 +116,10 @@ class PairFinder {
       };
       // A half-space at rest pairs with moving bodies only; a moving one with every body.
       if (measure_only || store.active(hs)) {
-        for (std::size_t i = 0; i < store.size(); ++i) test(static_cast<BodyId>(i));
+        for (std::size_t i = 0; i < store.size(); ++i)
+          if (store.alive(BodyIndex(i))) test(BodyIndex(i));
       } else {
-        for (const BodyId i : moving_) test(i);
+        for (const BodyIndex i : moving_) test(i);
       }
     }
     std::sort(pairs_.begin(), pairs_.end());
@@ -121,21 +129,21 @@ class PairFinder {
   /// The pairs of bodies woken within the step, woken[from..] (ascending; woken[..from] were
   /// handed in before), that find() did not see: those with a body neither moving at find()
   /// nor woken before. Their boxes stay those they fell asleep with, which find() used too.
-  const std::vector<CandidatePair>& find_woken(const BodyStore<T>& store, const std::vector<BodyId>& woken,
+  const std::vector<CandidatePair>& find_woken(const BodyStore<T>& store, const std::vector<BodyIndex>& woken,
                                                std::size_t from) {
     if (batch_.size() < store.size()) batch_.resize(store.size(), 0);
     ++batches_;
     for (std::size_t k = from; k < woken.size(); ++k) batch_[woken[k]] = batches_;
     // find() saw every pair with a body moving then: a body active now that was not woken.
-    const auto seen_by_find = [&](BodyId j) { return batch_[j] == 0 && store.active(j); };
+    const auto seen_by_find = [&](BodyIndex j) { return batch_[j] == 0 && store.active(j); };
     more_.clear();
     for (std::size_t k = from; k < woken.size(); ++k) {
-      const BodyId i = woken[k];
+      const BodyIndex i = woken[k];
       const BodyRecord<T>& b = store.records[i];
       if (!b.shape || b.half_space) continue;
       tree_.query(
           boxes_[i],
-          [&](ProxyId, BodyId j) {
+          [&](ProxyId, BodyIndex j) {
             if (j == i || seen_by_find(j) || (batch_[j] != 0 && batch_[j] < batches_) ||
                 (batch_[j] == batches_ && j < i))
               return;
@@ -143,7 +151,7 @@ class PairFinder {
             if (overlap(boxes_[i], boxes_[j])) more_.push_back(i < j ? CandidatePair{i, j} : CandidatePair{j, i});
           },
           b.filter);
-      for (const BodyId hs : store.half_spaces()) {
+      for (const BodyIndex hs : store.half_spaces()) {
         if (store.active(hs)) continue;  // find() tested it against every body
         const Pose<T> ph = store.pose(hs);
         const auto& plane = std::get<HalfSpace<T>>(*store.records[hs].shape);
@@ -158,8 +166,8 @@ class PairFinder {
   }
 
   /// Forgets the bodies find_woken() was given (the end of the step's stage 1).
-  void end_woken(const std::vector<BodyId>& woken) {
-    for (const BodyId i : woken) batch_[i] = 0;
+  void end_woken(const std::vector<BodyIndex>& woken) {
+    for (const BodyIndex i : woken) batch_[i] = 0;
     batches_ = 0;
   }
 
@@ -169,7 +177,7 @@ class PairFinder {
  private:
   AabbTree<T> tree_;
   std::vector<Aabb<T>> boxes_;
-  std::vector<BodyId> moving_;
+  std::vector<BodyIndex> moving_;
   std::vector<CandidatePair> pairs_, more_;
   std::vector<std::uint32_t> batch_;  // by body: the find_woken() call that woke it (0: none)
   std::uint32_t batches_ = 0;

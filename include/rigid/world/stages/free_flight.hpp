@@ -46,19 +46,21 @@ namespace stages {
 /// What free flight reads and writes of the world, bound for one step (begin()).
 template <Scalar T, typename I, typename D>
 struct FlightWorld {
-  BodyStore<T>& store;
-  const WorldSettings<T>& settings;
-  I& integrator;
-  D& detector;
+  BodyStore<T>& store;               ///< the bodies
+  const WorldSettings<T>& settings;  ///< exact_toi, max_impacts_per_step, restitution threshold
+  I& integrator;                     ///< moves a free body
+  D& detector;                       ///< the separation queries of conservative advancement
   const std::vector<Aabb<T>>& boxes;       ///< each body's box
   std::vector<Impact<T>>& impacts;         ///< the step's impacts, appended to
 };
 
+/// Stage 5 for the bodies with no contact (the file comment).
 template <Scalar T, typename I, typename D>
 class FreeFlight {
   using State = typename BodyStore<T>::State;
 
  public:
+  /// Room for this many target bodies.
   void reserve(std::size_t bodies) { targets_.reserve(bodies); }
 
   /// Binds the world for this step and collects the fixed bodies a free body may hit.
@@ -68,11 +70,11 @@ class FreeFlight {
   }
 
   /// Body id, with no contact this step, from t0 to t0 + h (begin() first).
-  void fly(BodyId id, T t0, T h) { free_flight(id, t0, h); }
+  void fly(BodyIndex id, T t0, T h) { free_flight(id, t0, h); }
 
  private:
   // A body with no contact this step: the integrator, between exact impacts if enabled.
-  void free_flight(BodyId id, T t0, T h) {
+  void free_flight(BodyIndex id, T t0, T h) {
     BodyRecord<T>& b = world_->store.records[id];
     State& s = world_->store.states[id];
     const detail::ConstantLoad<T> load{Wrench<T>{b.mass.mass() * world_->settings.gravity + b.force, b.torque}};
@@ -94,10 +96,10 @@ class FreeFlight {
       const Vec3<T> a = b.mass.inverse_mass() * load.load.force;
       const Vec3<T> v0 = s.p_world * b.mass.inverse_mass();
       T best = std::numeric_limits<T>::infinity();
-      BodyId hit = 0;
+      BodyIndex hit = 0;
       Vec3<T> hit_n = Vec3<T>::Zero();
       if (b.radius != T(0)) {
-        for (const BodyId hs : world_->store.half_spaces()) {
+        for (const BodyIndex hs : world_->store.half_spaces()) {
           if (world_->store.records[hs].type != BodyType::fixed || !filters_accept(b.filter, world_->store.records[hs].filter)) continue;
           const auto& plane = std::get<HalfSpace<T>>(*world_->store.records[hs].shape);
           const Vec3<T> nw = world_->store.states[hs].orientation * plane.normal;
@@ -144,7 +146,7 @@ class FreeFlight {
       resolve_impact(A, ra, B, rb, hit_n, e, combine_friction(b.material, world_->store.records[hit].material));
       s.p_world = b.mass.mass() * A.v;
       s.L_world = inertia_world(b.mass, s) * A.w;
-      world_->impacts.push_back({id, hit, t0 + done, -vn});
+      world_->impacts.push_back({world_->store.id(id), world_->store.id(hit), t0 + done, -vn});
       if (e == T(0)) {  // a plastic touch-down: the contact solver takes over next step
         if (h - done > T(0)) world_->integrator.step(s, b.mass, t0 + done, h - done, load);
         return;
@@ -173,7 +175,7 @@ class FreeFlight {
 
   struct ToiHit {
     T time = std::numeric_limits<T>::infinity();  // from the start of the search
-    BodyId other = 0;
+    BodyIndex other = 0;
     bool touching = false;  // false: time is only a safe time (the iteration guard stopped it)
     Vec3<T> normal = Vec3<T>::UnitZ();  // from the fixed body towards the moving one
   };
@@ -183,7 +185,7 @@ class FreeFlight {
     targets_.clear();
     targets_.assign(world_->store.fixed_bounded().begin(), world_->store.fixed_bounded().end());
     bounded_targets_ = targets_.size();
-    for (const BodyId i : world_->store.half_spaces())
+    for (const BodyIndex i : world_->store.half_spaces())
       if (world_->store.records[i].type == BodyType::fixed) targets_.push_back(i);
   }
 
@@ -195,7 +197,7 @@ class FreeFlight {
   // the advancement). Callers ask with a margin of at least 2 tol, so that "nothing reported"
   // never reads as touching. The nearest contact's normal goes to *normal. The contacts stay in
   // contacts_.
-  T separation_at(BodyId id, const State& q, BodyId other, T margin, Vec3<T>* normal) {
+  T separation_at(BodyIndex id, const State& q, BodyIndex other, T margin, Vec3<T>* normal) {
     contacts_.clear();
     world_->detector.append(id, Pose<T>{q.x_world, q.orientation}, other, world_->store.pose(other), contacts_, margin);
     T d = margin;
@@ -210,7 +212,7 @@ class FreeFlight {
   }
 
   // The same for the state a step of tau from body id's current one reaches (left in q).
-  T separation_after(BodyId id, T t, T tau, const detail::ConstantLoad<T>& load, BodyId other, T margin, State& q,
+  T separation_after(BodyIndex id, T t, T tau, const detail::ConstantLoad<T>& load, BodyIndex other, T margin, State& q,
                      Vec3<T>* normal) {
     q = world_->store.states[id];
     if (tau > T(0)) world_->integrator.step(q, world_->store.records[id].mass, t, tau, load);
@@ -220,7 +222,7 @@ class FreeFlight {
   // Whether the body, touching `other` now (contacts in contacts_), moves into it at any of
   // the touching points: then the impact is now; otherwise the pair is leaving (e.g. it has just
   // bounced) and is skipped for the rest of the step.
-  [[nodiscard]] bool approaching_now(BodyId id, const State& q) const {
+  [[nodiscard]] bool approaching_now(BodyIndex id, const State& q) const {
     const BodyRecord<T>& b = world_->store.records[id];
     const Vec3<T> v = q.p_world * b.mass.inverse_mass();
     const Vec3<T> w = rigid::angular_velocity(b.mass, q);
@@ -240,7 +242,7 @@ class FreeFlight {
 
   // The first impact of free body id with any fixed body within [t, t + horizon], searched
   // only against the fixed bodies whose box overlaps the body's swept box.
-  ToiHit first_impact(BodyId id, T t, T horizon, const detail::ConstantLoad<T>& load) {
+  ToiHit first_impact(BodyIndex id, T t, T horizon, const detail::ConstantLoad<T>& load) {
     ToiHit first;
     if (!(horizon > T(0))) return first;
     const BodyRecord<T>& b = world_->store.records[id];
@@ -277,7 +279,7 @@ class FreeFlight {
     Aabb<T> swept{box0.lo.cwiseMin(box1.lo), box0.hi.cwiseMax(box1.hi)};
     swept.lo.array() -= grow;
     swept.hi.array() += grow;
-    for (const BodyId other : targets_) {
+    for (const BodyIndex other : targets_) {
       const BodyRecord<T>& o = world_->store.records[other];
       if (!filters_accept(b.filter, o.filter)) continue;
       if (o.half_space) {
@@ -303,7 +305,7 @@ class FreeFlight {
   }
 
   // Conservative advancement of body id towards the static `other` over [t, t + horizon].
-  ToiHit advance_to_contact(BodyId id, BodyId other, T t, T horizon, const detail::ConstantLoad<T>& load, T mu,
+  ToiHit advance_to_contact(BodyIndex id, BodyIndex other, T t, T horizon, const detail::ConstantLoad<T>& load, T mu,
                             T rho) {
     const State& s = world_->store.states[id];
     const T tol = toi_distance_tolerance;
@@ -372,7 +374,7 @@ class FreeFlight {
   // most toi_max_samples, beyond which that no longer holds), then bisection of the first
   // interval that ends overlapping, to 1e-9 of the horizon (the surfaces then overlap by at most
   // mu 1e-9 horizon). Two meshes (no inner radius) are not covered: no impact time.
-  ToiHit sample_to_contact(BodyId id, BodyId other, T t, T horizon, const detail::ConstantLoad<T>& load, T mu) {
+  ToiHit sample_to_contact(BodyIndex id, BodyIndex other, T t, T horizon, const detail::ConstantLoad<T>& load, T mu) {
     const BodyRecord<T>& b = world_->store.records[id];
     const T tol = toi_distance_tolerance;
     State q;
@@ -416,7 +418,7 @@ class FreeFlight {
   // leaves at -e times its approach speed (or toi_impulse_sweeps), then each point's Coulomb
   // friction within mu times its normal impulse. Records the Impact; returns e, or -1 if no
   // point approaches (a graze: nothing to do).
-  T impact_at_contacts(BodyId id, BodyId other, const Vec3<T>& n, T when) {
+  T impact_at_contacts(BodyIndex id, BodyIndex other, const Vec3<T>& n, T when) {
     const BodyRecord<T>& b = world_->store.records[id];
     State& s = world_->store.states[id];
     const T tol = toi_distance_tolerance;
@@ -481,7 +483,7 @@ class FreeFlight {
     }
     s.p_world = b.mass.mass() * A.v;
     s.L_world = inertia_world(b.mass, s) * A.w;
-    world_->impacts.push_back({id, other, when, approach});
+    world_->impacts.push_back({world_->store.id(id), world_->store.id(other), when, approach});
     return e;
   }
 
@@ -506,7 +508,7 @@ class FreeFlight {
   }
 
   std::optional<FlightWorld<T, I, D>> world_;
-  std::vector<BodyId> targets_;        // exact_toi: the fixed bodies, this step (bounded first)
+  std::vector<BodyIndex> targets_;        // exact_toi: the fixed bodies, this step (bounded first)
   std::size_t bounded_targets_ = 0;    // ... of which bounded
   std::vector<Contact<T>> contacts_;   // scratch of the separation queries
   std::vector<ImpactPoint> points_;    // the points of one impact

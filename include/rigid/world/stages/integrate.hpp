@@ -27,13 +27,13 @@ namespace rigid::stages {
 /// NumericalError it throws is re-thrown naming the body).
 template <Scalar T, typename Fly>
 void integrate_positions(BodyStore<T>& store, std::vector<SolverBody<T>>& bodies, T h, Fly&& fly) {
-  for (const BodyId i : store.kinematic()) {
+  for (const BodyIndex i : store.kinematic()) {
     auto& s = store.states[i];
     s.x_world += h * s.p_world;
     if (s.L_world != Vec3<T>::Zero()) s.orientation = so3_exp<T>(Vec3<T>(h * s.L_world)) * s.orientation;
     bodies[i].x = s.x_world, bodies[i].R = s.orientation;
   }
-  for (const BodyId i : store.awake()) {
+  for (const BodyIndex i : store.awake()) {
     BodyRecord<T>& b = store.records[i];
     auto& s = store.states[i];
     SolverBody<T>& sb = bodies[i];

@@ -15,12 +15,12 @@ namespace rigid::stages {
 /// The margins of one step (h, s) of a world's bodies.
 template <Scalar T>
 struct Margins {
-  const WorldSettings<T>& settings;
-  const BodyStore<T>& store;
-  T h;
+  const WorldSettings<T>& settings;  ///< the speculative distance, the touching margin, gravity
+  const BodyStore<T>& store;         ///< the bodies' types, velocities and shapes
+  T h;                               ///< the step (s); 0 to measure contacts at rest
 
   /// How far body i can travel towards another within the step: |v| h plus gravity's g h^2.
-  [[nodiscard]] T reach(BodyId i) const {
+  [[nodiscard]] T reach(BodyIndex i) const {
     const T speed = store.records[i].type == BodyType::fixed ? T(0) : store.states[i].p_world.norm() * store.records[i].mass.inverse_mass();
     return speed * h + settings.gravity.norm() * h * h;
   }
@@ -28,7 +28,7 @@ struct Margins {
   /// fast body is caught a step before it would pass into another (the other box of the pair
   /// may stay tight: one grown box suffices for the overlap test); with speculative contacts
   /// off, by the touching margin.
-  [[nodiscard]] T box(BodyId i) const {
+  [[nodiscard]] T box(BodyIndex i) const {
     if (!settings.speculative_contacts) return settings.broad_phase_margin;
     return std::max({settings.speculative_distance, settings.broad_phase_margin, T(2) * reach(i)});
   }
@@ -36,7 +36,7 @@ struct Margins {
   /// but a triangle mesh against a body other than a sphere or a half-space (the mesh path has
   /// no clipped manifold for surfaces apart; against a half-space every vertex is tested).
   /// Which of an elastic pair's speculative points are solved: stages/speculative.hpp.
-  [[nodiscard]] bool speculative(BodyId p, BodyId q) const {
+  [[nodiscard]] bool speculative(BodyIndex p, BodyIndex q) const {
     const BodyRecord<T>& a = store.records[p];
     const BodyRecord<T>& b = store.records[q];
     if (!settings.speculative_contacts) return false;
@@ -47,7 +47,7 @@ struct Margins {
   /// at the touching margin, a body lifted a few micrometres by the solve would fly the next
   /// step, strike by its exact impact time and be lifted again (a torus mesh on the ground kept
   /// that 4-step cycle and never slept).
-  [[nodiscard]] T pair(BodyId p, BodyId q) const {
+  [[nodiscard]] T pair(BodyIndex p, BodyIndex q) const {
     if (!speculative(p, q)) return settings.broad_phase_margin;
     return std::max({settings.speculative_distance, settings.broad_phase_margin, reach(p) + reach(q)});
   }

@@ -33,11 +33,11 @@ void detect_contacts(D& detector, const BodyStore<T>& store, const std::vector<C
 /// bodies woken to `woken` (the awake list is left unsorted: BodyStore::sort_awake).
 template <Scalar T>
 void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found, std::size_t first,
-                  std::vector<BodyId>& woken) {
+                  std::vector<BodyIndex>& woken) {
   for (std::size_t k = first; k < found.size(); ++k) {
     const Contact<T>& c = found[k];
     for (int side = 0; side < 2; ++side) {
-      const BodyId s = side ? c.body_b : c.body_a, o = side ? c.body_a : c.body_b;
+      const BodyIndex s = side ? c.body_b : c.body_a, o = side ? c.body_a : c.body_b;
       const BodyRecord<T>& bs = store.records[s];
       const BodyRecord<T>& bo = store.records[o];
       if (bs.type == BodyType::dynamic && bs.sleeping &&
@@ -53,7 +53,7 @@ void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found, std
 /// island is solved with its supports from its first awake step. `found` is sorted by pair.
 template <Scalar T, typename D>
 void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const Margins<T>& margins,
-                   std::vector<Contact<T>>& found, std::vector<BodyId>& woken) {
+                   std::vector<Contact<T>>& found, std::vector<BodyIndex>& woken) {
   detect_contacts(detector, store, pairs.find(store, margins, false), margins, found);
   woken.clear();
   wake_touched(store, found, 0, woken);

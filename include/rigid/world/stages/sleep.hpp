@@ -21,9 +21,11 @@
 
 namespace rigid::stages {
 
+/// Stage 8 (the file comment), with its union-find over the awake bodies.
 template <Scalar T>
 class Sleep {
  public:
+  /// Room for this many bodies.
   void reserve(std::size_t bodies) {
     parent_.reserve(bodies);
     island_min_.reserve(bodies);
@@ -36,7 +38,7 @@ class Sleep {
   void update(BodyStore<T>& store, const std::vector<ContactConstraint<T>>& cache, const WorldSettings<T>& settings, T h) {
     const T lin2 = settings.sleep_linear_speed * settings.sleep_linear_speed;
     const T ang2 = settings.sleep_angular_speed * settings.sleep_angular_speed;
-    for (const BodyId i : store.awake()) {
+    for (const BodyIndex i : store.awake()) {
       BodyRecord<T>& b = store.records[i];
       const Vec3<T> v = store.states[i].p_world * b.mass.inverse_mass();
       const Vec3<T> w = rigid::angular_velocity(b.mass, store.states[i]);
@@ -46,7 +48,7 @@ class Sleep {
     if (local_.size() < store.size()) local_.resize(store.size(), none);
     members_.clear();
     parent_.clear();
-    const auto number = [&](BodyId i) {
+    const auto number = [&](BodyIndex i) {
       if (local_[i] == none) {
         local_[i] = static_cast<std::uint32_t>(members_.size());
         members_.push_back(i);
@@ -54,7 +56,7 @@ class Sleep {
       }
       return local_[i];
     };
-    for (const BodyId i : store.awake()) number(i);
+    for (const BodyIndex i : store.awake()) number(i);
     const std::size_t awake_count = members_.size();
     auto find = [&](std::uint32_t x) {
       while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
@@ -72,7 +74,7 @@ class Sleep {
         if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
       } else if (ba.type == BodyType::kinematic || bb.type == BodyType::kinematic) {
         // A moving kinematic body keeps what it touches awake.
-        const BodyId k = ba.type == BodyType::kinematic ? c.a : c.b, d = k == c.a ? c.b : c.a;
+        const BodyIndex k = ba.type == BodyType::kinematic ? c.a : c.b, d = k == c.a ? c.b : c.a;
         if (store.active(k) && store.records[d].type == BodyType::dynamic) store.records[d].sleep_time = T(0);
       }
     }
@@ -100,18 +102,18 @@ class Sleep {
       }
       store.fall_asleep(falling_, merged_);
     }
-    for (const BodyId i : members_) local_[i] = none;
+    for (const BodyIndex i : members_) local_[i] = none;
     store.sort_awake();
   }
 
  private:
   static constexpr std::uint32_t none = 0xffffffffu;
   std::vector<std::uint32_t> local_;  // by body index: its local number, or none
-  std::vector<BodyId> members_;       // by local number: the body
+  std::vector<BodyIndex> members_;       // by local number: the body
   std::vector<std::uint32_t> parent_;
   std::vector<T> island_min_;
   std::vector<std::uint32_t> group_start_, group_fill_, grouped_;
-  std::vector<BodyId> falling_;
+  std::vector<BodyIndex> falling_;
   std::vector<IslandIndex> merged_;
 };
 

@@ -30,9 +30,11 @@
 
 namespace rigid::stages {
 
+/// Stages 3, 4 and 6 (the file comment), with the solver's view of the bodies.
 template <Scalar T>
 class ContactSolve {
  public:
+  /// Room for this many bodies.
   void reserve(std::size_t bodies) {
     bodies_.reserve(bodies);
     level_.reserve(bodies);
@@ -44,9 +46,9 @@ class ContactSolve {
     // The solver's bodies by index: the awake ones, and those the constraints reach (fixed,
     // kinematic, asleep: immovable). Other entries are left as they were and never read.
     if (bodies_.size() < store.size()) bodies_.resize(store.size()), level_.resize(store.size(), -1);
-    for (const BodyId i : store.awake()) store.records[i].in_contact = false, bodies_[i] = solver_body(store, i);
+    for (const BodyIndex i : store.awake()) store.records[i].in_contact = false, bodies_[i] = solver_body(store, i);
     for (const auto& c : constraints)
-      for (const BodyId i : {c.a, c.b})
+      for (const BodyIndex i : {c.a, c.b})
         if (store.records[i].type != BodyType::dynamic || store.records[i].sleeping) bodies_[i] = solver_body(store, i);
     ContactSolver<T>::prepare(constraints, bodies_, settings.solver);
     // Contacts between two bodies that cannot respond (a body still asleep against the
@@ -69,7 +71,7 @@ class ContactSolve {
     cache.anchor_friction(bodies_, manifold_starts_, settings, h);
     ContactSolver<T>::resolve_collisions(constraints, bodies_, settings.solver);
     // The velocity update of the bodies in contact (the others fly with the integrator).
-    for (const BodyId i : store.awake()) {
+    for (const BodyIndex i : store.awake()) {
       const BodyRecord<T>& b = store.records[i];
       if (!b.in_contact) continue;
       SolverBody<T>& sb = bodies_[i];
@@ -96,7 +98,7 @@ class ContactSolve {
     const T after = ContactSolver<T>::solve_positions(constraints, bodies_, settings.solver, shock_ ? &level_ : nullptr,
                                                       shock_ ? &order_scratch_ : nullptr,
                                                       shock_ ? &manifold_starts_ : nullptr);
-    for (const BodyId i : store.awake()) {
+    for (const BodyIndex i : store.awake()) {
       if (!store.records[i].in_contact) continue;
       auto& s = store.states[i];
       s.L_world += bodies_[i].L_correction;

@@ -14,24 +14,24 @@
 
 namespace rigid::stages {
 
-// The normal target of a contact (bias: the solve keeps v_n >= bias), with the velocities
-// before this step's forces; false for a speculative point the solve must not see.
-//   - touching (within the touching margin): 0, and the collision pass may bounce it;
-//   - speculative (surfaces gap > 0 apart): the point may close its gap within the step, no
-//     more. Its gap after the step is predicted along the path the position update gives
-//     the point (x += h v, R <- cay(h w) R), not along a straight line: gap + h v_n + c with
-//     c = n.((cay(h w_a) - E - h [w_a]x) q_a) - the same for B, q the anchor (a core point
-//     for a round surface). A point of a rolling rim turns towards the plane and away again
-//     within the step; on a straight line it was predicted to pass through it, and the
-//     impulse that stopped it braked the roll (a rolling cylinder lost 18 % of its speed in
-//     2 s). The target is -(gap + c) / h, never above 0 (a contact is never made to push);
-//   - an elastic pair's speculative point (combined restitution > 0) is dropped when it
-//     approaches faster than the restitution threshold (it must meet, or reach its exact
-//     impact time, to bounce at the speed it had) or when it cannot close its gap within
-//     the step (predicted with this step's gravity and loads): then the body flies on with
-//     the world's integrator. Below the threshold an impact is plastic for every pair, so
-//     there the elastic pair gets the plastic pair's speculative contact: a restitution of
-//     0.01 and one of 0 make the same resting contact.
+/// The normal target of a contact (bias: the solve keeps v_n >= bias), with the velocities
+/// before this step's forces; false for a speculative point the solve must not see.
+///   - touching (within the touching margin): 0, and the collision pass may bounce it;
+///   - speculative (surfaces gap > 0 apart): the point may close its gap within the step, no
+///     more. Its gap after the step is predicted along the path the position update gives
+///     the point (x += h v, R <- cay(h w) R), not along a straight line: gap + h v_n + c with
+///     c = n.((cay(h w_a) - E - h [w_a]x) q_a) - the same for B, q the anchor (a core point
+///     for a round surface). A point of a rolling rim turns towards the plane and away again
+///     within the step; on a straight line it was predicted to pass through it, and the
+///     impulse that stopped it braked the roll (a rolling cylinder lost 18 % of its speed in
+///     2 s). The target is -(gap + c) / h, never above 0 (a contact is never made to push);
+///   - an elastic pair's speculative point (combined restitution > 0) is dropped when it
+///     approaches faster than the restitution threshold (it must meet, or reach its exact
+///     impact time, to bounce at the speed it had) or when it cannot close its gap within
+///     the step (predicted with this step's gravity and loads): then the body flies on with
+///     the world's integrator. Below the threshold an impact is plastic for every pair, so
+///     there the elastic pair gets the plastic pair's speculative contact: a restitution of
+///     0.01 and one of 0 make the same resting contact.
 template <Scalar T>
 bool speculative_target(ContactConstraint<T>& c, const std::vector<SolverBody<T>>& bodies, const BodyStore<T>& store,
                         const WorldSettings<T>& settings, T h) {
@@ -50,7 +50,7 @@ bool speculative_target(ContactConstraint<T>& c, const std::vector<SolverBody<T>
   if (c.restitution > T(0)) {
     const T vn = row_velocity(c.row_n, A.dyn, B.dyn);
     if (-vn > settings.solver.restitution_threshold) return false;
-    const auto accel = [&](BodyId i) {
+    const auto accel = [&](BodyIndex i) {
       const BodyRecord<T>& b = store.records[i];
       if (b.type != BodyType::dynamic || b.sleeping) return Vec3<T>::Zero().eval();
       return Vec3<T>(settings.gravity + b.mass.inverse_mass() * b.force);

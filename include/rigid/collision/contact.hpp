@@ -30,6 +30,14 @@ struct Contact {
   /// Signed distance of the surfaces along the normal (m): -depth when they overlap, the gap
   /// when a detector reports surfaces that are apart but within its margin (speculative contacts).
   T separation{};
+  /// A key of the pair of features that produced this point, stable from step to step while
+  /// the same features touch and unique within one pair's contacts; 0 when the kernel gives
+  /// none (match by position then). Box-box (box_box.hpp) packs the reference and incident
+  /// faces and the clipped vertex, edge crossing or corner; a shape against a half-space gives
+  /// its vertex (box corner, hull vertex, cylinder rim point, capsule end) + 1; a sphere's (or
+  /// capsule-capsule's) point 1 (2 for the second of a parallel pair), a sphere on a mesh its
+  /// triangle + 1.
+  std::uint32_t feature = 0;
 };
 
 }  // namespace rigid

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "rigid/collision/pose.hpp"
@@ -26,11 +27,24 @@ struct Feature {
   /// after sort_polygon. At most 2 points: an edge or a point.
   static constexpr int max_points = 32;
   std::array<Vec3<T>, max_points> points;
+  /// Per point, which vertex of the shape it is (box corner bits x = 1, y = 2, z = 4; a hull's
+  /// vertex index; cylinder_rim_slot; a capsule's segment end 0 (-z) or 1 (+z)), as
+  /// plane_candidates numbers them.
+  std::array<std::uint32_t, max_points> ids{};
   int count = 0;
-  void push(const Vec3<T>& p) {
-    if (count < max_points) points[static_cast<std::size_t>(count++)] = p;
+  void push(const Vec3<T>& p, std::uint32_t id = 0) {
+    if (count < max_points) {
+      ids[static_cast<std::size_t>(count)] = id;
+      points[static_cast<std::size_t>(count++)] = p;
+    }
   }
 };
+
+/// A cylinder's rim point as a vertex number: per cap (side +z: 0, -z: 1) its deepest rim point
+/// (slot 0) and its K body-fixed polygon points (slots 1..K).
+inline constexpr std::uint32_t cylinder_rim_slot(bool plus_z, int polygon_point, int k) {
+  return (plus_z ? 0u : std::uint32_t(k + 1)) + std::uint32_t(polygon_point + 1);
+}
 
 /// The cosine test for "this feature faces the direction": within about 1.1 degrees.
 template <Scalar T>
@@ -45,6 +59,9 @@ void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& 
   const Vec3<T> dl = pose.rotation.transpose() * d;
   const T tol = feature_sin_tolerance<T>();
   auto sgn = [](T v) { return v >= T(0) ? T(1) : T(-1); };
+  auto corner_id = [](const Vec3<T>& p) {
+    return std::uint32_t(p.x() > T(0) ? 1 : 0) | std::uint32_t(p.y() > T(0) ? 2 : 0) | std::uint32_t(p.z() > T(0) ? 4 : 0);
+  };
   std::visit(
       [&](const auto& s) {
         using S = std::decay_t<decltype(s)>;
@@ -58,12 +75,12 @@ void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& 
           if (nfree > 2) return;
           const Vec3<T> base(sgn(dl.x()) * h.x(), sgn(dl.y()) * h.y(), sgn(dl.z()) * h.z());
           if (nfree == 0) {
-            f.push(pose.to_world(base));
+            f.push(pose.to_world(base), corner_id(base));
           } else if (nfree == 1) {
             for (T sign : {T(1), T(-1)}) {
               Vec3<T> p = base;
               p[free[0]] = sign * h[free[0]];
-              f.push(pose.to_world(p));
+              f.push(pose.to_world(p), corner_id(p));
             }
           } else {
             constexpr std::array<std::array<int, 2>, 4> cycle{{{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}};
@@ -71,35 +88,38 @@ void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& 
               Vec3<T> p = base;
               p[free[0]] = T(c[0]) * h[free[0]];
               p[free[1]] = T(c[1]) * h[free[1]];
-              f.push(pose.to_world(p));
+              f.push(pose.to_world(p), corner_id(p));
             }
           }
         } else if constexpr (std::is_same_v<S, Cylinder<T>>) {
           const T radial = std::hypot(dl.x(), dl.y());
           const T hz = s.height / T(2);
+          const int rim_k = std::clamp(rim_points, 3, Feature<T>::max_points);
           if (radial < tol) {  // a cap faces d: its rim as a regular polygon
-            const int k = std::clamp(rim_points, 3, Feature<T>::max_points);
+            const int k = rim_k;
             for (int i = 0; i < k; ++i) {
               const T a = T(2) * std::numbers::pi_v<T> * T(i) / T(k);
-              f.push(pose.to_world(Vec3<T>(s.radius * std::cos(a), s.radius * std::sin(a), sgn(dl.z()) * hz)));
+              f.push(pose.to_world(Vec3<T>(s.radius * std::cos(a), s.radius * std::sin(a), sgn(dl.z()) * hz)),
+                     cylinder_rim_slot(dl.z() >= T(0), i, k));
             }
           } else {
             const Vec3<T> rim(dl.x() / radial * s.radius, dl.y() / radial * s.radius, T(0));
             if (std::abs(dl.z()) < tol) {  // the side faces d: a line
-              f.push(pose.to_world(Vec3<T>(rim.x(), rim.y(), hz)));
-              f.push(pose.to_world(Vec3<T>(rim.x(), rim.y(), -hz)));
+              f.push(pose.to_world(Vec3<T>(rim.x(), rim.y(), hz)), cylinder_rim_slot(true, -1, rim_k));
+              f.push(pose.to_world(Vec3<T>(rim.x(), rim.y(), -hz)), cylinder_rim_slot(false, -1, rim_k));
             } else {
-              f.push(pose.to_world(Vec3<T>(rim.x(), rim.y(), sgn(dl.z()) * hz)));
+              f.push(pose.to_world(Vec3<T>(rim.x(), rim.y(), sgn(dl.z()) * hz)),
+                     cylinder_rim_slot(dl.z() >= T(0), -1, rim_k));
             }
           }
         } else if constexpr (std::is_same_v<S, Capsule<T>>) {
           const T hz = s.cylinder_height / T(2);
           if (std::abs(dl.z()) < tol && hz > T(0)) {
             const Vec3<T> off = dl.normalized() * s.radius;
-            f.push(pose.to_world(Vec3<T>(off.x(), off.y(), off.z() + hz)));
-            f.push(pose.to_world(Vec3<T>(off.x(), off.y(), off.z() - hz)));
+            f.push(pose.to_world(Vec3<T>(off.x(), off.y(), off.z() + hz)), 1u);
+            f.push(pose.to_world(Vec3<T>(off.x(), off.y(), off.z() - hz)), 0u);
           } else {
-            f.push(pose.to_world(support<T>(shape, dl)));
+            f.push(pose.to_world(support<T>(shape, dl)), dl.z() >= T(0) ? 1u : 0u);
           }
         } else if constexpr (std::is_same_v<S, ConvexHull<T>> || std::is_same_v<S, Mesh<T>>) {
           // (a mesh gets here only when it is convex)
@@ -108,8 +128,8 @@ void extreme_feature(const Shape<T>& shape, const Pose<T>& pose, const Vec3<T>& 
           T rmax = 0;
           for (const auto& v : vs) smax = std::max(smax, v.dot(dl)), rmax = std::max(rmax, v.norm());
           const T slack = T(1e-3) * rmax;
-          for (const auto& v : vs)
-            if (v.dot(dl) >= smax - slack) f.push(pose.to_world(v));
+          for (std::size_t i = 0; i < vs.size(); ++i)
+            if (vs[i].dot(dl) >= smax - slack) f.push(pose.to_world(vs[i]), std::uint32_t(i));
         } else {
           f.push(pose.to_world(support<T>(shape, dl)));
         }
@@ -142,14 +162,23 @@ struct Poly {
   auto end() const { return p.begin() + static_cast<std::ptrdiff_t>(n); }
 };
 
-/// Orders a polygon counter-clockwise in (u, v).
+/// Orders a polygon counter-clockwise in (u, v), by angle about its centroid starting just
+/// above -pi (the order of atan2, without it): points below the centroid (v < 0) first, then
+/// those at angles [0, pi), then those at pi; within a class (less than a half-turn wide) by
+/// the sign of the cross product.
 template <Scalar T>
 void sort_ccw(Poly<T>& poly) {
   T cu = 0, cv = 0;
   for (const auto& p : poly) cu += p.u, cv += p.v;
   cu /= T(poly.size()), cv /= T(poly.size());
+  auto half = [&](const Point2<T>& p) {
+    const T du = p.u - cu, dv = p.v - cv;
+    return dv < T(0) ? 0 : (dv > T(0) || du >= T(0) ? 1 : 2);
+  };
   std::sort(poly.begin(), poly.end(), [&](const Point2<T>& a, const Point2<T>& b) {
-    return std::atan2(a.v - cv, a.u - cu) < std::atan2(b.v - cv, b.u - cu);
+    const int ha = half(a), hb = half(b);
+    if (ha != hb) return ha < hb;
+    return (a.u - cu) * (b.v - cv) - (a.v - cv) * (b.u - cu) > T(0);
   });
 }
 

@@ -7,12 +7,17 @@
 ///   analytic here   sphere-sphere, sphere-box, sphere-capsule, capsule-capsule, sphere against
 ///                   a hull or convex mesh, and every bounded shape against a half-space (FCL
 ///                   gives one point for a box lying flat; here every corner / rim point /
-///                   vertex below the plane is a contact)
+///                   vertex below the plane is a contact); box-box by the separating axes and
+///                   face clipping (box_box.hpp), except boxes apart within the margin whose
+///                   nearest features are not a face over a face or two edges (to FCL then)
 ///   FCL, GST_LIBCCD the other convex pairs (collider.hpp converts the convention, once).
 ///                   Boxes, capsules, cylinders, hulls and convex meshes get a manifold clipped
-///                   around FCL's normal (manifold.hpp); box-box too, because FCL's own box-box
-///                   manifold keeps only the overlapping points: a box tilted by 1e-6 rad on
-///                   another then rests on one edge.
+///                   around FCL's normal (manifold.hpp), because FCL's own box-box manifold
+///                   keeps only the overlapping points: a box tilted by 1e-6 rad on another
+///                   then rests on one edge.
+///
+/// Contact::feature: box-box and the analytic kernels give each point a key of the features
+/// that produced it (see contact.hpp); the FCL paths and mesh faces give 0.
 ///                   If FCL reports nothing but GJK puts them within the margin (or exactly
 ///                   touching), one depth-0 contact from the nearest points, then clipped too.
 ///   non-convex mesh FCL's BVH finds the triangles in contact; the contacts are then computed
@@ -36,6 +41,7 @@
 #include <cmath>
 #include <vector>
 
+#include "rigid/collision/box_box.hpp"
 #include "rigid/collision/collider.hpp"
 #include "rigid/collision/manifold.hpp"
 
@@ -73,7 +79,7 @@ struct Sink {
   T reach = T(0);  // ContactOptions::manifold_reach
   bool flip = false;
 
-  void emit(const Vec3<T>& point, const Vec3<T>& n_b_to_a, T depth) {
+  void emit(const Vec3<T>& point, const Vec3<T>& n_b_to_a, T depth, std::uint32_t feature = 0) {
     Contact<T> c;
     c.body_a = a;
     c.body_b = b;
@@ -81,13 +87,14 @@ struct Sink {
     c.normal_world = flip ? Vec3<T>(-n_b_to_a) : n_b_to_a;
     c.depth = std::max(depth, T(0));
     c.separation = -depth;
+    c.feature = feature;
     out.push_back(c);
   }
   // p_a: the point of the kernel's A furthest into B (along -n), separation s = -depth.
   // B's surface is at p_a - s n; the contact point is midway.
-  void from_a_surface(const Vec3<T>& p_a, const Vec3<T>& n, T s) {
+  void from_a_surface(const Vec3<T>& p_a, const Vec3<T>& n, T s, std::uint32_t feature = 0) {
     if (!(s <= margin)) return;
-    emit(p_a - (s / T(2)) * n, n, -s);
+    emit(p_a - (s / T(2)) * n, n, -s, feature);
   }
 };
 
@@ -97,12 +104,13 @@ Vec3<T> safe_direction(const Vec3<T>& d, T len) {
 }
 
 // Two balls (also the core of sphere-capsule and capsule-capsule).
+// Its point's feature is `feature` (1: a sphere's single point).
 template <Scalar T>
-void balls(const Vec3<T>& ca, T ra, const Vec3<T>& cb, T rb, Sink<T>& sink) {
+void balls(const Vec3<T>& ca, T ra, const Vec3<T>& cb, T rb, Sink<T>& sink, std::uint32_t feature = 1) {
   const Vec3<T> d = ca - cb;
   const T len = d.norm();
   const Vec3<T> n = safe_direction(d, len);
-  sink.from_a_surface(ca - ra * n, n, len - ra - rb);
+  sink.from_a_surface(ca - ra * n, n, len - ra - rb, feature);
 }
 
 // Sphere A against box B: the closest point of the box to the centre; inside, the nearest face.
@@ -115,7 +123,7 @@ void sphere_box(const Sphere<T>& a, const Pose<T>& pa, const Box<T>& b, const Po
     const Vec3<T> d = c - q;
     const T len = d.norm();
     const Vec3<T> n = pb.rotation * safe_direction(d, len);
-    sink.from_a_surface(pa.position - a.radius * n, n, len - a.radius);
+    sink.from_a_surface(pa.position - a.radius * n, n, len - a.radius, 1u);
     return;
   }
   int axis = 0;
@@ -127,7 +135,7 @@ void sphere_box(const Sphere<T>& a, const Pose<T>& pa, const Box<T>& b, const Po
   Vec3<T> nl = Vec3<T>::Zero();
   nl[axis] = c[axis] >= T(0) ? T(1) : T(-1);
   const Vec3<T> n = pb.rotation * nl;
-  sink.from_a_surface(pa.position - a.radius * n, n, -best - a.radius);
+  sink.from_a_surface(pa.position - a.radius * n, n, -best - a.radius, 1u);
 }
 
 // The closest point to p on the segment [p0, p1].
@@ -170,9 +178,10 @@ void capsule_capsule(const Capsule<T>& a, const Pose<T>& pa, const Capsule<T>& b
     // Parallel: the part of segment 1 whose projection lies on segment 2.
     const T t0 = std::clamp((-c) / a11, T(0), T(1));
     const T t1 = std::clamp((d2.dot(d1) - c) / a11, T(0), T(1));
+    std::uint32_t feature = 1;
     for (T t : {std::min(t0, t1), std::max(t0, t1)}) {
       const Vec3<T> x1 = p1 + t * d1;
-      balls(x1, a.radius, closest_on_segment(p2, q2, x1), b.radius, sink);
+      balls(x1, a.radius, closest_on_segment(p2, q2, x1), b.radius, sink, feature++);
     }
     return;
   }
@@ -191,22 +200,23 @@ void capsule_capsule(const Capsule<T>& a, const Pose<T>& pa, const Capsule<T>& b
 // merge removes coincidences). A cylinder on its side rolls: its rim points turn through the
 // contact, and as contacts of their own they braked the roll (a cylinder rolling at 2 m/s kept
 // 89 % of its speed over 2 s at h = 1/60); the deepest rim points alone are its exact line
-// contact. f(point) for each.
+// contact. f(point, vertex) for each, vertex a number fixed per point of the shape (box corner
+// bits x = 1, y = 2, z = 4; a hull's vertex index; cylinder_rim_slot; capsule end 0 (-z), 1).
 template <Scalar T, typename F>
 void plane_candidates(const Shape<T>& a, const Pose<T>& pa, const Vec3<T>& n, int rim_points, F&& f) {
   std::visit(
       [&](const auto& s) {
         using S = std::decay_t<decltype(s)>;
         if constexpr (std::is_same_v<S, Sphere<T>>) {
-          f(Vec3<T>(pa.position - s.radius * n));
+          f(Vec3<T>(pa.position - s.radius * n), 0u);
         } else if constexpr (std::is_same_v<S, Box<T>>) {
           const Vec3<T> h = s.half_extents();
-          for (int i = 0; i < 8; ++i)
-            f(pa.to_world(Vec3<T>(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z())));
+          for (std::uint32_t i = 0; i < 8; ++i)
+            f(pa.to_world(Vec3<T>(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z())), i);
         } else if constexpr (std::is_same_v<S, Capsule<T>>) {
           const auto [e0, e1] = capsule_segment(s, pa);
-          f(Vec3<T>(e0 - s.radius * n));
-          if (s.cylinder_height > T(0)) f(Vec3<T>(e1 - s.radius * n));
+          f(Vec3<T>(e0 - s.radius * n), 0u);
+          if (s.cylinder_height > T(0)) f(Vec3<T>(e1 - s.radius * n), 1u);
         } else if constexpr (std::is_same_v<S, Cylinder<T>>) {
           const Vec3<T> axis = pa.rotation.col(2);
           const Vec3<T> radial = n - n.dot(axis) * axis;
@@ -214,15 +224,16 @@ void plane_candidates(const Shape<T>& a, const Pose<T>& pa, const Vec3<T>& n, in
           const int k = std::clamp(rim_points, 3, 32);
           for (T side : {T(1), T(-1)}) {
             const Vec3<T> centre = pa.position + side * (s.height / T(2)) * axis;
-            if (rlen > T(1e-9)) f(Vec3<T>(centre - (s.radius / rlen) * radial));
+            if (rlen > T(1e-9)) f(Vec3<T>(centre - (s.radius / rlen) * radial), cylinder_rim_slot(side > T(0), -1, k));
             if (std::abs(n.dot(axis)) < std::numbers::sqrt2_v<T> / T(2)) continue;
             for (int i = 0; i < k; ++i) {
               const T ang = T(2) * std::numbers::pi_v<T> * T(i) / T(k);
-              f(Vec3<T>(centre + s.radius * (std::cos(ang) * pa.rotation.col(0) + std::sin(ang) * pa.rotation.col(1))));
+              f(Vec3<T>(centre + s.radius * (std::cos(ang) * pa.rotation.col(0) + std::sin(ang) * pa.rotation.col(1))),
+                cylinder_rim_slot(side > T(0), i, k));
             }
           }
         } else if constexpr (std::is_same_v<S, ConvexHull<T>> || std::is_same_v<S, Mesh<T>>) {
-          for (const auto& v : s.data->vertices) f(pa.to_world(v));
+          for (std::size_t i = 0; i < s.data->vertices.size(); ++i) f(pa.to_world(s.data->vertices[i]), std::uint32_t(i));
         }
       },
       a);
@@ -237,10 +248,10 @@ void against_half_space(const Shape<T>& a, const Pose<T>& pa, const HalfSpace<T>
   const Vec3<T> n = pb.rotation * b.normal;
   const T plane = n.dot(pb.position) + b.offset;
   bool touching = false;
-  plane_candidates(a, pa, n, rim_points, [&](const Vec3<T>& p) {
+  plane_candidates(a, pa, n, rim_points, [&](const Vec3<T>& p, std::uint32_t vertex) {
     const T s = n.dot(p) - plane;
     touching = touching || s <= sink.margin;
-    sink.from_a_surface(p, n, s);
+    sink.from_a_surface(p, n, s, vertex + 1);
   });
   if (!touching || !(sink.reach > sink.margin)) return;
   Feature<T> f;
@@ -249,7 +260,7 @@ void against_half_space(const Shape<T>& a, const Pose<T>& pa, const HalfSpace<T>
   for (int i = 0; i < f.count; ++i) {
     const Vec3<T>& p = f.points[static_cast<std::size_t>(i)];
     const T s = n.dot(p) - plane;
-    if (s > sink.margin && s <= sink.reach) sink.emit(p - (s / T(2)) * n, n, -s);
+    if (s > sink.margin && s <= sink.reach) sink.emit(p - (s / T(2)) * n, n, -s, f.ids[static_cast<std::size_t>(i)] + 1);
   }
 }
 
@@ -292,6 +303,7 @@ void sphere_mesh(const Sphere<T>& a, const Pose<T>& pa, const Mesh<T>& b, const 
     Vec3<T> q, n;
     T s;
     bool face;
+    std::uint32_t triangle;
   };
   std::array<Candidate, 64> cand;
   std::size_t count = 0;
@@ -309,7 +321,7 @@ void sphere_mesh(const Sphere<T>& a, const Pose<T>& pa, const Mesh<T>& b, const 
     const bool behind = d.dot(fn) < T(0);  // the centre is inside the solid
     const Vec3<T> n = behind || !(len > T(0)) ? fn : Vec3<T>(d / len);
     const T s = behind ? -len - a.radius : len - a.radius;
-    if (s <= sink.margin) cand[count++] = {q, n, s, face};
+    if (s <= sink.margin) cand[count++] = {q, n, s, face, t};
   }
   std::sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(count),
             [](const Candidate& x, const Candidate& y) { return x.face != y.face ? x.face : x.s < y.s; });
@@ -322,7 +334,7 @@ void sphere_mesh(const Sphere<T>& a, const Pose<T>& pa, const Mesh<T>& b, const 
         covered = cand[j].face && std::abs((k.q - cand[j].q).dot(cand[j].n)) <= tol;
     if (covered) continue;
     const Vec3<T> n = pb.rotation * k.n;
-    sink.from_a_surface(pa.position - a.radius * n, n, k.s);
+    sink.from_a_surface(pa.position - a.radius * n, n, k.s, k.triangle + 1);
   }
 }
 
@@ -424,7 +436,7 @@ void mesh_contacts(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b
   Vec3<T> mean = Vec3<T>::Zero();
   for (const auto& t : tris) mean += t.n;
   mean.normalize();
-  plane_candidates(x.shape(), px, mean, options.cylinder_rim_points, [&](const Vec3<T>& p) {
+  plane_candidates(x.shape(), px, mean, options.cylinder_rim_points, [&](const Vec3<T>& p, std::uint32_t) {
     const Tri* best = nullptr;
     T best_over = std::numeric_limits<T>::infinity(), best_s = 0;
     for (const auto& t : tris) {
@@ -472,10 +484,10 @@ void sphere_polyhedron(const Sphere<T>& a, const Pose<T>& pa, const std::vector<
   if (max_plane > T(0)) {  // outside: in front of some face
     const T dist = std::sqrt(best_dist2);
     const Vec3<T> n = pb.rotation * safe_direction(Vec3<T>(c - best_q), dist);
-    sink.from_a_surface(pa.position - a.radius * n, n, dist - a.radius);
+    sink.from_a_surface(pa.position - a.radius * n, n, dist - a.radius, 1u);
   } else {
     const Vec3<T> n = pb.rotation * max_plane_n;
-    sink.from_a_surface(pa.position - a.radius * n, n, max_plane - a.radius);
+    sink.from_a_surface(pa.position - a.radius * n, n, max_plane - a.radius, 1u);
   }
 }
 
@@ -524,6 +536,73 @@ bool analytic(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pos
   return false;
 }
 
+// A convex pair through FCL (GJK/EPA, libccd; FCL's own box-box): FCL's deepest normal, or the
+// nearest points' direction when FCL reports nothing but GJK puts them within the margin, then
+// the manifold clipped around it (manifold.hpp) in place of FCL's points.
+template <Scalar T>
+void fcl_convex_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b, const Pose<T>& pb,
+                         BodyId id_b, std::vector<Contact<T>>& out, const ContactOptions<T>& options, Sink<T>& sink) {
+  const std::size_t first = out.size();
+  if (fcl_contacts(a, pa, id_a, b, pb, id_b, out) == 0 && options.margin > T(0) && a.convex() && b.convex())
+    fcl_margin_contact(a, pa, id_a, b, pb, id_b, double(options.margin), out);
+  const ShapeKind ka = a.kind(), kb = b.kind();
+  if (out.size() > first && a.convex() && b.convex() && ka != ShapeKind::sphere && kb != ShapeKind::sphere) {
+    // Replace GJK/EPA's single point by the clipped manifold around its normal.
+    const auto deepest = std::max_element(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                                          [](const Contact<T>& x, const Contact<T>& y) { return x.depth < y.depth; });
+    const Contact<T> reference = *deepest;
+    const std::size_t fcl_end = out.size();
+    sink.flip = false;
+    const bool clipped = clip_manifold(a.shape(), pa, b.shape(), pb, reference.normal_world, options.margin,
+                                       options.manifold_reach, options.cylinder_rim_points, [&](const Vec3<T>& p, T depth) {
+                                         sink.emit(p, reference.normal_world, depth);
+                                       });
+    if (clipped) out.erase(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(fcl_end));
+    else out.resize(fcl_end);
+  }
+}
+
+// Box A against box B in closed form (box_box.hpp); false when it leaves the pair to FCL (boxes
+// apart within the margin whose nearest features are not a face over a face or crossing edges).
+template <Scalar T>
+bool box_box(const Box<T>& a, const Pose<T>& pa, const Box<T>& b, const Pose<T>& pb, Sink<T>& sink) {
+  BoxBoxManifold<T> m;
+  const BoxBoxStatus status = box_box_manifold(a, pa, b, pb, sink.margin, sink.reach, m);
+  if (status == BoxBoxStatus::undecided) return false;
+  sink.flip = false;
+  for (int i = 0; i < m.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    sink.emit(m.points[k], m.normal, -m.separations[k], m.features[k]);
+  }
+  return true;
+}
+
+// What every path ends with: nothing non-finite leaves the narrow phase, whatever the source,
+// and contacts closer than the merge distance are one.
+template <Scalar T>
+std::size_t finish_contacts(std::vector<Contact<T>>& out, std::size_t first, const ContactOptions<T>& options) {
+  out.erase(std::remove_if(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                           [](const Contact<T>& c) {
+                             return !c.point_world.allFinite() || !c.normal_world.allFinite() || !std::isfinite(c.depth);
+                           }),
+            out.end());
+  merge_close(out, first, options.merge_distance);
+  return out.size() - first;
+}
+
+/// The narrow phase of a convex pair through FCL and the clipped manifold, as box-box went
+/// before box_box.hpp: kept for the benchmark and the tests that compare the two. Poses valid.
+template <Scalar T>
+std::size_t append_contacts_fcl(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
+                                const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
+                                const ContactOptions<T>& options = {}) {
+  require_valid(options);
+  const std::size_t first = out.size();
+  Sink<T> sink{out, id_a, id_b, options.margin, options.manifold_reach};
+  fcl_convex_contacts(a, pa, id_a, b, pb, id_b, out, options, sink);
+  return finish_contacts(out, first, options);
+}
+
 }  // namespace detail
 
 /// append_contacts for a caller whose poses are valid by construction (the world's: its states
@@ -539,7 +618,10 @@ std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& 
   require_valid(options);
   const std::size_t first = out.size();
   detail::Sink<T> sink{out, id_a, id_b, options.margin, options.manifold_reach};
-  bool done = detail::analytic(a.shape(), pa, b.shape(), pb, b.convex(), options.cylinder_rim_points, sink);
+  const auto* box_a = std::get_if<Box<T>>(&a.shape());
+  const auto* box_b = std::get_if<Box<T>>(&b.shape());
+  bool done = box_a && box_b && detail::box_box(*box_a, pa, *box_b, pb, sink);
+  if (!done) done = detail::analytic(a.shape(), pa, b.shape(), pb, b.convex(), options.cylinder_rim_points, sink);
   if (!done) {
     sink.flip = true;
     done = detail::analytic(b.shape(), pb, a.shape(), pa, a.convex(), options.cylinder_rim_points, sink);
@@ -590,33 +672,8 @@ std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& 
     detail::mesh_contacts(a, pa, b, pb, pairs, options, sink);
     done = true;
   }
-  if (!done) {
-    if (detail::fcl_contacts(a, pa, id_a, b, pb, id_b, out) == 0 && options.margin > T(0) && a.convex() && b.convex())
-      detail::fcl_margin_contact(a, pa, id_a, b, pb, id_b, double(options.margin), out);
-    const ShapeKind ka = a.kind(), kb = b.kind();
-    if (out.size() > first && a.convex() && b.convex() && ka != ShapeKind::sphere && kb != ShapeKind::sphere) {
-      // Replace GJK/EPA's single point by the clipped manifold around its normal.
-      const auto deepest = std::max_element(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
-                                            [](const Contact<T>& x, const Contact<T>& y) { return x.depth < y.depth; });
-      const Contact<T> reference = *deepest;
-      const std::size_t fcl_end = out.size();
-      sink.flip = false;
-      const bool clipped = detail::clip_manifold(a.shape(), pa, b.shape(), pb, reference.normal_world, options.margin,
-                                                 options.manifold_reach, options.cylinder_rim_points, [&](const Vec3<T>& p, T depth) {
-                                                   sink.emit(p, reference.normal_world, depth);
-                                                 });
-      if (clipped) out.erase(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(fcl_end));
-      else out.resize(fcl_end);
-    }
-  }
-  // Nothing non-finite leaves this function, whatever the source.
-  out.erase(std::remove_if(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
-                           [](const Contact<T>& c) {
-                             return !c.point_world.allFinite() || !c.normal_world.allFinite() || !std::isfinite(c.depth);
-                           }),
-            out.end());
-  detail::merge_close(out, first, options.merge_distance);
-  return out.size() - first;
+  if (!done) detail::fcl_convex_contacts(a, pa, id_a, b, pb, id_b, out, options, sink);
+  return detail::finish_contacts(out, first, options);
 }
 
 /// Appends the contacts of body A (collider a at pose pa, world frame) with body B to `out`

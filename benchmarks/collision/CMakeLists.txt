@@ -6,3 +6,6 @@ if(NOT TARGET rigid::collision)
 endif()
 rigid_add_benchmark(NAME collision_bench SOURCES bench_collision.cpp LIBRARIES rigid::collision
                     SMOKE_FILTER "narrow/(sphere-sphere|box-ground|box-box)$|broad_narrow/100/")
+# Box-box manifolds: the closed form against the FCL + clipping path it replaced, same poses.
+rigid_add_benchmark(NAME bench_box_box SOURCES bench_box_box.cpp LIBRARIES rigid::collision
+                    SMOKE_FILTER "box_box/resting/")

@@ -19,7 +19,7 @@ set(RIGID_DOCUMENTED_HEADERS
   integrate/semi_implicit_euler.hpp integrate/splitting.hpp integrate/step_common.hpp integrate/torque_free_solution.hpp
   collision/contact.hpp collision/pose.hpp collision/shapes.hpp collision/mass.hpp collision/manifold.hpp
   collision/time_of_impact.hpp collision/broad_phase.hpp collision/collider.hpp
-  collision/narrow_phase.hpp collision/convex_hull.hpp collision/filter.hpp collision/aabb_tree.hpp
+  collision/narrow_phase.hpp collision/convex_hull.hpp collision/filter.hpp collision/aabb_tree.hpp collision/box_box.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
   mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp
   mesh/operations.hpp mesh/principal_axes.hpp mesh/principal_body.hpp mesh/validation.hpp mesh/weld.hpp

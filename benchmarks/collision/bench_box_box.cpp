@@ -1,8 +1,8 @@
 // Box-box manifolds, the closed form (box_box.hpp, what the narrow phase runs) against the path
 // it replaced (FCL's box-box for the normal, then the manifold clipped around it: kept as
 // detail::append_contacts_fcl), on the same poses:
-//   resting   a unit cube 1 mm into a 2 m slab, tilted by 0.02 rad about (1, 2, 0): 4 points
-//   turned    the same turned 45 degrees about the normal: 8 points (octagon)
+//   resting   a unit cube 1 mm into a 2 m slab, tilted by 5e-4 rad about (1, 2, 0): 4 points
+//   turned    the same on a unit cube, turned 45 degrees about the normal: 8 points (octagon)
 //   random    256 random penetrating pairs of random boxes (face and edge axes), cycled
 //
 //   bench_box_box                                 all
@@ -24,14 +24,14 @@ struct Case {
   Pose<T> pa, pb;
 };
 
-std::vector<Case> resting(double turn) {
-  const Mat3<T> R = Eigen::AngleAxisd(0.02, Vec3<T>(1, 2, 0).normalized()).toRotationMatrix() *
+std::vector<Case> resting(double turn, double slab) {
+  const Mat3<T> R = Eigen::AngleAxisd(5e-4, Vec3<T>(1, 2, 0).normalized()).toRotationMatrix() *
                     Eigen::AngleAxisd(turn, Vec3<T>::UnitZ()).toRotationMatrix();
   Pose<T> pa;
   pa.position = Vec3<T>(0.1, 0, 1 - 1e-3);
   pa.rotation = R;
   std::vector<Case> out;
-  out.push_back(Case{Collider<T>(Box<T>(1, 1, 1)), Collider<T>(Box<T>(2, 2, 1)), pa, Pose<T>()});
+  out.push_back(Case{Collider<T>(Box<T>(1, 1, 1)), Collider<T>(Box<T>(slab, slab, 1)), pa, Pose<T>()});
   return out;
 }
 
@@ -91,7 +91,7 @@ void sat_only(benchmark::State& state, const std::vector<Case>& cases) {
 
 const int registered = [] {
   static const std::vector<std::pair<std::string, std::vector<Case>>> sets{
-      {"resting", resting(0)}, {"turned", resting(0.785398)}, {"random", random_cases()}};
+      {"resting", resting(0, 2)}, {"turned", resting(0.785398, 1)}, {"random", random_cases()}};
   for (const auto& [name, cases] : sets) {
     const auto* cs = &cases;
     benchmark::RegisterBenchmark(("box_box/" + name + "/fcl_clip").c_str(),

@@ -220,21 +220,30 @@ BoxBoxStatus box_box_manifold(const Box<T>& a, const Pose<T>& pa, const Box<T>& 
     if (s > margin) return BoxBoxStatus::apart;
     if (s > sep_b) sep_b = s, best_b = j;
   }
-  // Edge axes A_i x B_j, in A's frame: L = e_i x C_j, |L| = the sine of the edges' angle.
+  // Edge axes A_i x B_j, in A's frame L = e_i x C_j (so L_i = 0), |L| = the sine of the edges'
+  // angle; with B's axes orthonormal, L . C_k = e_i . (C_j x C_k) = +-C(i, l) (Gottschalk's
+  // table), so each axis costs a few products.
   int best_ei = -1, best_ej = -1;
   T sep_e = -std::numeric_limits<T>::infinity();
   Vec3<T> best_l = Vec3<T>::Zero();
   const T min_sine = edge_axis_min_sine<T>();
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
-      const Vec3<T> l = Vec3<T>::Unit(i).cross(C.col(j));
-      const T len = l.norm();
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const T len = std::sqrt(C(i1, j) * C(i1, j) + C(i2, j) * C(i2, j));
       if (!(len > min_sine)) continue;
-      const T rb = hb[0] * std::abs(C.col(0).dot(l)) + hb[1] * std::abs(C.col(1).dot(l)) + hb[2] * std::abs(C.col(2).dot(l));
-      const T s = (std::abs(ta.dot(l)) - ha.dot(l.cwiseAbs()) - rb) / len;
-      if (s > margin) return BoxBoxStatus::apart;
-      if (s > sep_e) sep_e = s, best_ei = i, best_ej = j, best_l = l / len;
+      const T dist = std::abs(ta[i2] * C(i1, j) - ta[i1] * C(i2, j));
+      const T ra = ha[i1] * absC(i2, j) + ha[i2] * absC(i1, j);
+      const T rb = hb[j1] * absC(i, j2) + hb[j2] * absC(i, j1);
+      const T num = dist - ra - rb;  // the separation times len: divide only when it matters
+      if (num > margin * len) return BoxBoxStatus::apart;
+      if (num > sep_e * len) {
+        sep_e = num / len, best_ei = i, best_ej = j;
+        best_l[i] = T(0), best_l[i1] = -C(i2, j) / len, best_l[i2] = C(i1, j) / len;
+      }
     }
+  }
   // Prefer A's face, then a face over an edge, unless the other is better by the tolerance
   // (relative to the separation, plus a length far below any box's size).
   const T scale = std::max(ha.maxCoeff(), hb.maxCoeff());

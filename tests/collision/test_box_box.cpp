@@ -401,3 +401,24 @@ TEST_CASE("random box pairs: well-formed contacts, unique features, swap symmetr
   }
   CHECK(with_contacts >= 200);
 }
+
+TEST_CASE("boxes apart within the margin corner to corner: the true distance, through FCL", "[collision][box_box]") {
+  // Two unit cubes side by side, offset by 1 + g along x and y: their nearest features are two
+  // vertical edges g sqrt(2) apart, while every axis separates them by g at most. The face
+  // axis's clipped faces do not overlap, so the closed form leaves the pair to FCL's distance
+  // (undecided), which measures g sqrt(2): in the margin below it, nothing.
+  using T = double;
+  const Box<T> unit(1, 1, 1);
+  const Collider<T> cube(unit);
+  const T g = 5e-4;
+  const Pose<T> pa = at<T>(1 + g, 1 + g, 0);
+  BoxBoxManifold<T> m;
+  CHECK(box_box_manifold(unit, pa, unit, Pose<T>{}, T(1e-3), T(0), m) == BoxBoxStatus::undecided);
+  ContactOptions<T> o;
+  o.margin = 1e-3;
+  const auto cs = contacts(cube, pa, cube, Pose<T>{}, 0, 1, o);
+  REQUIRE(!cs.empty());
+  for (const auto& c : cs) CHECK(c.separation >= g * std::sqrt(2.0) - 1e-6);
+  o.margin = 6e-4;  // above g, below g sqrt(2)
+  CHECK(contacts(cube, pa, cube, Pose<T>{}, 0, 1, o).empty());
+}

@@ -90,7 +90,7 @@ SolverBody<T> fixed_at(const std::type_identity_t<Vec3<T>>& x = Vec3<T>::Zero())
 // One contact point, n from b towards a. A side's anchor is `local` in its body's frame with
 // its surface `round` behind it along n (a sphere: its centre and its radius).
 template <typename T>
-ContactConstraint<T> contact(BodyId a, BodyId b, const Vec3<T>& n, const Vec3<T>& local_a, T round_a,
+ContactConstraint<T> contact(BodyIndex a, BodyIndex b, const Vec3<T>& n, const Vec3<T>& local_a, T round_a,
                              const Vec3<T>& local_b, T round_b, T friction = T(0), T restitution = T(0)) {
   ContactConstraint<T> c;
   c.a = a;
@@ -898,7 +898,7 @@ TEMPLATE_TEST_CASE("two immovable bodies: K = 0, no impulse, nothing moves, the 
   p.prepare();
   CHECK(p.cs[0].row_n.mass == T(0));
   const auto before = p.bodies;
-  (void)ContactSolver<T>::resolve_collisions(p.cs, p.bodies, p.settings);  // its count: see the [bug] case below
+  (void)ContactSolver<T>::resolve_collisions(p.cs, p.bodies, p.settings);  // its count: the case below
   p.solve(p.settings.velocity_iterations);
   CHECK(p.cs[0].impulse_n == T(0));
   const T left = ContactSolver<T>::solve_positions(p.cs, p.bodies, p.settings);
@@ -910,14 +910,11 @@ TEMPLATE_TEST_CASE("two immovable bodies: K = 0, no impulse, nothing moves, the 
   CHECK_WITHIN(left, 0.01, 8 * eps<T>);
 }
 
-// Hidden (run with `response_contact_solver "[bug]"`): fails today, see the report. Two immovable
-// bodies approaching at 1 m/s: resolve_impact applies j = 0 (K = 0), yet resolve_collisions
-// counts it as an impulse applied and, with `any` set, repeats the sweep until
-// collision_sweeps: it returns 16 for a pass that applied nothing (the doc: "returns the
-// number of impulses applied"). The World drops such pairs before the pass, so only a direct
-// caller sees it.
+// Two immovable bodies approaching at 1 m/s: resolve_impact applies j = 0 (K = 0), which the
+// pass must neither count nor sweep on (it once returned collision_sweeps = 16 here; the World
+// drops such pairs before the pass, so only a direct caller saw it).
 TEMPLATE_TEST_CASE("collision pass: a pair that cannot respond counts no impulse and ends the sweeps",
-                   "[.][bug][response][solver][collision]", float, double) {
+                   "[response][solver][collision]", float, double) {
   using T = TestType;
   Pipeline<T> p;
   SolverBody<T> kin = fixed_at<T>(Vec3<T>(0, 0, T(0.1)));

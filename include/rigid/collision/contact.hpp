@@ -11,7 +11,7 @@
 
 namespace rigid {
 
-/// A body's index: its slot in a World (World::id turns it into the body's BodyId, which also
+/// A body's index: its slot in a World (World::id turns it into the body's BodyIndex, which also
 /// knows when it is stale), or the label a BroadPhase or AabbTree was given for it.
 using BodyIndex = std::uint32_t;
 

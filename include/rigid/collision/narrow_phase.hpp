@@ -540,8 +540,8 @@ bool analytic(const Shape<T>& a, const Pose<T>& pa, const Shape<T>& b, const Pos
 // nearest points' direction when FCL reports nothing but GJK puts them within the margin, then
 // the manifold clipped around it (manifold.hpp) in place of FCL's points.
 template <Scalar T>
-void fcl_convex_contacts(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b, const Pose<T>& pb,
-                         BodyId id_b, std::vector<Contact<T>>& out, const ContactOptions<T>& options, Sink<T>& sink) {
+void fcl_convex_contacts(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b, const Pose<T>& pb,
+                         BodyIndex id_b, std::vector<Contact<T>>& out, const ContactOptions<T>& options, Sink<T>& sink) {
   const std::size_t first = out.size();
   if (fcl_contacts(a, pa, id_a, b, pb, id_b, out) == 0 && options.margin > T(0) && a.convex() && b.convex())
     fcl_margin_contact(a, pa, id_a, b, pb, id_b, double(options.margin), out);
@@ -593,8 +593,8 @@ std::size_t finish_contacts(std::vector<Contact<T>>& out, std::size_t first, con
 /// The narrow phase of a convex pair through FCL and the clipped manifold, as box-box went
 /// before box_box.hpp: kept for the benchmark and the tests that compare the two. Poses valid.
 template <Scalar T>
-std::size_t append_contacts_fcl(const Collider<T>& a, const Pose<T>& pa, BodyId id_a, const Collider<T>& b,
-                                const Pose<T>& pb, BodyId id_b, std::vector<Contact<T>>& out,
+std::size_t append_contacts_fcl(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b,
+                                const Pose<T>& pb, BodyIndex id_b, std::vector<Contact<T>>& out,
                                 const ContactOptions<T>& options = {}) {
   require_valid(options);
   const std::size_t first = out.size();

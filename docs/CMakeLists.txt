@@ -18,7 +18,7 @@ set(RIGID_DOCUMENTED_HEADERS
   integrate/integrator.hpp integrate/lie_runge_kutta.hpp integrate/load_splitting.hpp integrate/runge_kutta.hpp
   integrate/semi_implicit_euler.hpp integrate/splitting.hpp integrate/step_common.hpp integrate/torque_free_solution.hpp
   collision/contact.hpp collision/pose.hpp collision/shapes.hpp collision/mass.hpp collision/manifold.hpp
-  collision/time_of_impact.hpp collision/broad_phase.hpp collision/collider.hpp
+  collision/time_of_impact.hpp collision/collider.hpp
   collision/narrow_phase.hpp collision/convex_hull.hpp collision/filter.hpp collision/aabb_tree.hpp collision/box_box.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
   mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp

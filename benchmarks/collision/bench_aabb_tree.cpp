@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rigid/collision/aabb_tree.hpp"
+#include "sweep_and_prune.hpp"
 
 using namespace rigid;
 using T = double;
@@ -88,7 +89,7 @@ void pile_sap(benchmark::State& state) {
   const int side = int(state.range(0));
   const T amplitude = T(state.range(1)) * 1e-3;
   Pile pile(side);
-  SweepAndPrune<T> sap;
+  bench::SweepAndPrune<T> sap;
   sap.reserve(pile.boxes.size());
   std::vector<BodyIndex> bounded;
   for (std::size_t b = 0; b < pile.boxes.size(); ++b) bounded.push_back(BodyIndex(b));

@@ -4,7 +4,6 @@
 /// mass properties, the narrow phase, the broad phase, time of impact.
 
 #include "rigid/collision/aabb_tree.hpp"
-#include "rigid/collision/broad_phase.hpp"
 #include "rigid/collision/collider.hpp"
 #include "rigid/collision/contact.hpp"
 #include "rigid/collision/convex_hull.hpp"

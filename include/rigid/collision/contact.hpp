@@ -12,7 +12,7 @@
 namespace rigid {
 
 /// A body's index: its slot in a World (World::id turns it into the body's BodyIndex, which also
-/// knows when it is stale), or the label a BroadPhase or AabbTree was given for it.
+/// knows when it is stale), or the label an AabbTree was given for it.
 using BodyIndex = std::uint32_t;
 
 /// One contact point: normal from B towards A, depth >= 0 (docs/conventions.md).

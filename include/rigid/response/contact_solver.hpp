@@ -128,6 +128,7 @@ struct ContactConstraint {
   ///@{
   BodyIndex a{}, b{};                         ///< body indices, n from b towards a
   ///@}
+  std::uint32_t feature = 0;  ///< the narrow phase's key of the features that made it (Contact::feature)
   ///@{
   Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  ///< world unit vectors: the normal, two tangents
   ///@}

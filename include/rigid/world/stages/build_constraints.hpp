@@ -8,9 +8,10 @@
 /// Out: constraints(), in the contacts' order (sorted by pair), impulses inherited; after the
 ///      solve, commit() makes them the cache the next step matches against.
 ///
-/// Matching is by pair and distance: a new contact inherits the normal impulse of the first
-/// unused contact of the same pair whose anchor on A lies within warm_start_distance and whose
-/// normal is within 26 degrees; friction belongs to the pair and goes to its first constraint.
+/// Matching is by pair, then by the narrow phase's feature key (Contact::feature: the same
+/// pair of features, a persistent manifold point), or for an unkeyed point by distance (the
+/// first unused point of the pair whose anchor on A lies within warm_start_distance), with a
+/// normal within 26 degrees; friction belongs to the pair and goes to its first constraint.
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +49,7 @@ class ContactCache {
       c.a = k.body_a;
       c.b = k.body_b;
       c.n = k.normal_world;
+      c.feature = k.feature;
       // The two surface points, s/2 either side of the midpoint along n (s = -d when they
       // overlap: A's deepest point lies d/2 behind the midpoint). A detector that fills in only
       // the depth gets s = -depth.
@@ -62,9 +64,15 @@ class ContactCache {
       if (settings.warm_starting) {
         // cache_ and contacts_ are both sorted by pair: walk them together.
         while (old < cache_.size() && (cache_[old].a < c.a || (cache_[old].a == c.a && cache_[old].b < c.b))) ++old;
+        // A point the narrow phase keys by its features inherits from last step's point of the
+        // same key, however far the features carried it; an unkeyed point (0: FCL's paths, a
+        // mesh) from the first unused one within warm_start_distance.
         const T r2 = settings.warm_start_distance * settings.warm_start_distance;
         for (std::size_t j = old; j < cache_.size() && cache_[j].a == c.a && cache_[j].b == c.b; ++j) {
-          if (!used_[j] && (cache_[j].local_a - c.local_a).squaredNorm() <= r2 && cache_[j].n.dot(c.n) > T(0.9)) {
+          if (used_[j] || !(cache_[j].n.dot(c.n) > T(0.9))) continue;
+          const bool same = c.feature != 0 ? cache_[j].feature == c.feature
+                                           : cache_[j].feature == 0 && (cache_[j].local_a - c.local_a).squaredNorm() <= r2;
+          if (same) {
             used_[j] = 1;
             c.impulse_n = cache_[j].impulse_n;
             break;

@@ -1,6 +1,7 @@
 // Narrow-phase time per pair kind (a penetrating stack, the configuration a resting body is
-// in every step), and broad phase plus narrow phase over N bodies in a box with a ground
-// plane (every body moved a little per iteration, so the tree is updated incrementally).
+// in every step), and broad phase (the dynamic AABB tree) plus narrow phase over N bodies in a
+// box with a ground plane (every body moved a little per iteration, so the tree is updated
+// incrementally).
 //
 //   collision_bench --benchmark_filter=narrow        per pair
 //   collision_bench --benchmark_filter=broad_narrow  1000 and 10000 bodies
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "rigid/collision.hpp"
+#include "rigid/world/broad_phase.hpp"
 #include "rigid/mesh/primitives/tessellation.hpp"
 
 using namespace rigid;
@@ -69,11 +71,20 @@ void narrow(benchmark::State& state, const Entry& a, const Entry& b) {
   state.counters["contacts"] = double(n);
 }
 
-// Every body up or down by dz, so the broad phase refits each step as in a simulation.
-void move_all(BroadPhase<T>& bp, std::vector<Pose<T>>& poses, double dz) {
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    poses[i].position.z() += dz;
-    bp.set_pose(static_cast<BodyIndex>(i), poses[i]);
+// The broad phase is the dynamic AABB tree (collision/aabb_tree.hpp), refitted as the world
+// refits it: a body's tight box each iteration, its displacement for the fat box.
+struct Scene {
+  std::vector<const Collider<T>*> colliders;
+  std::vector<Pose<T>> poses;
+  std::vector<ProxyId> proxies;
+  AabbTree<T> tree;
+};
+
+// Every body up or down by dz, so the tree refits each iteration as in a simulation.
+void move_all(Scene& s, double dz) {
+  for (std::size_t i = 0; i < s.poses.size(); ++i) {
+    s.poses[i].position.z() += dz;
+    s.tree.move(s.proxies[i], world_aabb(s.colliders[i]->shape(), s.poses[i], T(1e-6)), Vec3<T>(0, 0, dz));
   }
 }
 
@@ -84,27 +95,38 @@ void broad_narrow(benchmark::State& state) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-side / 2, side / 2);
   std::normal_distribution<double> g(0, 1);
-  const Collider<T> shapes[] = {Collider<T>(Sphere<T>(0.4)), Collider<T>(Box<T>(0.8, 0.6, 0.5)),
-                                Collider<T>(Capsule<T>(0.2, 0.6)), Collider<T>(Cylinder<T>(0.3, 0.6))};
-  BroadPhase<T> bp;
-  std::vector<Pose<T>> poses;
+  static const Collider<T> shapes[] = {Collider<T>(Sphere<T>(0.4)), Collider<T>(Box<T>(0.8, 0.6, 0.5)),
+                                       Collider<T>(Capsule<T>(0.2, 0.6)), Collider<T>(Cylinder<T>(0.3, 0.6))};
+  static const Collider<T> ground(HalfSpace<T>{});
+  Scene s;
   for (int i = 0; i < n; ++i) {
     Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
-    poses.push_back({Vec3<T>(u(rng), u(rng), u(rng) + side / 2), q.normalized().toRotationMatrix()});
-    bp.add(static_cast<BodyIndex>(i), shapes[i % 4], poses.back());
+    s.poses.push_back({Vec3<T>(u(rng), u(rng), u(rng) + side / 2), q.normalized().toRotationMatrix()});
+    s.colliders.push_back(&shapes[i % 4]);
+    s.proxies.push_back(s.tree.insert(world_aabb(s.colliders.back()->shape(), s.poses.back(), T(1e-6)), BodyIndex(i)));
   }
-  bp.add(static_cast<BodyIndex>(n), Collider<T>(HalfSpace<T>{}), Pose<T>{}, {Motion::fixed, false, {}});
   std::vector<Contact<T>> out;
   out.reserve(static_cast<std::size_t>(n) * 4);
+  std::size_t pairs = 0;
   int step = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    move_all(bp, poses, step++ % 2 ? 1e-3 : -1e-3);
+    move_all(s, step++ % 2 ? 1e-3 : -1e-3);
     state.ResumeTiming();
-    bp.contacts(out);
+    out.clear();
+    pairs = 0;
+    for (const CandidatePair& pr : s.tree.update_pairs()) {
+      ++pairs;
+      append_contacts(*s.colliders[pr.a], s.poses[pr.a], pr.a, *s.colliders[pr.b], s.poses[pr.b], pr.b, out);
+    }
+    for (std::size_t i = 0; i < s.poses.size(); ++i)
+      if (touches_half_space(world_aabb(s.colliders[i]->shape(), s.poses[i], T(1e-6)), Vec3<T>(Vec3<T>::UnitZ()), T(0))) {
+        ++pairs;
+        append_contacts(*s.colliders[i], s.poses[i], BodyIndex(i), ground, Pose<T>{}, BodyIndex(n), out);
+      }
     benchmark::DoNotOptimize(out.data());
   }
-  state.counters["pairs"] = double(bp.last_pairs().size());
+  state.counters["pairs"] = double(pairs);
   state.counters["contacts"] = double(out.size());
 }
 
@@ -114,23 +136,23 @@ void broad_only(benchmark::State& state) {
   std::mt19937_64 rng(7);
   const double side = std::cbrt(2.0 * n);
   std::uniform_real_distribution<double> u(-side / 2, side / 2);
-  BroadPhase<T> bp;
-  const Collider<T> box(Box<T>(0.8, 0.6, 0.5));
-  std::vector<Pose<T>> poses;
+  static const Collider<T> box(Box<T>(0.8, 0.6, 0.5));
+  Scene s;
   for (int i = 0; i < n; ++i) {
-    poses.push_back({Vec3<T>(u(rng), u(rng), u(rng)), Mat3<T>::Identity()});
-    bp.add(static_cast<BodyIndex>(i), box, poses.back());
+    s.poses.push_back({Vec3<T>(u(rng), u(rng), u(rng)), Mat3<T>::Identity()});
+    s.colliders.push_back(&box);
+    s.proxies.push_back(s.tree.insert(world_aabb(box.shape(), s.poses.back(), T(1e-6)), BodyIndex(i)));
   }
-  std::vector<BodyPair> pairs;
+  std::size_t pairs = 0;
   int step = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    move_all(bp, poses, step++ % 2 ? 1e-3 : -1e-3);
+    move_all(s, step++ % 2 ? 1e-3 : -1e-3);
     state.ResumeTiming();
-    bp.candidate_pairs(pairs);
-    benchmark::DoNotOptimize(pairs.data());
+    pairs = s.tree.update_pairs().size();
+    benchmark::DoNotOptimize(pairs);
   }
-  state.counters["pairs"] = double(pairs.size());
+  state.counters["pairs"] = double(pairs);
 }
 
 const int registered = [] {

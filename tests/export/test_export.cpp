@@ -112,7 +112,7 @@ TEST_CASE("debug_draw hands over the bodies, contacts and velocities of a stack"
   CHECK(d.bodies[0].type == BodyType::fixed);
   CHECK(d.bodies[0].kind == ShapeKind::half_space);
   for (std::size_t k = 0; k < 2; ++k) {
-    const auto& b = d.bodies[ids[k]];
+    const auto& b = d.bodies[ids[k].index];
     CHECK(b.id == ids[k]);
     CHECK(b.type == BodyType::dynamic);
     CHECK(b.kind == ShapeKind::box);
@@ -131,7 +131,7 @@ TEST_CASE("debug_draw hands over the bodies, contacts and velocities of a stack"
   CHECK(d.contacts.size() == 8);
   int on_ground = 0, between = 0;
   for (const auto& c : d.contacts) {
-    const double za = world.state(c.body_a).x_world.z(), zb = world.state(c.body_b).x_world.z();
+    const double za = world.state(world.id(c.body_a)).x_world.z(), zb = world.state(world.id(c.body_b)).x_world.z();
     const Vec3<double> up_from_b = (za > zb ? 1.0 : -1.0) * Vec3<double>::UnitZ();
     CHECK((c.normal_world - up_from_b).norm() < 1e-9);
     CHECK(c.depth >= 0);

@@ -147,7 +147,7 @@ TEST_CASE("a world step with contacts whose loads overflow names the body and re
     message = e.what();
   }
   INFO("message: " << message);
-  CHECK_THAT(message, Contains("body " + std::to_string(ids[1])));
+  CHECK_THAT(message, Contains("body " + std::to_string(ids[1].index)));
   CHECK(w.state(ids[0]) == s1);
   CHECK(w.state(ids[1]) == s2);
   CHECK(w.time() == t0);

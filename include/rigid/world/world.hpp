@@ -69,7 +69,7 @@ namespace rigid {
 
 /// A world of rigid bodies: the bodies, their loads, contacts and the step loop (the file
 /// comment has the template parameters and the step order). Every function that takes a BodyId
-/// throws InvalidArgument for an id the world does not have.
+/// throws InvalidArgument for an id the world does not have, or a stale one (a removed body).
 ///
 /// The default integrator is the exact one: ExactFreeKick moves a torque-free body along its
 /// closed-form flow and a body under gravity along its parabola, both to round-off, and is

@@ -898,7 +898,9 @@ TEMPLATE_TEST_CASE("two immovable bodies: K = 0, no impulse, nothing moves, the 
   p.prepare();
   CHECK(p.cs[0].row_n.mass == T(0));
   const auto before = p.bodies;
-  (void)ContactSolver<T>::resolve_collisions(p.cs, p.bodies, p.settings);  // its count: the case below
+  // resolve_impact applies j = 0 (K = 0), which the pass must neither count nor sweep on (it
+  // once returned collision_sweeps = 16 here; the World drops such pairs before the pass).
+  CHECK(ContactSolver<T>::resolve_collisions(p.cs, p.bodies, p.settings) == 0);
   p.solve(p.settings.velocity_iterations);
   CHECK(p.cs[0].impulse_n == T(0));
   const T left = ContactSolver<T>::solve_positions(p.cs, p.bodies, p.settings);
@@ -910,17 +912,3 @@ TEMPLATE_TEST_CASE("two immovable bodies: K = 0, no impulse, nothing moves, the 
   CHECK_WITHIN(left, 0.01, 8 * eps<T>);
 }
 
-// Two immovable bodies approaching at 1 m/s: resolve_impact applies j = 0 (K = 0), which the
-// pass must neither count nor sweep on (it once returned collision_sweeps = 16 here; the World
-// drops such pairs before the pass, so only a direct caller saw it).
-TEMPLATE_TEST_CASE("collision pass: a pair that cannot respond counts no impulse and ends the sweeps",
-                   "[response][solver][collision]", float, double) {
-  using T = TestType;
-  Pipeline<T> p;
-  SolverBody<T> kin = fixed_at<T>(Vec3<T>(0, 0, T(0.1)));
-  kin.dyn.v = Vec3<T>(0, 0, -1);
-  p.bodies = {kin, fixed_at<T>()};
-  p.cs = {contact<T>(0, 1, Vec3<T>::UnitZ(), Vec3<T>::Zero(), T(0.1), Vec3<T>::Zero(), T(0), T(0.5), T(1))};
-  p.prepare();
-  CHECK(ContactSolver<T>::resolve_collisions(p.cs, p.bodies, p.settings) == 0);
-}

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <set>
 
+#include "run_size.hpp"
 #include "test_helpers.hpp"
 
 using namespace rigid;
@@ -298,7 +299,8 @@ TEST_CASE("agrees with the FCL + clipping path on random poses", "[collision][bo
   std::mt19937_64 rng(2101);
   std::uniform_real_distribution<double> size(0.3, 2.0), dir(-1, 1);
   int compared = 0, same_sets = 0, edges = 0, faces = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
+  // 3 000 poses; 600 in an unoptimised (sanitizer) build, where the counts below still hold.
+  for (int trial = 0; trial < testing::scaled(3000, 600); ++trial) {
     const Vec3<T> sa(size(rng), size(rng), size(rng)), sb(size(rng), size(rng), size(rng));
     const Box<T> ba(sa), bb(sb);
     const Collider<T> a(ba), b(bb);

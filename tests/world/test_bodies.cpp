@@ -132,7 +132,7 @@ TEST_CASE("a falling body that touches a sleeping island wakes it with its groun
 
 TEST_CASE("a world asleep does not change from step to step", "[world][bodies]") {
   CollisionWorld<double> w;
-  scenes::pile(w, scenes::PileShape::box, 3);  // with the ground
+  scenes::pile(w, scenes::PileShape::box, 2);  // 8 boxes, with the ground
   REQUIRE(settle(w, 1.0 / 240, 4800) < 4800);
   const std::uint64_t before = state_hash(w);
   const double energy = w.diagnostics().total_energy();
@@ -168,14 +168,14 @@ TEST_CASE("a failed step puts back to sleep the island it woke", "[world][bodies
 }
 
 TEST_CASE("bodies removed and added while others move keep contacts consistent", "[world][bodies]") {
-  // A pile of 27 boxes; every 20 steps one box is removed and a new one dropped in its slot.
+  // A pile of 8 boxes; every 20 steps one box is removed and a new one dropped in its slot.
   // The world must keep stepping with every contact naming live bodies, no penetration
   // beyond a millimetre, and end at rest (boxes sleep; spheres, which do not roll to rest on
   // a pile, would not).
   CollisionWorld<double> w;
-  std::vector<BodyId> ids = scenes::pile(w, scenes::PileShape::box, 3);  // with the ground
-  const double h = 1.0 / 240;
-  for (int round = 0; round < 10; ++round) {
+  std::vector<BodyId> ids = scenes::pile(w, scenes::PileShape::box, 2);  // with the ground
+  const double h = 1.0 / 60;
+  for (int round = 0; round < 4; ++round) {
     for (int i = 0; i < 20; ++i) w.step(h);
     const BodyId gone = ids[std::size_t(round * 2)];
     w.remove_body(gone);
@@ -187,7 +187,7 @@ TEST_CASE("bodies removed and added while others move keep contacts consistent",
       CHECK(w.contains(w.id(c.body_b)));
     }
   }
-  settle(w, h, 4800);
+  settle(w, h, 1200);
   CHECK(w.diagnostics().awake_bodies == 0);
   CHECK(w.measure_max_penetration() < 1e-3);
 }

@@ -32,7 +32,7 @@ set(RIGID_DOCUMENTED_HEADERS
   world/body_store.hpp world/stages/margins.hpp world/stages/find_pairs.hpp world/stages/narrow_phase.hpp
   world/stages/build_constraints.hpp world/stages/speculative.hpp world/stages/contact_levels.hpp
   world/stages/solve_contacts.hpp world/stages/integrate.hpp world/stages/free_flight.hpp world/stages/sleep.hpp
-  world/stages/diagnostics.hpp
+  world/stages/diagnostics.hpp world/stages/local_numbers.hpp
 )
 # Every public header is in the list above; a new one joins it with its /// lines.
 

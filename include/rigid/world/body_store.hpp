@@ -29,6 +29,7 @@
 #include "rigid/response/material.hpp"
 #include "rigid/world/body.hpp"
 #include "rigid/world/body_id.hpp"
+#include "rigid/world/broad_phase.hpp"
 
 namespace rigid {
 
@@ -149,6 +150,10 @@ class BodyStore {
   [[nodiscard]] std::size_t size() const { return records.size(); }
   /// Body i's pose: its centre of mass (world, m) and R_wb.
   [[nodiscard]] Pose<T> pose(BodyIndex i) const { return {states[i].x_world, states[i].orientation}; }
+  /// Half-space body i's plane in the world frame (half_spaces()).
+  [[nodiscard]] WorldPlane<T> plane(BodyIndex i) const {
+    return world_plane(std::get<HalfSpace<T>>(*records[i].shape), pose(i));
+  }
   /// Whether body i moves this step: an awake dynamic body, or a kinematic one with a velocity.
   [[nodiscard]] bool active(BodyIndex i) const {
     const BodyRecord<T>& b = records[i];
@@ -165,29 +170,6 @@ class BodyStore {
   [[nodiscard]] const std::vector<BodyIndex>& half_spaces() const { return half_spaces_; }
   /// Every fixed body with a bounded shape, ascending.
   [[nodiscard]] const std::vector<BodyIndex>& fixed_bounded() const { return fixed_bounded_; }
-  /// The bodies of sleeping island k, ascending.
-  [[nodiscard]] const std::vector<BodyIndex>& island(IslandIndex k) const { return islands_[k]; }
-
-  /// Wakes sleeping body i alone (it leaves its island) and restarts its time to sleep; an
-  /// awake body only restarts its time. The awake list is left unsorted: sort_awake().
-  void wake_body(BodyIndex i) {
-    BodyRecord<T>& b = records[i];
-    if (!b.sleeping) {
-      b.sleep_time = T(0);
-      return;
-    }
-    RIGID_ASSERT(b.island != no_island);
-    if (logging_) wake_log_.push_back({i, b.island, b.sleep_time, states[i]});
-    std::vector<BodyIndex>& members = islands_[b.island];
-    members.erase(std::find(members.begin(), members.end(), i));
-    if (members.empty()) free_islands_.push_back(b.island);
-    b.sleep_time = T(0);
-    b.sleeping = false;
-    b.island = no_island;
-    awake_.push_back(i);
-    awake_sorted_ = false;
-    ++sleep_changes_;
-  }
 
   /// Wakes body i's whole island if it sleeps (an island wakes as a whole: a sleeping stack
   /// pushed at the top wakes entirely), else restarts i's time to sleep; appends the bodies
@@ -239,7 +221,7 @@ class BodyStore {
     if (!awake_sorted_) std::sort(awake_.begin(), awake_.end()), awake_sorted_ = true;
   }
 
-  /// From here to end_wake_log() the bodies wake_body() wakes are logged, so that
+  /// From here to end_wake_log() the bodies wake_island() wakes are logged, so that
   /// undo_wakes() can put them back to sleep as they were (a failed step).
   void begin_wake_log() {
     wake_log_.clear();
@@ -271,6 +253,27 @@ class BodyStore {
   [[nodiscard]] std::uint64_t sleep_changes() const { return sleep_changes_; }
 
  private:
+  /// Wakes sleeping body i alone (it leaves its island) and restarts its time to sleep; an
+  /// awake body only restarts its time. The awake list is left unsorted: sort_awake(). Bodies wake by island (wake_island).
+  void wake_body(BodyIndex i) {
+    BodyRecord<T>& b = records[i];
+    if (!b.sleeping) {
+      b.sleep_time = T(0);
+      return;
+    }
+    RIGID_ASSERT(b.island != no_island);
+    if (logging_) wake_log_.push_back({i, b.island, b.sleep_time, states[i]});
+    std::vector<BodyIndex>& members = islands_[b.island];
+    members.erase(std::find(members.begin(), members.end(), i));
+    if (members.empty()) free_islands_.push_back(b.island);
+    b.sleep_time = T(0);
+    b.sleeping = false;
+    b.island = no_island;
+    awake_.push_back(i);
+    awake_sorted_ = false;
+    ++sleep_changes_;
+  }
+
   static void insert_sorted(std::vector<BodyIndex>& v, BodyIndex i) { v.insert(std::lower_bound(v.begin(), v.end(), i), i); }
   static void erase_value(std::vector<BodyIndex>& v, BodyIndex i) {
     const auto it = std::find(v.begin(), v.end(), i);

@@ -64,6 +64,20 @@ template <Scalar T>
   return !((x.lo.array() > y.hi.array()).any() || (y.lo.array() > x.hi.array()).any());
 }
 
+/// A half-space in the world frame: the solid {normal . r <= offset} (normal unit, offset in m).
+template <Scalar T>
+struct WorldPlane {
+  Vec3<T> normal;  ///< outward, world frame
+  T offset;        ///< m
+};
+
+/// The half-space `plane` (body frame) of a body at `pose`, in the world frame.
+template <Scalar T>
+[[nodiscard]] WorldPlane<T> world_plane(const HalfSpace<T>& plane, const Pose<T>& pose) {
+  const Vec3<T> n = pose.rotation * plane.normal;
+  return {n, plane.offset + n.dot(pose.position)};
+}
+
 /// Whether a box can touch the half-space {n.r <= offset} (world; offset in m), within the margin
 /// already in the box: its lowest corner along n.
 template <Scalar T>

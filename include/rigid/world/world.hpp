@@ -380,6 +380,7 @@ class World {
     Measurement m;
     if constexpr (D::enabled) {
       const stages::Margins<T> margins{settings_, store_, T(0)};
+      found_.clear();
       stages::detect_contacts(detector_, store_, pairs_.find(store_, margins, true), margins, found_);
       for (const auto& c : found_) {
         m.max_penetration = std::max(m.max_penetration, c.depth);

@@ -11,16 +11,15 @@
 
 #include "rigid/collision/contact.hpp"
 #include "rigid/response/contact_solver.hpp"
+#include "rigid/world/stages/local_numbers.hpp"
 
 namespace rigid::stages {
 
 /// The buffers of contact_levels, kept by the caller so that a step does not allocate.
 struct ContactLevelScratch {
-  static constexpr std::uint32_t none = 0xffffffffu;  ///< no local number
-  std::vector<std::uint32_t> local;  ///< by body index: its local number, or none
+  LocalNumbers local;                          ///< the bodies the constraints reach
   std::vector<std::uint32_t> start;            ///< by local number: its first entry in adjacent
   std::vector<std::uint32_t> fill;             ///< scratch of the adjacency's construction
-  std::vector<BodyIndex> bodies;               ///< by local number: the body
   std::vector<BodyIndex> adjacent;             ///< the neighbours of each body, by start
   std::vector<BodyIndex> queue;                ///< the breadth-first search's queue
 };
@@ -31,12 +30,9 @@ template <Scalar T>
 void contact_levels(const std::vector<ContactConstraint<T>>& constraints, const std::vector<SolverBody<T>>& bodies,
                     ContactLevelScratch& scratch, std::vector<int>& level) {
   // Local numbers 0..m-1 for the m bodies the constraints reach, in order of appearance.
-  if (scratch.local.size() < bodies.size()) scratch.local.resize(bodies.size(), ContactLevelScratch::none);
-  scratch.bodies.clear();
-  for (const auto& c : constraints)
-    for (const BodyIndex i : {c.a, c.b})
-      if (scratch.local[i] == ContactLevelScratch::none) scratch.local[i] = static_cast<std::uint32_t>(scratch.bodies.size()), scratch.bodies.push_back(i);
-  const std::size_t m = scratch.bodies.size();
+  scratch.local.begin(bodies.size());
+  for (const auto& c : constraints) scratch.local.number(c.a), scratch.local.number(c.b);
+  const std::size_t m = scratch.local.size();
   scratch.start.assign(m + 1, 0);
   for (const auto& c : constraints) ++scratch.start[scratch.local[c.a] + 1], ++scratch.start[scratch.local[c.b] + 1];
   for (std::size_t k = 0; k < m; ++k) scratch.start[k + 1] += scratch.start[k];
@@ -47,7 +43,7 @@ void contact_levels(const std::vector<ContactConstraint<T>>& constraints, const 
     scratch.adjacent[scratch.fill[scratch.local[c.b]]++] = c.a;
   }
   scratch.queue.clear();
-  for (const BodyIndex i : scratch.bodies) {
+  for (const BodyIndex i : scratch.local.bodies()) {
     level[i] = -1;
     if (bodies[i].dyn.inv_mass == T(0)) level[i] = 0, scratch.queue.push_back(i);
   }
@@ -60,7 +56,7 @@ void contact_levels(const std::vector<ContactConstraint<T>>& constraints, const 
       if (level[v] < 0 && bodies[v].dyn.inv_mass > T(0)) level[v] = level[u] + 1, scratch.queue.push_back(v);
     }
   }
-  for (const BodyIndex i : scratch.bodies) scratch.local[i] = ContactLevelScratch::none;
+  scratch.local.clear();
 }
 
 }  // namespace rigid::stages

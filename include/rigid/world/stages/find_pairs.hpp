@@ -104,14 +104,11 @@ class PairFinder {
         if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
     }
     for (const BodyIndex hs : store.half_spaces()) {
-      const Pose<T> ph = store.pose(hs);
-      const auto& plane = std::get<HalfSpace<T>>(*store.records[hs].shape);
-      const Vec3<T> nw = ph.rotation * plane.normal;
-      const T off = plane.offset + nw.dot(ph.position);
+      const WorldPlane<T> plane = store.plane(hs);
       const auto test = [&](BodyIndex i) {
         const BodyRecord<T>& b = store.records[i];
         if (b.shape && !b.half_space && keep(i, hs) && filters_accept(b.filter, store.records[hs].filter) &&
-            touches_half_space(boxes_[i], nw, off))
+            touches_half_space(boxes_[i], plane.normal, plane.offset))
           pairs_.push_back(i < hs ? CandidatePair{i, hs} : CandidatePair{hs, i});
       };
       // A half-space at rest pairs with moving bodies only; a moving one with every body.
@@ -153,11 +150,9 @@ class PairFinder {
           b.filter);
       for (const BodyIndex hs : store.half_spaces()) {
         if (store.active(hs)) continue;  // find() tested it against every body
-        const Pose<T> ph = store.pose(hs);
-        const auto& plane = std::get<HalfSpace<T>>(*store.records[hs].shape);
-        const Vec3<T> nw = ph.rotation * plane.normal;
+        const WorldPlane<T> plane = store.plane(hs);
         if (filters_accept(b.filter, store.records[hs].filter) &&
-            touches_half_space(boxes_[i], nw, plane.offset + nw.dot(ph.position)))
+            touches_half_space(boxes_[i], plane.normal, plane.offset))
           more_.push_back(i < hs ? CandidatePair{i, hs} : CandidatePair{hs, i});
       }
     }

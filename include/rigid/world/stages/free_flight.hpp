@@ -69,12 +69,9 @@ class FreeFlight {
     if (D::enabled && world.settings.exact_toi) collect_targets();
   }
 
-  /// Body id, with no contact this step, from t0 to t0 + h (begin() first).
-  void fly(BodyIndex id, T t0, T h) { free_flight(id, t0, h); }
-
- private:
-  // A body with no contact this step: the integrator, between exact impacts if enabled.
-  void free_flight(BodyIndex id, T t0, T h) {
+  /// Body id, with no contact this step, from t0 to t0 + h (begin() first): the integrator,
+  /// between exact impacts if enabled.
+  void fly(BodyIndex id, T t0, T h) {
     BodyRecord<T>& b = world_->store.records[id];
     State& s = world_->store.states[id];
     const detail::ConstantLoad<T> load{Wrench<T>{b.mass.mass() * world_->settings.gravity + b.force, b.torque}};
@@ -101,10 +98,9 @@ class FreeFlight {
       if (b.radius != T(0)) {
         for (const BodyIndex hs : world_->store.half_spaces()) {
           if (world_->store.records[hs].type != BodyType::fixed || !filters_accept(b.filter, world_->store.records[hs].filter)) continue;
-          const auto& plane = std::get<HalfSpace<T>>(*world_->store.records[hs].shape);
-          const Vec3<T> nw = world_->store.states[hs].orientation * plane.normal;
-          const T off = plane.offset + nw.dot(world_->store.states[hs].x_world);
-          const T tau = first_root(T(0.5) * nw.dot(a), nw.dot(v0), nw.dot(s.x_world) - off - b.radius);
+          const WorldPlane<T> plane = world_->store.plane(hs);
+          const Vec3<T>& nw = plane.normal;
+          const T tau = first_root(T(0.5) * nw.dot(a), nw.dot(v0), nw.dot(s.x_world) - plane.offset - b.radius);
           if (tau <= rest && tau < best) best = tau, hit = hs, hit_n = nw;
         }
       }
@@ -154,6 +150,7 @@ class FreeFlight {
     }
   }
 
+ private:
   // ---- exact impacts against any fixed body (settings.exact_toi) -----------------------
   //
   // Conservative advancement (Mirtich 1996, PhD thesis §2.3) along the trajectory the
@@ -284,9 +281,8 @@ class FreeFlight {
       if (!filters_accept(b.filter, o.filter)) continue;
       if (o.half_space) {
         if (b.radius != T(0)) continue;  // a sphere's planes have the analytic root
-        const auto& plane = std::get<HalfSpace<T>>(*o.shape);
-        const Vec3<T> nw = world_->store.states[other].orientation * plane.normal;
-        if (!touches_half_space(swept, nw, plane.offset + nw.dot(world_->store.states[other].x_world))) continue;
+        const WorldPlane<T> plane = world_->store.plane(other);
+        if (!touches_half_space(swept, plane.normal, plane.offset)) continue;
       } else {
         const Aabb<T>& ob = world_->boxes[other];
         if (!overlap(swept, ob)) continue;

@@ -17,12 +17,11 @@
 
 namespace rigid::stages {
 
-/// The detector's contacts of every pair into `found` (cleared first). A plastic pair also
-/// reports the far points of its touching features within the speculative distance.
+/// Appends the detector's contacts of every pair to `found`. A plastic pair also reports the
+/// far points of its touching features within the speculative distance.
 template <Scalar T, typename D>
 void detect_contacts(D& detector, const BodyStore<T>& store, const std::vector<CandidatePair>& pairs,
                      const Margins<T>& margins, std::vector<Contact<T>>& found) {
-  found.clear();
   for (const auto& pr : pairs)
     detector.append(pr.a, store.pose(pr.a), pr.b, store.pose(pr.b), found, margins.pair(pr.a, pr.b),
                     margins.speculative(pr.a, pr.b) ? margins.settings.speculative_distance : T(0));
@@ -54,6 +53,7 @@ void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found, std
 template <Scalar T, typename D>
 void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const Margins<T>& margins,
                    std::vector<Contact<T>>& found, std::vector<BodyIndex>& woken) {
+  found.clear();
   detect_contacts(detector, store, pairs.find(store, margins, false), margins, found);
   woken.clear();
   wake_touched(store, found, 0, woken);
@@ -64,9 +64,7 @@ void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const
     const std::size_t first = found.size();
     const std::vector<CandidatePair>& more = pairs.find_woken(store, woken, done);
     done = woken.size();
-    for (const auto& pr : more)
-      detector.append(pr.a, store.pose(pr.a), pr.b, store.pose(pr.b), found, margins.pair(pr.a, pr.b),
-                      margins.speculative(pr.a, pr.b) ? margins.settings.speculative_distance : T(0));
+    detect_contacts(detector, store, more, margins, found);
     wake_touched(store, found, first, woken);
     std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(first), found.end(),
                        [](const Contact<T>& x, const Contact<T>& y) {

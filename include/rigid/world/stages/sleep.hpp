@@ -18,6 +18,7 @@
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/settings.hpp"
+#include "rigid/world/stages/local_numbers.hpp"
 
 namespace rigid::stages {
 
@@ -29,7 +30,6 @@ class Sleep {
   void reserve(std::size_t bodies) {
     parent_.reserve(bodies);
     island_min_.reserve(bodies);
-    members_.reserve(bodies);
   }
 
   /// The file comment's rule over the step just taken (h, s). O(awake bodies + constraints):
@@ -45,19 +45,16 @@ class Sleep {
       b.sleep_time = (v.squaredNorm() < lin2 && w.squaredNorm() < ang2) ? b.sleep_time + h : T(0);
     }
     // Union-find over local numbers: the awake bodies first, then the sleeping ones reached.
-    if (local_.size() < store.size()) local_.resize(store.size(), none);
-    members_.clear();
+    local_.begin(store.size());
     parent_.clear();
     const auto number = [&](BodyIndex i) {
-      if (local_[i] == none) {
-        local_[i] = static_cast<std::uint32_t>(members_.size());
-        members_.push_back(i);
-        parent_.push_back(local_[i]);
-      }
-      return local_[i];
+      const std::uint32_t k = local_.number(i);
+      if (k == parent_.size()) parent_.push_back(k);  // a new root
+      return k;
     };
     for (const BodyIndex i : store.awake()) number(i);
-    const std::size_t awake_count = members_.size();
+    const std::size_t awake_count = local_.size();
+    const std::vector<BodyIndex>& members = local_.bodies();
     auto find = [&](std::uint32_t x) {
       while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
       return x;
@@ -78,13 +75,13 @@ class Sleep {
         if (store.active(k) && store.records[d].type == BodyType::dynamic) store.records[d].sleep_time = T(0);
       }
     }
-    island_min_.assign(members_.size(), std::numeric_limits<T>::infinity());
-    for (std::uint32_t k = 0; k < members_.size(); ++k)
-      island_min_[find(k)] = std::min(island_min_[find(k)], store.records[members_[k]].sleep_time);
+    island_min_.assign(members.size(), std::numeric_limits<T>::infinity());
+    for (std::uint32_t k = 0; k < members.size(); ++k)
+      island_min_[find(k)] = std::min(island_min_[find(k)], store.records[members[k]].sleep_time);
     // The members grouped by island (a counting sort on the root: each group in local order),
     // then each island that sleeps, with the sleeping islands it touches, in the order of its
     // first awake body (ascending): deterministic.
-    const std::size_t m = members_.size();
+    const std::size_t m = members.size();
     group_start_.assign(m + 1, 0);
     for (std::uint32_t k = 0; k < m; ++k) ++group_start_[find(k) + 1];
     for (std::size_t k = 0; k < m; ++k) group_start_[k + 1] += group_start_[k];
@@ -96,20 +93,18 @@ class Sleep {
       falling_.clear();
       merged_.clear();
       for (std::uint32_t g = group_start_[root]; g < group_start_[root + 1]; ++g) {
-        const BodyRecord<T>& b = store.records[members_[grouped_[g]]];
-        if (!b.sleeping) falling_.push_back(members_[grouped_[g]]);
+        const BodyRecord<T>& b = store.records[members[grouped_[g]]];
+        if (!b.sleeping) falling_.push_back(members[grouped_[g]]);
         else if (std::find(merged_.begin(), merged_.end(), b.island) == merged_.end()) merged_.push_back(b.island);
       }
       store.fall_asleep(falling_, merged_);
     }
-    for (const BodyIndex i : members_) local_[i] = none;
+    local_.clear();
     store.sort_awake();
   }
 
  private:
-  static constexpr std::uint32_t none = 0xffffffffu;
-  std::vector<std::uint32_t> local_;  // by body index: its local number, or none
-  std::vector<BodyIndex> members_;       // by local number: the body
+  LocalNumbers local_;  // the bodies the pass reaches: awake ones first
   std::vector<std::uint32_t> parent_;
   std::vector<T> island_min_;
   std::vector<std::uint32_t> group_start_, group_fill_, grouped_;

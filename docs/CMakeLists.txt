@@ -32,7 +32,9 @@ set(RIGID_DOCUMENTED_HEADERS
   world/body_store.hpp world/stages/margins.hpp world/stages/find_pairs.hpp world/stages/narrow_phase.hpp
   world/stages/build_constraints.hpp world/stages/speculative.hpp world/stages/contact_levels.hpp
   world/stages/solve_contacts.hpp world/stages/integrate.hpp world/stages/free_flight.hpp world/stages/sleep.hpp
-  world/stages/diagnostics.hpp world/stages/local_numbers.hpp
+  world/stages/diagnostics.hpp world/stages/local_numbers.hpp world/stages/solver_bodies.hpp
+  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/joint_store.hpp
+  joints/joint_row.hpp joints/ball.hpp joints/hinge.hpp joints/slider.hpp joints/fixed.hpp joints/distance.hpp
 )
 # Every public header is in the list above; a new one joins it with its /// lines.
 

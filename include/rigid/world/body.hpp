@@ -43,8 +43,8 @@ enum class BodyType : std::uint8_t {
 template <Scalar T>
 struct BodyDesc {
   BodyType type = BodyType::dynamic;            ///< how it moves
-  std::optional<Shape<T>> shape;                ///< none: the body never collides
-  std::optional<MassProperties<T>> mass;        ///< required for a dynamic body, ignored otherwise
+  std::optional<Shape<T>> shape{};              ///< none: the body never collides
+  std::optional<MassProperties<T>> mass{};      ///< required for a dynamic body, ignored otherwise
   Material<T> material{};                       ///< surface material
   Vec3<T> position = Vec3<T>::Zero();           ///< centre of mass, world frame (m)
   Mat3<T> orientation = Mat3<T>::Identity();    ///< R_wb: body to world

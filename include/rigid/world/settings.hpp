@@ -88,6 +88,10 @@ struct WorldSettings {
   T time_to_sleep = T(0.5);         ///< s
   T sleep_max_penetration = T(1e-4);  ///< m: a body deeper than this in a contact stays awake
                                       ///< (the position projection is still removing it)
+  /// The joints' projection onto their position constraints (stages/solve_joints.hpp): Newton
+  /// iterations at most, and the violation (m, rad) at which it stops.
+  int joint_projection_iterations = 8;
+  T joint_tolerance = std::max(T(1e-12), T(64) * std::numeric_limits<T>::epsilon());  ///< m or rad
 
   /// The fast first-order settings: no exact impact times (a body meets a fixed one at the
   /// start of the step after it passed into it). Pair with FastCollisionWorld (semi-implicit
@@ -118,6 +122,9 @@ struct StepDiagnostics {
   T max_penetration_after{};  ///< deepest left at the same contacts after the step (x_{n+1}), m
   std::size_t awake_bodies = 0;     ///< dynamic bodies integrated
   std::size_t impacts = 0;          ///< exact-time impacts resolved in the step
+  std::size_t joints = 0;           ///< joints solved in the step (those with an awake body)
+  T max_joint_error{};              ///< largest violation of a joint's position constraint after the step (m)
+  T max_joint_angle_error{};        ///< largest violation of a joint's angle constraint after the step (rad)
   /// kinetic_energy + potential_energy (J).
   [[nodiscard]] T total_energy() const { return kinetic_energy + potential_energy; }
 };
@@ -150,6 +157,7 @@ void require_valid(const WorldSettings<T>& s) {
   count(v.collision_sweeps, "collision_sweeps");
   count(v.shock_iterations, "shock_iterations");
   count(s.max_impacts_per_step, "max_impacts_per_step");
+  count(s.joint_projection_iterations, "joint_projection_iterations");
   if (s.cylinder_rim_points < 3 || s.cylinder_rim_points > 32)
     throw InvalidArgument(detail::concat("cylinder_rim_points must be in [3, 32], got ", s.cylinder_rim_points));
   length(v.restitution_threshold, "restitution_threshold");
@@ -164,6 +172,7 @@ void require_valid(const WorldSettings<T>& s) {
   length(s.sleep_angular_speed, "sleep_angular_speed");
   length(s.time_to_sleep, "time_to_sleep");
   length(s.sleep_max_penetration, "sleep_max_penetration");
+  length(s.joint_tolerance, "joint_tolerance");
   if (!(v.baumgarte >= T(0) && v.baumgarte <= T(1)))
     throw InvalidArgument(detail::concat("baumgarte must be in [0, 1], got ", v.baumgarte));
 }

@@ -38,6 +38,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <variant>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +54,7 @@
 #include "rigid/world/body.hpp"
 #include "rigid/world/body_id.hpp"
 #include "rigid/world/body_store.hpp"
+#include "rigid/world/joint_store.hpp"
 #include "rigid/world/no_contacts.hpp"
 #include "rigid/world/settings.hpp"
 #include "rigid/world/stages/build_constraints.hpp"
@@ -64,6 +66,8 @@
 #include "rigid/world/stages/narrow_phase.hpp"
 #include "rigid/world/stages/sleep.hpp"
 #include "rigid/world/stages/solve_contacts.hpp"
+#include "rigid/world/stages/solve_joints.hpp"
+#include "rigid/world/stages/solver_bodies.hpp"
 
 namespace rigid {
 
@@ -102,8 +106,8 @@ class World {
     pairs_.reserve(bodies, contacts);
     contacts_.reserve(contacts);
     found_.reserve(contacts);
-    contact_cache_.reserve(contacts);
-    solve_.reserve(bodies);
+    solver_bodies_.reserve(bodies);
+    solve_.reserve(bodies, contacts);
     flight_.reserve(bodies);
     sleep_.reserve(bodies);
   }
@@ -166,13 +170,17 @@ class World {
     const BodyIndex i = checked(id);
     store_.wake_island(i);
     // What it touched last step wakes: its support may be gone.
-    for (const auto& c : contact_cache_.cache())
+    for (const auto& c : solve_.cache().cache())
       if (c.a == i || c.b == i) store_.wake_island(c.a == i ? c.b : c.a);
+    // Its joints go with it.
+    JointStore<T>& joints = joints_.joints();
+    for (std::uint32_t j = 0; j < joints.size(); ++j)
+      if (joints.alive(j) && (joints[j].a == i || joints[j].b == i)) remove_joint(joints.id(j));
     if (store_.records[i].shape && !store_.records[i].half_space) pairs_.remove(store_.records[i]);
     if constexpr (D::enabled) {
       if (store_.records[i].shape) detector_.remove(i);
     }
-    contact_cache_.forget(i);
+    solve_.cache().forget(i);
     contacts_.erase(std::remove_if(contacts_.begin(), contacts_.end(),
                                    [i](const Contact<T>& c) { return c.body_a == i || c.body_b == i; }),
                     contacts_.end());
@@ -241,7 +249,7 @@ class World {
   [[nodiscard]] const std::vector<Contact<T>>& contacts() const { return contacts_; }
   /// The solver's constraints of the last step, with their accumulated impulses (bodies by
   /// index, as contacts()).
-  [[nodiscard]] const std::vector<ContactConstraint<T>>& constraints() const { return contact_cache_.cache(); }
+  [[nodiscard]] const std::vector<ContactConstraint<T>>& constraints() const { return solve_.cache().cache(); }
   /// The exact-time impacts of the last step, in the order they were resolved.
   [[nodiscard]] const std::vector<Impact<T>>& impacts() const { return impacts_; }
 
@@ -255,7 +263,7 @@ class World {
     const BodyIndex i = checked(id);
     require_valid(m);
     store_.records[i].material = m;
-    contact_cache_.drop_anchors(i);
+    solve_.cache().drop_anchors(i);
   }
   /// World-frame velocities: v of the centre of mass (m/s) and w (rad/s); wakes the body. For a
   /// kinematic body this is its prescribed motion. Throws InvalidArgument for a fixed body or
@@ -269,7 +277,7 @@ class World {
     store_.wake_island(i);
     store_.states[i].p_world = b.mass.mass() * v;
     store_.states[i].L_world = inertia_world(b.mass, store_.states[i]) * w;
-    contact_cache_.drop_anchors(i);
+    solve_.cache().drop_anchors(i);
   }
   /// Moves body id's centre of mass to x (world, m) and its orientation to R (R_wb), keeping
   /// its velocities; wakes it. Throws InvalidArgument for a fixed body or an invalid pose.
@@ -284,7 +292,7 @@ class World {
     store_.states[i].x_world = x;
     store_.states[i].orientation = R;
     store_.states[i].L_world = inertia_world(store_.records[i].mass, store_.states[i]) * w;
-    contact_cache_.drop_anchors(i);
+    solve_.cache().drop_anchors(i);
   }
 
   /// The force f (N) at the centre of mass. Loads for the next step only (cleared after it),
@@ -315,6 +323,75 @@ class World {
   /// Wakes body id with its whole island (every body it slept with) and restarts their time
   /// to sleep; restarts an awake body's time to sleep.
   void wake(BodyId id) { store_.wake_island(checked(id)); }
+
+  // ---- joints (rigid/joints/, stages/solve_joints.hpp) --------------------------------
+
+  /// Adds the joint j (BallJoint, HingeJoint, SliderJoint, FixedJoint, DistanceJoint) between
+  /// its bodies as they are posed now, and wakes them. Throws InvalidArgument, before anything
+  /// changes, for a body id the world does not have or a stale one, a joint between a body and
+  /// itself, one with no dynamic body, and what the joint type refuses (a non-finite anchor, a
+  /// zero axis, axes not parallel, limits with lower > upper, a bad motor or spring).
+  template <typename J>
+    requires requires(const J& j) { j.body_a; j.body_b; j.collide; }
+  JointId add_joint(const J& j) {
+    const BodyIndex a = checked(j.body_a);
+    const BodyIndex b = j.body_b ? checked(*j.body_b) : static_world;
+    using Model = decltype(model_of(j));
+    if (a == b) throw InvalidArgument(detail::concat(Model::name, " between body ", j.body_a, " and itself"));
+    if (store_.records[a].type != BodyType::dynamic && (b == static_world || store_.records[b].type != BodyType::dynamic))
+      throw InvalidArgument(detail::concat(Model::name, ": neither body ", j.body_a, " nor ",
+                                           j.body_b ? detail::concat("body ", *j.body_b) : std::string("the static world"),
+                                           " is dynamic; a joint moves a dynamic body"));
+    Model model(j, store_.pose(a), b == static_world ? Pose<T>{} : store_.pose(b));
+    const JointId id = joints_.joints().add(JointRecord<T>{.model = std::move(model), .a = a, .b = b, .collide = j.collide});
+    store_.wake_island(a);
+    if (b != static_world) store_.wake_island(b);
+    return id;
+  }
+  /// Removes joint id and wakes its bodies; the id is stale from now on. Throws
+  /// InvalidArgument for an id the world does not have, or a stale one.
+  void remove_joint(JointId id) {
+    JointStore<T>& joints = joints_.joints();
+    const std::uint32_t j = joints.index(id);
+    store_.wake_island(joints[j].a);
+    if (joints[j].b != static_world) store_.wake_island(joints[j].b);
+    joints.remove(j);
+  }
+  /// Whether the world has joint id (false once it was removed, or its body was).
+  [[nodiscard]] bool contains(JointId id) const {
+    return joints_.joints().alive(id.index) && joints_.joints().id(id.index) == id;
+  }
+  /// The number of joints in the world.
+  [[nodiscard]] std::size_t joint_count() const { return joints_.joints().count(); }
+  /// The force and torque joint id applied to its body a over the last step it was solved in
+  /// (world frame; N, and N m about body a's anchor).
+  [[nodiscard]] const JointReaction<T>& joint_reaction(JointId id) const {
+    return joints_.joints()[joints_.joints().index(id)].reaction;
+  }
+  /// How far joint id is from its position constraint now: the largest |C| of its position
+  /// rows (m; limits count when passed); angle rows are left out (see joint_angle_error).
+  [[nodiscard]] T joint_error(JointId id) const { return joint_errors(id).first; }
+  /// The same for its angle rows (rad).
+  [[nodiscard]] T joint_angle_error(JointId id) const { return joint_errors(id).second; }
+  /// A hinge's angle (rad, 0 where it was added) or a slider's translation (m) now; throws
+  /// InvalidArgument for another joint type.
+  [[nodiscard]] T joint_coordinate(JointId id) const {
+    const JointRecord<T>& r = joints_.joints()[joints_.joints().index(id)];
+    const Pose<T> A = store_.pose(r.a), B = r.b == static_world ? Pose<T>{} : store_.pose(r.b);
+    if (const auto* h = std::get_if<HingeModel<T>>(&r.model)) return h->angle(A, B);
+    if (const auto* s = std::get_if<SliderModel<T>>(&r.model)) return s->translation(A, B);
+    throw InvalidArgument(detail::concat(id, " is neither a hinge nor a slider: it has no coordinate"));
+  }
+  /// Replaces the motor of hinge or slider id (none: off) and wakes its bodies; throws
+  /// InvalidArgument for another joint type or a bad motor.
+  void set_joint_motor(JointId id, const std::optional<JointMotor<T>>& motor) {
+    JointRecord<T>& r = joints_.joints()[joints_.joints().index(id)];
+    if (auto* h = std::get_if<HingeModel<T>>(&r.model)) h->set_motor(motor);
+    else if (auto* s = std::get_if<SliderModel<T>>(&r.model)) s->set_motor(motor);
+    else throw InvalidArgument(detail::concat(id, " is neither a hinge nor a slider: it has no motor"));
+    store_.wake_island(r.a);
+    if (r.b != static_world) store_.wake_island(r.b);
+  }
 
   // ---- energy and momentum now --------------------------------------------------------
 
@@ -397,35 +474,80 @@ class World {
   // The slot of body id; InvalidArgument names an id the world does not have, or a stale one.
   BodyIndex checked(BodyId id) const { return store_.index(id); }
 
+  // Each joint description's model type.
+  static BallModel<T> model_of(const BallJoint<T>&);
+  static HingeModel<T> model_of(const HingeJoint<T>&);
+  static SliderModel<T> model_of(const SliderJoint<T>&);
+  static FixedModel<T> model_of(const FixedJoint<T>&);
+  static DistanceModel<T> model_of(const DistanceJoint<T>&);
+
+  // Joint id's largest position-row and angle-row violations now (m, rad).
+  std::pair<T, T> joint_errors(JointId id) const {
+    const JointRecord<T>& r = joints_.joints()[joints_.joints().index(id)];
+    const Pose<T> A = store_.pose(r.a), B = r.b == static_world ? Pose<T>{} : store_.pose(r.b);
+    JointRow<T> rows[max_joint_rows];
+    const int n = std::visit([&](const auto& m) { return m.rows(A, B, rows); }, r.model);
+    std::pair<T, T> worst{T(0), T(0)};
+    for (int k = 0; k < n; ++k) {
+      const T e = rows[k].kind == RowKind::equality ? std::abs(rows[k].error)
+                  : rows[k].kind == RowKind::limit  ? std::max(-rows[k].error, T(0))
+                                                     : T(0);
+      T& w = rows[k].angular ? worst.second : worst.first;
+      w = std::max(w, e);
+    }
+    return worst;
+  }
+
   // Stages 1-9 of the file comment. A throw leaves step() to restore the states.
   void advance(T h) {
     const stages::Margins<T> margins{settings_, store_, h};
+    const stages::StepContext<T> step{store_, settings_, h};
     impacts_scratch_.clear();
     if constexpr (D::enabled) {
       stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_);
+      if (joints_.joints().ignores_any())
+        found_.erase(std::remove_if(found_.begin(), found_.end(),
+                                    [&](const Contact<T>& c) { return joints_.joints().ignores(c.body_a, c.body_b); }),
+                     found_.end());
     } else {
       found_.clear();
     }
-    contact_cache_.build(found_, store_, settings_);
-    solve_.velocities(store_, contact_cache_, settings_, h);
+    solve_.cache().build(found_, store_, settings_);
+    solver_bodies_.begin(store_);
+    for_each_batch([&](auto& batch) { batch.prepare(step, solver_bodies_); });
+    solver_bodies_.kick(store_, settings_, h);
+    for_each_batch([&](auto& batch) { batch.warm_start(solver_bodies_); });
+    for (int it = 0; it < settings_.solver.velocity_iterations; ++it)
+      for_each_batch([&](auto& batch) { batch.solve_velocity(solver_bodies_); });
+    for_each_batch([&](auto& batch) { batch.finish_velocity(step, solver_bodies_); });
     const T t0 = time_;
-    flight_.begin({store_, settings_, integrator_, detector_, pairs_.boxes(),
-                   impacts_scratch_});
-    stages::integrate_positions(store_, solve_.bodies(), h, [&](BodyIndex i) { flight_.fly(i, t0, h); });
-    const T penetration_after = solve_.positions(store_, contact_cache_.constraints(), settings_);
+    flight_.begin({store_, settings_, integrator_, detector_, pairs_.boxes(), impacts_scratch_});
+    stages::integrate_positions(store_, solver_bodies_.bodies(), h, [&](BodyIndex i) { flight_.fly(i, t0, h); });
+    const T penetration_after = solve_.solve_position(step, solver_bodies_);
+    joints_.solve_position(step, solver_bodies_);
+    solver_bodies_.commit(store_);
     for (const auto& set : {&store_.awake(), &store_.kinematic()})
       for (const BodyIndex i : *set)
         if (!store_.states[i].all_finite())
           throw NumericalError(detail::concat("step from t = ", time_, " (h = ", h, ") made the state of body ", i,
                                             " non-finite; the world was left as it was"));
-    contact_cache_.commit();
+    for_each_batch([&](auto& batch) { batch.store(step, solver_bodies_); });
     contacts_.swap(found_);
     impacts_.swap(impacts_scratch_);
     for (const BodyIndex i : store_.awake()) store_.records[i].force.setZero(), store_.records[i].torque.setZero();
     time_ = t0 + h;
-    if (settings_.sleeping) sleep_.update(store_, contact_cache_.cache(), settings_, h);
-    diagnostics_ = diagnose_(store_, contacts_, contact_cache_.cache(), impacts_, settings_, time_,
-                                       penetration_after);
+    if (settings_.sleeping) sleep_.update(store_, solve_.cache().cache(), joints_.links(), settings_, h);
+    diagnostics_ = diagnose_(store_, contacts_, solve_.cache().cache(), impacts_, settings_, time_, penetration_after);
+    diagnostics_.joints = joints_.active_count();
+    diagnostics_.max_joint_error = joints_.max_error();
+    diagnostics_.max_joint_angle_error = joints_.max_angle_error();
+  }
+
+  // f(batch) for every constraint batch, in the order the step solves them.
+  template <typename F>
+  void for_each_batch(F&& f) {
+    f(solve_);
+    f(joints_);
   }
 
   WorldSettings<T> settings_;
@@ -437,8 +559,9 @@ class World {
   stages::PairFinder<T> pairs_;
   std::vector<Contact<T>> contacts_, found_;       // last step's, this step's
   std::vector<BodyIndex> woken_;                     // the bodies stage 1 woke
-  stages::ContactCache<T> contact_cache_;
-  stages::ContactSolve<T> solve_;
+  stages::SolverBodies<T> solver_bodies_;
+  stages::ContactSolve<T> solve_;                    // the contact batch, with its warm-start cache
+  stages::JointSolve<T> joints_;                     // the joint batch, with the joints
   stages::FreeFlight<T, I, D> flight_;
   stages::Sleep<T> sleep_;
   stages::Diagnostics<T> diagnose_;

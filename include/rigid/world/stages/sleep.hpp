@@ -4,7 +4,8 @@
 /// sleep speeds for time_to_sleep, in an island (bodies joined by contacts, through dynamic
 /// bodies only) all of whose bodies are, falls asleep with its island, at rest.
 ///
-/// In:  the bodies' velocities after the step, the step's constraints (the contact graph).
+/// In:  the bodies' velocities after the step, the step's constraints (the contact graph) and
+///      the bodies its joints link (an island holds through joints as through contacts).
 /// Out: sleep_time of every awake dynamic body; sleeping set, momenta zeroed, for islands
 ///      that sleep. A body deeper than sleep_max_penetration in a contact, or touching a moving
 ///      kinematic body, restarts its time.
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "rigid/body/derived.hpp"
@@ -35,7 +37,8 @@ class Sleep {
   /// The file comment's rule over the step just taken (h, s). O(awake bodies + constraints):
   /// the islands are those of the awake bodies, joined through this step's constraints to each
   /// other and to the sleeping islands they touch (which a falling-asleep island takes in).
-  void update(BodyStore<T>& store, const std::vector<ContactConstraint<T>>& cache, const WorldSettings<T>& settings, T h) {
+  void update(BodyStore<T>& store, const std::vector<ContactConstraint<T>>& cache,
+              const std::vector<std::pair<BodyIndex, BodyIndex>>& links, const WorldSettings<T>& settings, T h) {
     const T lin2 = settings.sleep_linear_speed * settings.sleep_linear_speed;
     const T ang2 = settings.sleep_angular_speed * settings.sleep_angular_speed;
     for (const BodyIndex i : store.awake()) {
@@ -59,22 +62,26 @@ class Sleep {
       while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
       return x;
     };
-    for (const auto& c : cache) {
-      BodyRecord<T>& ba = store.records[c.a];
-      BodyRecord<T>& bb = store.records[c.b];
-      const auto& sa = store.states[c.a];
-      const auto& sb = store.states[c.b];
-      const T sep = c.n.dot(c.surface_a(sa.x_world, sa.orientation) - c.surface_b(sb.x_world, sb.orientation));
-      if (-sep > settings.sleep_max_penetration) ba.sleep_time = bb.sleep_time = T(0);
+    const auto join = [&](BodyIndex a, BodyIndex b) {
+      BodyRecord<T>& ba = store.records[a];
+      BodyRecord<T>& bb = store.records[b];
       if (ba.type == BodyType::dynamic && bb.type == BodyType::dynamic) {
-        const std::uint32_t ra = find(number(c.a)), rb = find(number(c.b));
+        const std::uint32_t ra = find(number(a)), rb = find(number(b));
         if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
       } else if (ba.type == BodyType::kinematic || bb.type == BodyType::kinematic) {
         // A moving kinematic body keeps what it touches awake.
-        const BodyIndex k = ba.type == BodyType::kinematic ? c.a : c.b, d = k == c.a ? c.b : c.a;
+        const BodyIndex k = ba.type == BodyType::kinematic ? a : b, d = k == a ? b : a;
         if (store.active(k) && store.records[d].type == BodyType::dynamic) store.records[d].sleep_time = T(0);
       }
+    };
+    for (const auto& c : cache) {
+      const auto& sa = store.states[c.a];
+      const auto& sb = store.states[c.b];
+      const T sep = c.n.dot(c.surface_a(sa.x_world, sa.orientation) - c.surface_b(sb.x_world, sb.orientation));
+      if (-sep > settings.sleep_max_penetration) store.records[c.a].sleep_time = store.records[c.b].sleep_time = T(0);
+      join(c.a, c.b);
     }
+    for (const auto& [a, b] : links) join(a, b);
     island_min_.assign(members.size(), std::numeric_limits<T>::infinity());
     for (std::uint32_t k = 0; k < members.size(); ++k)
       island_min_[find(k)] = std::min(island_min_[find(k)], store.records[members[k]].sleep_time);

@@ -1,0 +1,678 @@
+#pragma once
+/// @file
+/// The joint batch of the step (stages/constraint_batch.hpp): every joint's rows
+/// (joints/joint_row.hpp), solved so that the positions the step ends at satisfy the joints
+/// to round-off. Two integrators, chosen per island of jointed bodies (docs/joints.md):
+///
+/// RATTLE, for an island no contact touches whose joints are all equalities (no limit, motor
+/// or spring) and hold no kinematic body: Stormer-Verlet with constraints (Andersen 1983;
+/// Hairer, Lubich and Wanner, "Geometric Numerical Integration", VII.1), second order,
+/// symmetric and symplectic, so a pendulum keeps its period and its energy to O(h^2). The batch
+/// integrates these bodies itself, in substeps of h / k with k such that no body turns more
+/// than 0.05 rad in one (a whipping chain's tip turns radians in a step of 1/60 s, where
+/// Verlet is unstable); each substep: half the velocity update, the projection of the
+/// velocities onto C(x_{s+1}) = 0 along the rows at x_s (SHAKE), the position update, the
+/// other half, and the projection of the velocities onto the constraints' tangent at x_{s+1}.
+///
+/// Symplectic Euler with projection, for every other island (beside the contacts, as the
+/// contacts' own step): sequential impulses over the rows with the contacts' (equality rows
+/// to J u = 0; limits with impulse >= 0, the limit's distance C / h free to close within the
+/// step; motors to J u = speed within +-max_force h; springs the implicit force -k C - c J u,
+/// as ODE's ERP/CFM and Box2D's soft step), then the same projection onto C(x_{n+1}) = 0 for
+/// the equality rows and limits, with the world's position update x_{n+1} = x_n + h v,
+/// R_{n+1} = cay(h w) R_n (stages/integrate.hpp).
+///
+/// The projection is Newton's method on impulses mu along the rows of the start of the (sub)step,
+/// N mu = -C(x_{n+1}) with the exact derivative N (newton_factor), sparse LU over every row:
+/// a chain, a tree or a loop of joints is solved together whatever its mass ratios. Where its
+/// iterations stop converging the rest of the projection moves along the rows at x_{n+1}.
+///
+///   prepare()          the rows at x_n of every joint with an awake dynamic body; its bodies
+///                      join the solve (in_contact); the islands' integrators chosen
+///   solve_velocity()   the sequential impulses (symplectic Euler islands); no warm start
+///   finish_velocity()  the projection (symplectic Euler islands); the RATTLE islands' step
+///   solve_position()   the RATTLE islands' end poses and momenta into place; the largest
+///                      violation left; position-only Gauss-Seidel on joints that contacts'
+///                      position passes moved
+///   store()            the reactions
+///
+/// In:  the joints (world/joint_store.hpp), the solver bodies. Out: velocities and poses of the
+///      jointed bodies, impulses, reactions, max_error() / max_angle_error().
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+
+#include "rigid/body/derived.hpp"
+#include "rigid/math/so3.hpp"
+#include "rigid/world/body_store.hpp"
+#include "rigid/world/joint_store.hpp"
+#include "rigid/world/settings.hpp"
+#include "rigid/world/stages/constraint_batch.hpp"
+#include "rigid/world/stages/local_numbers.hpp"
+#include "rigid/world/stages/solver_bodies.hpp"
+
+namespace rigid::stages {
+
+/// The joint batch (the file comment), with the joints it owns.
+template <Scalar T>
+class JointSolve {
+ public:
+  /// The joints.
+  [[nodiscard]] JointStore<T>& joints() { return joints_; }
+  /// The same, read-only.
+  [[nodiscard]] const JointStore<T>& joints() const { return joints_; }
+
+  /// The rows of every joint with an awake dynamic body; the integrators (the file comment).
+  void prepare(const StepContext<T>& step, SolverBodies<T>& solver) {
+    BodyStore<T>& store = step.store;
+    rows_.clear();
+    active_.clear();
+    links_.clear();
+    rattle_bodies_.clear();
+    if (joints_.count() == 0) return;
+    h_ = step.h;
+    // Which joints are solved, and which of them a contact moves (the contact batch prepared
+    // first: in_contact marks its bodies), before the joints mark theirs.
+    for (std::uint32_t j = 0; j < joints_.size(); ++j) {
+      if (!joints_.alive(j)) continue;
+      const JointRecord<T>& r = joints_[j];
+      const bool awake_a = moves(store, r.a), awake_b = r.b != static_world && moves(store, r.b);
+      if (!awake_a && !awake_b) continue;
+      Active& act = active_.emplace_back();
+      act.joint = j;
+      act.contact = (awake_a && store.records[r.a].in_contact) || (awake_b && store.records[r.b].in_contact);
+      act.kinematic = store.records[r.a].type == BodyType::kinematic ||
+                      (r.b != static_world && store.records[r.b].type == BodyType::kinematic);
+    }
+    for (Active& act : active_) {
+      JointRecord<T>& r = joints_[act.joint];
+      solver.reach(store, r.a);
+      if (r.b != static_world) solver.reach(store, r.b), links_.emplace_back(r.a, r.b);
+      for (const BodyIndex i : {r.a, r.b})
+        if (i != static_world && moves(store, i)) store.records[i].in_contact = true;
+      act.first = static_cast<std::uint32_t>(rows_.size());
+      const Pose<T> A = pose(solver, r.a), B = pose(solver, r.b);
+      JointRow<T> made[max_joint_rows];
+      act.rows = static_cast<std::uint32_t>(std::visit([&](const auto& m) { return m.rows(A, B, made); }, r.model));
+      for (std::uint32_t k = 0; k < act.rows; ++k) {
+        Row& row = rows_.emplace_back();
+        row.a = r.a;
+        row.b = r.b;
+        refresh(solver, row, made[k]);
+        bounds(row, step.h);
+        // No warm start: the projection ends every step on the constraints whatever the sweeps
+        // left, and last step's impulses mislead them where a limit let go (a stop's impulse
+        // applied again, then clamped away, leaves the other rows' share as a spin).
+        row.impulse = T(0);
+      }
+      r.reaction.force = r.reaction.torque = Vec3<T>::Zero();
+      act.lever = A.rotation * std::visit([](const auto& m) { return m.anchor_a(); }, r.model);
+    }
+    choose_rattle(store, solver);
+  }
+
+  /// Nothing: the joints start each step's sweeps from zero impulses (prepare()).
+  void warm_start(SolverBodies<T>&) {}
+
+  /// One sweep of sequential impulses over the rows (the file comment).
+  void solve_velocity(SolverBodies<T>& solver) {
+    for (Row& r : rows_) {
+      if (r.rattle) continue;
+      const T jv = rate(solver, r);
+      T d = 0;
+      switch (r.j.kind) {
+        case RowKind::equality: d = -r.mass * jv; break;
+        case RowKind::limit: d = -r.mass * (jv + std::max(r.j.error, T(0)) / h_); break;
+        case RowKind::motor: d = r.mass * (r.j.target - jv); break;
+        case RowKind::spring: d = -(jv + r.beta * r.j.error / h_ + r.gamma * r.impulse) / (r.k + r.gamma); break;
+      }
+      const T next = std::clamp(r.impulse + d, r.lo, r.hi);
+      d = next - r.impulse;
+      r.impulse = next;
+      if (d != T(0)) apply(solver, r, d);
+    }
+  }
+
+  /// The projection of the symplectic Euler islands; the RATTLE islands' step (the file comment).
+  void finish_velocity(const StepContext<T>& step, SolverBodies<T>& solver) {
+    if (rows_.empty()) return;
+    equality_.clear();
+    limits_.clear();
+    for (std::uint32_t i = 0; i < rows_.size(); ++i) {
+      if (rows_[i].rattle || !(rows_[i].k > T(0))) continue;
+      if (rows_[i].j.kind == RowKind::equality) equality_.push_back(i);
+      if (rows_[i].j.kind == RowKind::limit) limits_.push_back(i);
+    }
+    project(step, solver, step.h);
+    if (!rattle_bodies_.empty()) integrate_rattle(step, solver);
+  }
+
+  /// The RATTLE islands' results into place; the largest violation left at the end poses (m;
+  /// see max_angle_error() for the angles). Restores joints that contacts' position passes moved
+  /// by position-only Gauss-Seidel.
+  T solve_position(const StepContext<T>& step, SolverBodies<T>& solver) {
+    max_error_ = max_angle_error_ = T(0);
+    if (rows_.empty()) return T(0);
+    for (std::size_t k = 0; k < rattle_bodies_.size(); ++k) {
+      const BodyIndex i = rattle_bodies_[k];
+      SolverBody<T>& sb = solver.bodies()[i];
+      sb.x = rattle_end_[k].position;
+      sb.R = rattle_end_[k].rotation;
+      const BodyRecord<T>& b = step.store.records[i];
+      auto& s = step.store.states[i];
+      s.p_world = b.mass.mass() * sb.dyn.v;
+      s.L_world = b.mass.isotropic() ? Vec3<T>(b.mass.I_body()(0, 0) * sb.dyn.w)
+                                     : Vec3<T>(sb.R * (b.mass.I_body() * (sb.R.transpose() * sb.dyn.w)));
+    }
+    measure(solver);
+    const T tol = step.settings.joint_tolerance;
+    if (max_error_ <= tol && max_angle_error_ <= tol) return max_error_;
+    for (int it = 0; it < step.settings.solver.position_iterations; ++it) {
+      for (const Active& act : active_) {
+        if (act.rattle) continue;
+        const JointRecord<T>& rec = joints_[act.joint];
+        JointRow<T> made[max_joint_rows];
+        std::visit([&](const auto& m) { return m.rows(pose(solver, rec.a), pose(solver, rec.b), made); }, rec.model);
+        for (std::uint32_t k = 0; k < act.rows; ++k) {
+          const Row& r = rows_[act.first + k];
+          const bool violated = r.j.kind == RowKind::equality || (r.j.kind == RowKind::limit && made[k].error < T(0));
+          if (!violated || !(r.k > T(0)) || std::abs(made[k].error) <= tol) continue;
+          move(solver, r, -made[k].error * r.mass);
+        }
+      }
+      measure(solver);
+      if (max_error_ <= tol && max_angle_error_ <= tol) break;
+    }
+    return max_error_;
+  }
+
+  /// The reactions over this step (and each row's impulse, kept in the joint's record).
+  void store(const StepContext<T>& step, SolverBodies<T>&) {
+    for (const Active& act : active_) {
+      JointRecord<T>& rec = joints_[act.joint];
+      Vec3<T> linear = act.linear, angular = act.angular;  // impulses on a
+      rec.impulse.fill(T(0));
+      for (std::uint32_t k = 0; k < act.rows && !act.rattle; ++k) {
+        const Row& r = rows_[act.first + k];
+        rec.impulse[k] = r.impulse;
+        linear += r.impulse * r.j.lin_a;
+        angular += r.impulse * r.j.ang_a;
+      }
+      rec.reaction.force = linear / step.h;
+      rec.reaction.torque = (angular - act.lever.cross(linear)) / step.h;
+    }
+  }
+
+  /// The bodies joined by this step's joints (both dynamic or kinematic; none to the world).
+  [[nodiscard]] const std::vector<std::pair<BodyIndex, BodyIndex>>& links() const { return links_; }
+  /// The largest violation of a joint's position rows after the last step (m).
+  [[nodiscard]] T max_error() const { return max_error_; }
+  /// The largest violation of a joint's angle rows after the last step (rad).
+  [[nodiscard]] T max_angle_error() const { return max_angle_error_; }
+  /// The joints solved in the last step.
+  [[nodiscard]] std::size_t active_count() const { return active_.size(); }
+  /// The substeps the RATTLE islands took in the last step (0: none).
+  [[nodiscard]] int substeps() const { return substeps_; }
+
+ private:
+  struct Row {
+    JointRow<T> j;                                   // Jacobian G, C, kind (at the (sub)step's start)
+    Vec3<T> inv_ang_a = Vec3<T>::Zero(), inv_ang_b = Vec3<T>::Zero();  // I^-1 ang (world)
+    T inv_mass_a{}, inv_mass_b{};
+    T k{}, mass{};                                   // J M^-1 J^T and its inverse
+    T lo = -std::numeric_limits<T>::infinity(), hi = std::numeric_limits<T>::infinity();  // impulse bounds
+    T gamma{}, beta{};                               // a spring's softness and position feedback
+    T impulse{};                                     // accumulated (N s, N m s)
+    BodyIndex a{}, b{};
+    bool rattle = false;                             // its island takes the RATTLE step
+  };
+  struct Active {
+    std::uint32_t joint = 0, first = 0, rows = 0;
+    Vec3<T> lever = Vec3<T>::Zero();  // body a's anchor minus its centre of mass at x_n (world)
+    bool contact = false;             // a contact moves one of its bodies this step
+    bool kinematic = false;           // it holds a kinematic body
+    bool rattle = false;              // its island takes the RATTLE step
+    Vec3<T> linear = Vec3<T>::Zero(), angular = Vec3<T>::Zero();  // RATTLE: the step's impulses on a
+  };
+
+  // A body this batch lets move: dynamic and awake.
+  static bool moves(const BodyStore<T>& store, BodyIndex i) {
+    return store.records[i].type == BodyType::dynamic && !store.records[i].sleeping;
+  }
+
+  SolverBody<T>& body(SolverBodies<T>& solver, BodyIndex i) { return i == static_world ? ground_ : solver.bodies()[i]; }
+  const SolverBody<T>& body(const SolverBodies<T>& solver, BodyIndex i) const {
+    return i == static_world ? ground_ : solver.bodies()[i];
+  }
+  Pose<T> pose(const SolverBodies<T>& solver, BodyIndex i) const {
+    const SolverBody<T>& b = body(solver, i);
+    return {b.x, b.R};
+  }
+
+  // Row r with the Jacobian j and its images by the bodies' inverse masses and inertias now.
+  void refresh(const SolverBodies<T>& solver, Row& r, const JointRow<T>& j) const {
+    const SolverBody<T>& ba = body(solver, r.a);
+    const SolverBody<T>& bb = body(solver, r.b);
+    r.j = j;
+    r.inv_mass_a = ba.dyn.inv_mass;
+    r.inv_mass_b = bb.dyn.inv_mass;
+    r.inv_ang_a.noalias() = ba.dyn.inv_inertia * j.ang_a;
+    r.inv_ang_b.noalias() = bb.dyn.inv_inertia * j.ang_b;
+    r.k = r.inv_mass_a * j.lin_a.squaredNorm() + j.ang_a.dot(r.inv_ang_a) + r.inv_mass_b * j.lin_b.squaredNorm() +
+          j.ang_b.dot(r.inv_ang_b);
+    r.mass = r.k > T(0) ? T(1) / r.k : T(0);
+  }
+
+  // The impulse bounds and a spring's softness of a row (the file comment). A spring of
+  // stiffness k and damping c, implicit over the step (C_{n+1} ~ C + h J u_{n+1}), asks for
+  // lambda = -h k C - h (h k + c) J u_{n+1}: with J u_{n+1} = J u + K lambda that is
+  // (K + gamma) lambda = -(J u + beta C / h), gamma = 1 / (h (h k + c)), beta = h k / (h k + c).
+  static void bounds(Row& r, T h) {
+    switch (r.j.kind) {
+      case RowKind::equality: break;
+      case RowKind::limit: r.lo = T(0); break;
+      case RowKind::motor: r.hi = r.j.max_force * h, r.lo = -r.hi; break;
+      case RowKind::spring: {
+        T k = r.j.stiffness, c = r.j.damping;
+        if (r.j.frequency) {  // of the row's effective mass: k = m w^2, c = 2 m zeta w
+          const T omega = T(2) * std::numbers::pi_v<T> * r.j.stiffness;
+          k = r.mass * omega * omega;
+          c = T(2) * r.mass * r.j.damping * omega;
+        }
+        const T soft = h * (h * k + c);
+        r.gamma = soft > T(0) ? T(1) / soft : T(0);
+        r.beta = h * k + c > T(0) ? h * k / (h * k + c) : T(0);
+        break;
+      }
+    }
+  }
+
+  T rate(const SolverBodies<T>& solver, const Row& r) const {
+    const ImpulseBody<T>& A = body(solver, r.a).dyn;
+    const ImpulseBody<T>& B = body(solver, r.b).dyn;
+    return r.j.lin_a.dot(A.v) + r.j.ang_a.dot(A.w) + r.j.lin_b.dot(B.v) + r.j.ang_b.dot(B.w);
+  }
+  void apply(SolverBodies<T>& solver, const Row& r, T lambda) {
+    ImpulseBody<T>& A = body(solver, r.a).dyn;
+    ImpulseBody<T>& B = body(solver, r.b).dyn;
+    A.v += (lambda * r.inv_mass_a) * r.j.lin_a;
+    A.w += lambda * r.inv_ang_a;
+    B.v += (lambda * r.inv_mass_b) * r.j.lin_b;
+    B.w += lambda * r.inv_ang_b;
+  }
+  // A position-only correction mu along the row (the position pass's pseudo-impulse).
+  void move(SolverBodies<T>& solver, const Row& r, T mu) {
+    for (int side = 0; side < 2; ++side) {
+      const T inv_mass = side ? r.inv_mass_b : r.inv_mass_a;
+      if (!(inv_mass > T(0))) continue;
+      SolverBody<T>& b = body(solver, side ? r.b : r.a);
+      b.x += (mu * inv_mass) * (side ? r.j.lin_b : r.j.lin_a);
+      b.R = so3_cayley<T>(Vec3<T>(mu * (side ? r.inv_ang_b : r.inv_ang_a))) * b.R;
+    }
+  }
+
+  // The islands that take the RATTLE step (the file comment): union-find over the jointed
+  // bodies that move; an island qualifies unless one of its joints is touched by a contact,
+  // holds a kinematic body, or has a row that is not an equality. Its bodies get no velocity
+  // update from the world (the batch integrates them) and its rows no sequential impulses.
+  void choose_rattle(const BodyStore<T>& store, SolverBodies<T>& solver) {
+    local_.begin(store.size());
+    parent_.clear();
+    eligible_.clear();
+    const auto number = [&](BodyIndex i) {
+      const std::uint32_t k = local_.number(i);
+      if (k == parent_.size()) parent_.push_back(k), eligible_.push_back(1);
+      return k;
+    };
+    const auto find = [&](std::uint32_t x) {
+      while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+      return x;
+    };
+    for (const Active& act : active_) {
+      const JointRecord<T>& rec = joints_[act.joint];
+      std::uint32_t root = LocalNumbers::none;
+      for (const BodyIndex i : {rec.a, rec.b}) {
+        if (i == static_world || !moves(store, i)) continue;
+        const std::uint32_t k = find(number(i));
+        if (root == LocalNumbers::none) {
+          root = k;
+        } else if (k != root) {
+          const std::uint32_t lo = std::min(k, root), hi = std::max(k, root);
+          parent_[hi] = lo;
+          eligible_[lo] = eligible_[lo] & eligible_[hi];
+          root = lo;
+        }
+      }
+      bool qualifies = !act.contact && !act.kinematic;
+      for (std::uint32_t k = 0; k < act.rows; ++k) qualifies = qualifies && rows_[act.first + k].j.kind == RowKind::equality;
+      if (!qualifies) eligible_[root] = 0;
+    }
+    for (Active& act : active_) {
+      const JointRecord<T>& rec = joints_[act.joint];
+      const BodyIndex mover = moves(store, rec.a) ? rec.a : rec.b;
+      act.rattle = eligible_[find(local_[mover])] != 0;
+      act.linear = act.angular = Vec3<T>::Zero();
+      for (std::uint32_t k = 0; k < act.rows; ++k) rows_[act.first + k].rattle = act.rattle;
+    }
+    for (std::uint32_t k = 0; k < local_.size(); ++k)
+      if (eligible_[find(k)]) rattle_bodies_.push_back(local_.bodies()[k]), solver.set_kick(local_.bodies()[k], T(0));
+    local_.clear();
+  }
+
+  // The RATTLE islands' step (the file comment), in k substeps; their end poses are kept in
+  // rattle_end_ (the position update then writes the solver's poses, solve_position restores).
+  void integrate_rattle(const StepContext<T>& step, SolverBodies<T>& solver) {
+    const BodyStore<T>& store = step.store;
+    T turn = 0;
+    for (const BodyIndex i : rattle_bodies_) turn = std::max(turn, step.h * solver.bodies()[i].dyn.w.norm());
+    substeps_ = std::clamp(static_cast<int>(std::ceil(turn / T(0.05))), 1, 256);
+    const T hs = step.h / T(substeps_), half = hs / T(2);
+    const auto kick = [&] {
+      for (const BodyIndex i : rattle_bodies_) {
+        const BodyRecord<T>& b = store.records[i];
+        SolverBody<T>& sb = solver.bodies()[i];
+        sb.dyn.v += half * (step.settings.gravity + b.mass.inverse_mass() * b.force);
+        if (b.torque != Vec3<T>::Zero()) sb.dyn.w += half * (sb.dyn.inv_inertia * b.torque);
+      }
+    };
+    // The rows of the RATTLE joints at the solver's poses now, impulses cleared.
+    const auto rebuild = [&] {
+      for (const Active& act : active_) {
+        if (!act.rattle) continue;
+        const JointRecord<T>& rec = joints_[act.joint];
+        JointRow<T> made[max_joint_rows];
+        std::visit([&](const auto& m) { return m.rows(pose(solver, rec.a), pose(solver, rec.b), made); }, rec.model);
+        for (std::uint32_t k = 0; k < act.rows; ++k) {
+          Row& r = rows_[act.first + k];
+          refresh(solver, r, made[k]);
+          r.impulse = T(0);
+        }
+      }
+      equality_.clear();
+      limits_.clear();
+      for (std::uint32_t i = 0; i < rows_.size(); ++i)
+        if (rows_[i].rattle && rows_[i].k > T(0)) equality_.push_back(i);
+    };
+    const auto add_impulses = [&] {
+      for (Active& act : active_) {
+        if (!act.rattle) continue;
+        for (std::uint32_t k = 0; k < act.rows; ++k) {
+          const Row& r = rows_[act.first + k];
+          act.linear += r.impulse * r.j.lin_a;
+          act.angular += r.impulse * r.j.ang_a;
+        }
+      }
+    };
+    for (int s = 0; s < substeps_; ++s) {
+      kick();
+      rebuild();
+      project(step, solver, hs);
+      add_impulses();
+      for (const BodyIndex i : rattle_bodies_) {
+        SolverBody<T>& sb = solver.bodies()[i];
+        sb.x += hs * sb.dyn.v;
+        sb.R = so3_cayley<T>(Vec3<T>(hs * sb.dyn.w)) * sb.R;
+        // Momentum kept over the turn (L = I w in the world), the inverse inertia at the new pose.
+        const MassProperties<T>& mp = store.records[i].mass;
+        if (!mp.isotropic()) {
+          const Vec3<T> L = sb.dyn.inv_inertia.inverse() * sb.dyn.w;
+          sb.dyn.inv_inertia = sb.R * mp.I_body_inverse() * sb.R.transpose();
+          sb.dyn.w = sb.dyn.inv_inertia * L;
+        }
+      }
+      kick();
+      rebuild();
+      if (factor()) {
+        for (std::size_t e = 0; e < equality_.size(); ++e) rhs_[Eigen::Index(e)] = -rate(solver, rows_[equality_[e]]);
+        mu_ = ldlt_.solve(rhs_);
+        for (std::size_t e = 0; e < equality_.size(); ++e) {
+          Row& r = rows_[equality_[e]];
+          const T d = mu_[Eigen::Index(e)];
+          if (!std::isfinite(d)) continue;
+          r.impulse = d;
+          apply(solver, r, d);
+        }
+      }
+      add_impulses();
+    }
+    rattle_end_.clear();
+    for (const BodyIndex i : rattle_bodies_) rattle_end_.push_back({solver.bodies()[i].x, solver.bodies()[i].R});
+  }
+
+  // The projection onto C = 0 after a position update of h from the solver's poses (the file
+  // comment), over the rows equality_ and limits_: a limit takes part as an equality while it is
+  // passed or pushes (an active set; its impulse is kept >= 0).
+  void project(const StepContext<T>& step, SolverBodies<T>& solver, T h) {
+    if (equality_.empty() && limits_.empty()) return;
+    const T tol = step.settings.joint_tolerance;
+    T previous = std::numeric_limits<T>::infinity();
+    along_end_ = false;
+    for (int it = 0; it < 2 * step.settings.joint_projection_iterations; ++it) {
+      predict(step.store, solver, h);
+      rows_at(predicted_);
+      newton_.assign(equality_.begin(), equality_.end());
+      T worst = 0;
+      for (const std::uint32_t i : equality_) worst = std::max(worst, std::abs(predicted_rows_[i].error));
+      for (const std::uint32_t i : limits_) {
+        const T e = predicted_rows_[i].error;
+        if (e < T(0)) worst = std::max(worst, -e);
+        if (e < T(0) || (rows_[i].impulse > T(0) && e > tol)) newton_.push_back(i);
+      }
+      if (worst <= tol && newton_.size() == equality_.size()) break;
+      // SHAKE's equation has no nearby root when a body turns too far in the step: where its
+      // iterations stop converging, the rest of the projection moves along the rows at x_{n+1}
+      // instead (the closest point on the constraints, as position based dynamics does),
+      // which reaches them; first order there, not symplectic.
+      if (!along_end_ && (!(worst < previous / 2) || it == step.settings.joint_projection_iterations)) along_end_ = true;
+      previous = worst;
+      if (!newton_factor(step.store, solver, h)) break;
+      for (std::size_t e = 0; e < newton_.size(); ++e) {
+        // A pushing limit with a gap is driven to its surface (C = 0); the clamp below lets go.
+        rhs_[Eigen::Index(e)] = -predicted_rows_[newton_[e]].error;
+      }
+      mu_ = lu_.solve(rhs_);
+      for (std::size_t e = 0; e < newton_.size(); ++e) {
+        Row& r = rows_[newton_[e]];
+        T d = mu_[Eigen::Index(e)];
+        if (!std::isfinite(d)) continue;
+        if (r.j.kind == RowKind::limit) d = std::max(r.impulse + d, T(0)) - r.impulse;
+        r.impulse += d;
+        if (d != T(0)) apply(solver, along_end_ ? end_direction(solver, r, predicted_rows_[newton_[e]]) : r, d);
+      }
+    }
+  }
+
+  // Row r with the Jacobian `at_end` (the same row at x_{n+1}) and its images by the inverse
+  // inertia now: the direction of the projection's fallback.
+  const Row& end_direction(const SolverBodies<T>& solver, const Row& r, const JointRow<T>& at_end) {
+    scratch_row_ = r;
+    scratch_row_.j = at_end;
+    scratch_row_.inv_ang_a.noalias() = body(solver, r.a).dyn.inv_inertia * at_end.ang_a;
+    scratch_row_.inv_ang_b.noalias() = body(solver, r.b).dyn.inv_inertia * at_end.ang_b;
+    return scratch_row_;
+  }
+
+  // The rows `list` on each body that moves, sorted by body: (body, position in the list).
+  void rows_by_body(const std::vector<std::uint32_t>& list) {
+    by_body_.clear();
+    for (std::uint32_t e = 0; e < list.size(); ++e) {
+      const Row& r = rows_[list[e]];
+      if (r.inv_mass_a > T(0)) by_body_.emplace_back(r.a, e);
+      if (r.inv_mass_b > T(0)) by_body_.emplace_back(r.b, e);
+    }
+    std::sort(by_body_.begin(), by_body_.end());
+  }
+
+  // The Newton matrix of the projection, N = dC(x_{n+1}) / dmu for impulses mu along the rows
+  // newton_ (their Jacobian G at the start), LU-factored; false if that failed. An impulse
+  // changes v by M^-1 G^T mu, so x_{n+1} by h of that, and R_{n+1} = cay(h w) R by the rotation
+  // h dcay(h w) I^-1 G^T mu (left-trivialised; dcay(a)^-1 = E - [a]x / 2 + a a^T / 4 for
+  // Cayley's map: Iserles, Munthe-Kaas, Norsett and Zanna 2000, "Lie-group methods"), read by
+  // the rows at x_{n+1}: N_ij = h sum over the bodies both rows move of
+  // lin_i(n+1) . lin_j(n) / m + ang_i(n+1) . dcay(h w) I^-1 ang_j(n). Exact, so the iterations
+  // converge quadratically where SHAKE has a nearby root.
+  bool newton_factor(const BodyStore<T>& store, const SolverBodies<T>& solver, T h) {
+    const auto m = static_cast<Eigen::Index>(newton_.size());
+    rhs_.resize(m);
+    if (m == 0) return false;
+    rows_by_body(newton_);
+    triplets_.clear();
+    for (std::size_t s = 0; s < by_body_.size();) {
+      std::size_t t = s;
+      while (t < by_body_.size() && by_body_[t].first == by_body_[s].first) ++t;
+      const BodyIndex x = by_body_[s].first;
+      const Vec3<T> a = h * solver.bodies()[x].dyn.w;
+      Mat3<T> dcay_inv = Mat3<T>::Identity() + a * a.transpose() / T(4);
+      dcay_inv(0, 1) += a.z() / T(2), dcay_inv(0, 2) -= a.y() / T(2), dcay_inv(1, 2) += a.x() / T(2);
+      dcay_inv(1, 0) -= a.z() / T(2), dcay_inv(2, 0) += a.y() / T(2), dcay_inv(2, 1) -= a.x() / T(2);
+      const Mat3<T> dcay = store.records[x].type == BodyType::dynamic ? Mat3<T>(dcay_inv.inverse()) : Mat3<T>::Identity();
+      for (std::size_t p = s; p < t; ++p) {
+        const std::uint32_t ip = newton_[by_body_[p].second];
+        const JointRow<T>& at_end = predicted_rows_[ip];
+        const bool pa = rows_[ip].a == x;
+        const Vec3<T> lin_p = pa ? at_end.lin_a : at_end.lin_b;
+        const Vec3<T> ang_p = dcay.transpose() * (pa ? at_end.ang_a : at_end.ang_b);
+        for (std::size_t q = s; q < t; ++q) {
+          const std::uint32_t iq = newton_[by_body_[q].second];
+          const Row& rq = along_end_ ? end_direction(solver, rows_[iq], predicted_rows_[iq]) : rows_[iq];
+          const bool qa = rq.a == x;
+          const T inv_mass = qa ? rq.inv_mass_a : rq.inv_mass_b;
+          const T v = h * (inv_mass * lin_p.dot(qa ? rq.j.lin_a : rq.j.lin_b) + ang_p.dot(qa ? rq.inv_ang_a : rq.inv_ang_b));
+          triplets_.emplace_back(Eigen::Index(by_body_[p].second), Eigen::Index(by_body_[q].second), v);
+        }
+      }
+      s = t;
+    }
+    N_.resize(m, m);
+    N_.setFromTriplets(triplets_.begin(), triplets_.end());
+    lu_.compute(N_);
+    return lu_.info() == Eigen::Success;
+  }
+
+  // K = G M^-1 G^T over the rows equality_, sparse lower triangle, LDL^T-factored; false if
+  // that failed.
+  bool factor() {
+    const auto m = static_cast<Eigen::Index>(equality_.size());
+    rhs_.resize(m);
+    if (m == 0) return false;
+    rows_by_body(equality_);
+    triplets_.clear();
+    for (std::size_t s = 0; s < by_body_.size();) {
+      std::size_t t = s;
+      while (t < by_body_.size() && by_body_[t].first == by_body_[s].first) ++t;
+      const BodyIndex x = by_body_[s].first;
+      for (std::size_t p = s; p < t; ++p) {
+        const Row& rp = rows_[equality_[by_body_[p].second]];
+        const bool pa = rp.a == x;
+        const T inv_mass = pa ? rp.inv_mass_a : rp.inv_mass_b;
+        for (std::size_t q = s; q <= p; ++q) {
+          const Row& rq = rows_[equality_[by_body_[q].second]];
+          const bool qa = rq.a == x;
+          const T v = inv_mass * (pa ? rp.j.lin_a : rp.j.lin_b).dot(qa ? rq.j.lin_a : rq.j.lin_b) +
+                      (pa ? rp.j.ang_a : rp.j.ang_b).dot(qa ? rq.inv_ang_a : rq.inv_ang_b);
+          const auto i = Eigen::Index(by_body_[p].second), j = Eigen::Index(by_body_[q].second);
+          triplets_.emplace_back(std::max(i, j), std::min(i, j), v);
+        }
+      }
+      s = t;
+    }
+    // Redundant rows (a loop of joints, two joints doing one's work) make K singular; a
+    // relative sqrt(eps) on the diagonal keeps the factor finite.
+    const T reg = std::sqrt(std::numeric_limits<T>::epsilon());
+    for (Eigen::Index e = 0; e < m; ++e) triplets_.emplace_back(e, e, reg * rows_[equality_[std::size_t(e)]].k);
+    K_.resize(m, m);
+    K_.setFromTriplets(triplets_.begin(), triplets_.end());
+    ldlt_.compute(K_);
+    return ldlt_.info() == Eigen::Success;
+  }
+
+  // The poses a position update of h gives the joints' bodies from the solver's poses and
+  // velocities now (stages/integrate.hpp: the same expressions, so the projection sees the
+  // step's result).
+  void predict(const BodyStore<T>& store, const SolverBodies<T>& solver, T h) {
+    if (predicted_.size() < store.size()) predicted_.resize(store.size());
+    for (const Active& act : active_) {
+      const JointRecord<T>& rec = joints_[act.joint];
+      for (const BodyIndex i : {rec.a, rec.b}) {
+        if (i == static_world) continue;
+        const SolverBody<T>& b = solver.bodies()[i];
+        const BodyRecord<T>& br = store.records[i];
+        Pose<T>& p = predicted_[i];
+        if (br.type == BodyType::dynamic && !br.sleeping) {
+          p.position = b.x + h * b.dyn.v;
+          p.rotation = so3_cayley<T>(Vec3<T>(h * b.dyn.w)) * b.R;
+        } else if (br.type == BodyType::kinematic) {
+          p.position = b.x + h * b.dyn.v;
+          p.rotation = b.dyn.w != Vec3<T>::Zero() ? Mat3<T>(so3_exp<T>(Vec3<T>(h * b.dyn.w)) * b.R) : b.R;
+        } else {
+          p = {b.x, b.R};
+        }
+      }
+    }
+  }
+
+  // predicted_rows_[row]: every row at the poses `at` (by slot; the origin for static_world).
+  void rows_at(const std::vector<Pose<T>>& at) {
+    predicted_rows_.resize(rows_.size());
+    for (const Active& act : active_) {
+      const JointRecord<T>& rec = joints_[act.joint];
+      const Pose<T> A = at[rec.a], B = rec.b == static_world ? Pose<T>{} : at[rec.b];
+      std::visit([&](const auto& m) { return m.rows(A, B, &predicted_rows_[act.first]); }, rec.model);
+    }
+  }
+
+  // max_error_ and max_angle_error_ at the solver bodies' poses: equality rows and limits passed.
+  void measure(const SolverBodies<T>& solver) {
+    max_error_ = max_angle_error_ = T(0);
+    for (const Active& act : active_) {
+      const JointRecord<T>& rec = joints_[act.joint];
+      JointRow<T> made[max_joint_rows];
+      std::visit([&](const auto& m) { return m.rows(pose(solver, rec.a), pose(solver, rec.b), made); }, rec.model);
+      for (std::uint32_t k = 0; k < act.rows; ++k) {
+        const JointRow<T>& r = made[k];
+        T e = 0;
+        if (r.kind == RowKind::equality) e = std::abs(r.error);
+        else if (r.kind == RowKind::limit) e = std::max(-r.error, T(0));
+        T& worst = r.angular ? max_angle_error_ : max_error_;
+        worst = std::max(worst, e);
+      }
+    }
+  }
+
+  JointStore<T> joints_;
+  std::vector<Row> rows_;
+  std::vector<Active> active_;
+  std::vector<std::pair<BodyIndex, BodyIndex>> links_;
+  std::vector<std::uint32_t> equality_, limits_, newton_;  // newton_: the projection's rows now
+  std::vector<std::pair<BodyIndex, std::uint32_t>> by_body_;
+  std::vector<Eigen::Triplet<T>> triplets_;
+  Eigen::SparseMatrix<T> K_, N_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<T>, Eigen::Lower> ldlt_;
+  Eigen::SparseLU<Eigen::SparseMatrix<T>> lu_;
+  Eigen::Matrix<T, Eigen::Dynamic, 1> rhs_, mu_;
+  std::vector<Pose<T>> predicted_, rattle_end_;
+  std::vector<JointRow<T>> predicted_rows_;
+  std::vector<BodyIndex> rattle_bodies_;
+  LocalNumbers local_;
+  std::vector<std::uint32_t> parent_;
+  std::vector<unsigned char> eligible_;  // by local number (read at the roots): the island takes the RATTLE step
+  Row scratch_row_{};
+  SolverBody<T> ground_{};  // the static world: immovable, at the origin
+  T h_{}, max_error_{}, max_angle_error_{};
+  int substeps_ = 0;
+  bool along_end_ = false;  // the projection's fallback is on
+};
+
+static_assert(ConstraintBatch<JointSolve<double>, double>);
+
+}  // namespace rigid::stages

@@ -287,3 +287,128 @@ TEST_CASE("jointed bodies do not collide unless the joint says so") {
     CHECK(world.contacts().empty() == !collide);
   }
 }
+
+// A 20 kg door (1 m wide, 2 m high, 5 cm thick) on a vertical hinge at its edge, limits +-0.5
+// rad, swung at 5 rad/s into the upper one: it overshoots by less than 0.5 degrees (issue
+// target; the stop is plastic and exact to the joint tolerance).
+TEST_CASE("a door swung into its hinge limit at 5 rad/s overshoots by less than half a degree") {
+  World<double> world(awake_settings<double>());
+  const double w = 5, half_width = 0.5;
+  const BodyId door = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_box(20.0, Vec3<double>(1, 0.05, 2)),
+                                                     .position = Vec3<double>(half_width, 0, 1),
+                                                     .velocity = Vec3<double>(0, w * half_width, 0),
+                                                     .angular_velocity_world = Vec3<double>(0, 0, w)});
+  const JointId hinge = world.add_joint(HingeJoint<double>{.body_a = door, .anchor_a = Vec3<double>(-half_width, 0, 0),
+                                                           .anchor_b = Vec3<double>(0, 0, 1),
+                                                           .limits = JointLimits<double>{-0.5, 0.5}});
+  double widest = 0;
+  for (int i = 0; i < 120; ++i) {
+    world.step(1.0 / 60);
+    widest = std::max(widest, world.joint_coordinate(hinge));
+  }
+  CHECK(widest >= 0.5 - 1e-9);
+  CHECK(widest - 0.5 <= 0.5 * pi / 180);
+  CHECK(std::abs(world.angular_velocity(door).z()) <= 1e-6);  // resting on the stop
+}
+
+// The issue's motor target: a wheel driven at 10 rad/s with enough torque holds 10 rad/s within
+// 1e-6 relative, step after step, while gravity pulls on its axle.
+TEST_CASE("a motor holds a wheel at 10 rad/s within 1e-6") {
+  World<double> world(awake_settings<double>());
+  const BodyId wheel = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_cylinder(3.0, 0.3, 0.1)});
+  world.add_joint(HingeJoint<double>{.body_a = wheel, .motor = JointMotor<double>{10.0, 100.0}});
+  world.step(1.0 / 60);
+  for (int i = 0; i < 120; ++i) {
+    world.step(1.0 / 60);
+    CHECK(std::abs(world.angular_velocity(wheel).z() / 10 - 1) <= 1e-6);
+  }
+}
+
+// The issue's weld target: a cantilever of five 1 kg boxes of 0.2 m welded end to end and to a
+// wall, under gravity at 1/60: the tip sags less than 1 mm (the welds hold to their tolerance,
+// so the measured sag is round-off).
+TEST_CASE("a cantilever of five welded boxes sags less than a millimetre") {
+  World<double> world(awake_settings<double>());
+  const Vec3<double> sides(0.2, 0.2, 0.2), half(0.1, 0, 0);
+  std::optional<BodyId> previous;
+  BodyId tip;
+  for (int i = 0; i < 5; ++i) {
+    tip = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_box(1.0, sides),
+                                         .position = Vec3<double>(0.1 + 0.2 * i, 0, 1)});
+    world.add_joint(FixedJoint<double>{.body_a = tip, .body_b = previous, .anchor_a = -half,
+                                       .anchor_b = previous ? half : Vec3<double>(0, 0, 1)});
+    previous = tip;
+  }
+  for (int i = 0; i < 120; ++i) world.step(1.0 / 60);
+  CHECK(std::abs(world.state(tip).x_world.z() - 1) <= 1e-3);
+  CHECK(world.diagnostics().max_joint_error <= 1e-9);
+}
+
+// A 1 kg ball on a distance spring (gravity off) released 1 cm from its rest length: against
+// the closed-form damped oscillator x(t) = A exp(-zeta w t) cos(w_d t), w = 2 pi f. The spring
+// is implicit in the step, which damps by about w^2 h / 2 more and lengthens the period by
+// O((w h)^2): at h = 1e-4 both within 1 % for f = 2 Hz.
+TEST_CASE("a damped distance spring follows the closed-form damped oscillator") {
+  for (const double zeta : {0.0, 0.1}) {
+    WorldSettings<double> s = awake_settings<double>();
+    s.gravity.setZero();
+    World<double> world(s);
+    const BodyId ball = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_sphere(1.0, 0.05),
+                                                       .position = Vec3<double>(0, 0, -1.01)});
+    world.add_joint(DistanceJoint<double>{.body_a = ball, .length = 1.0, .spring = JointSpring<double>::from_frequency(2.0, zeta)});
+    const double w = 2 * pi * 2, wd = w * std::sqrt(1 - zeta * zeta), h = 1e-4;
+    double peak = 0;  // the largest |x| over the last period before t = 1 s (the window)
+    for (int i = 0; i < 10000; ++i) {
+      world.step(h);
+      if (world.time() > 1 - 2 * pi / wd) peak = std::max(peak, std::abs(world.state(ball).x_world.z() + 1));
+    }
+    // Released at rest, |x| peaks at t_k = k pi / w_d with A exp(-zeta w t_k): the first such
+    // peak in the window is the largest.
+    const double t_k = std::ceil((1 - 2 * pi / wd) * wd / pi) * pi / wd;
+    const double expected = 0.01 * std::exp(-zeta * w * t_k);
+    CAPTURE(zeta, peak, expected);
+    CHECK(peak == Approx(expected).epsilon(0.02));
+  }
+}
+
+// A spring in physical units: k = 100 N/m on 1 kg oscillates at 2 pi sqrt(m / k) = 0.6283 s.
+TEST_CASE("a distance spring of 100 N/m on 1 kg has the period 2 pi sqrt(m / k)") {
+  WorldSettings<double> s = awake_settings<double>();
+  s.gravity.setZero();
+  World<double> world(s);
+  const BodyId ball = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_sphere(1.0, 0.05),
+                                                     .position = Vec3<double>(0, 0, -1.01)});
+  world.add_joint(DistanceJoint<double>{.body_a = ball, .length = 1.0, .spring = JointSpring<double>{100.0, 0.0}});
+  double prev = -0.01, first = -1, last = -1;
+  int ups = 0;
+  for (int i = 0; i < 30000; ++i) {
+    const double t = world.time();
+    world.step(1e-4);
+    const double z = world.state(ball).x_world.z() + 1;
+    if (prev < 0 && z >= 0) {
+      const double tc = t + 1e-4 * (-prev) / (z - prev);
+      if (first < 0) first = tc;
+      last = tc, ++ups;
+    }
+    prev = z;
+  }
+  REQUIRE(ups >= 3);
+  CHECK((last - first) / (ups - 1) == Approx(2 * pi / 10).epsilon(0.002));
+}
+
+// A slider motor lifts a 2 kg box along a vertical axis at 0.5 m/s against gravity (its force
+// of 100 N exceeds m g), and the slider's reaction at rest on its lower limit is m g (statics).
+TEST_CASE("a slider motor lifts at its speed; a slider at rest on its limit carries the weight") {
+  World<double> world(awake_settings<double>());
+  const BodyId box = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_box(2.0, Vec3<double>(0.2, 0.2, 0.2))});
+  const JointId slider = world.add_joint(SliderJoint<double>{.body_a = box, .axis_a = Vec3<double>::UnitZ(),
+                                                             .axis_b = Vec3<double>::UnitZ(),
+                                                             .limits = JointLimits<double>{-0.3, 1.0},
+                                                             .motor = JointMotor<double>{0.5, 100.0}});
+  for (int i = 0; i < 30; ++i) world.step(1.0 / 240);
+  CHECK(world.velocity(box).z() == Approx(0.5).epsilon(1e-9));
+  world.set_joint_motor(slider, std::nullopt);
+  for (int i = 0; i < 480; ++i) world.step(1.0 / 240);
+  CHECK(world.joint_coordinate(slider) == Approx(-0.3).margin(1e-6));
+  CHECK((world.joint_reaction(slider).force - Vec3<double>(0, 0, 2 * 9.81)).norm() <= 1e-6);
+}

@@ -3,7 +3,9 @@
 # joint within 1e-6 m (measured -2.4e-5 / -2.0e-5, 6.4e-5 / 8.5e-5, 1e-12 m at 90 / 170
 # degrees); the chain of 20 links of 0.1 m at h = 1/60 for 10 s: joints within 1e-4 m, and
 # within 1e-3 m with a 10 kg end mass (measured 1e-12 m).
-if(NOT TARGET pendulum OR NOT TARGET chain)
+# (examples/ is added after tests/: the programs are named by generator expressions, resolved
+# once every target exists.)
+if(NOT TARGET rigid_scenes)
   return()
 endif()
 set(pendulum $<TARGET_FILE:pendulum>)

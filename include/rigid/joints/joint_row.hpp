@@ -49,7 +49,7 @@ struct JointRow {
   ///@}
   bool frequency = false;   ///< spring: stiffness, damping are a frequency (Hz) and a damping ratio of the row's effective mass
   bool angular = false;     ///< C is an angle (rad) rather than a length (m)
-  RowKind kind = RowKind::equality;
+  RowKind kind = RowKind::equality;  ///< how the solve treats it
 };
 
 /// The point row along the world direction d between the world anchors p_a of body a (centre

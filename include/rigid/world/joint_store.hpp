@@ -63,7 +63,8 @@ inline constexpr int max_joint_rows = 8;
 template <Scalar T>
 struct JointRecord {
   JointModel<T> model;                    ///< its type and geometry
-  BodyIndex a{}, b{};                     ///< its bodies' slots (b: static_world for the world)
+  BodyIndex a{};                          ///< body a's slot
+  BodyIndex b{};                          ///< body b's slot (static_world for the world)
   bool collide = false;                   ///< whether a and b still collide
   std::array<T, max_joint_rows> impulse{};  ///< last step's accumulated impulse of each row (warm start)
   JointReaction<T> reaction{};            ///< over the last step it was solved in

@@ -43,6 +43,25 @@ scenes::PendulumRun<T> swing(scenes::PendulumJoint kind, T amplitude_deg, T h, T
   return scenes::measure_pendulum(world, p, T(1), h, time, [](const World<T>&) {});
 }
 
+// The mean period of z(t) = the ball's height above -1 m, from its upward zero crossings over
+// `steps` steps of h (each crossing interpolated linearly within its step); 0 with fewer than 3.
+double upward_period(World<double>& world, BodyId ball, double h, int steps) {
+  double prev = world.state(ball).x_world.z() + 1, first = -1, last = -1;
+  int ups = 0;
+  for (int i = 0; i < steps; ++i) {
+    const double t = world.time();
+    world.step(h);
+    const double z = world.state(ball).x_world.z() + 1;
+    if (prev < 0 && z >= 0) {
+      const double tc = t + h * (-prev) / (z - prev);
+      if (first < 0) first = tc;
+      last = tc, ++ups;
+    }
+    prev = z;
+  }
+  return ups >= 3 ? (last - first) / (ups - 1) : 0.0;
+}
+
 }  // namespace
 
 // The targets (L = 1 m, h = 1/240, 100 s): period within 1e-4 of the closed form at 90
@@ -202,21 +221,9 @@ TEST_CASE("a distance spring oscillates at its frequency") {
   const BodyId ball = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_sphere(1.0, 0.05),
                                                      .position = Vec3<double>(0, 0, -1.01)});
   world.add_joint(DistanceJoint<double>{.body_a = ball, .length = 1.0, .spring = JointSpring<double>::from_frequency(4.0, 0.0)});
-  double prev = world.state(ball).x_world.z() + 1, first = -1, last = -1;
-  int ups = 0;
-  for (int i = 0; i < 2000; ++i) {
-    const double t = world.time();
-    world.step(1e-3);
-    const double z = world.state(ball).x_world.z() + 1;
-    if (prev < 0 && z >= 0) {
-      const double tc = t + 1e-3 * (-prev) / (z - prev);
-      if (first < 0) first = tc;
-      last = tc, ++ups;
-    }
-    prev = z;
-  }
-  REQUIRE(ups >= 3);
-  CHECK((last - first) / (ups - 1) == Approx(0.25).epsilon(0.01));
+  const double period = upward_period(world, ball, 1e-3, 2000);
+  REQUIRE(period > 0);
+  CHECK(period == Approx(0.25).epsilon(0.01));
 }
 
 TEST_CASE("bad joints are refused before anything changes") {
@@ -379,21 +386,9 @@ TEST_CASE("a distance spring of 100 N/m on 1 kg has the period 2 pi sqrt(m / k)"
   const BodyId ball = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_sphere(1.0, 0.05),
                                                      .position = Vec3<double>(0, 0, -1.01)});
   world.add_joint(DistanceJoint<double>{.body_a = ball, .length = 1.0, .spring = JointSpring<double>{100.0, 0.0}});
-  double prev = -0.01, first = -1, last = -1;
-  int ups = 0;
-  for (int i = 0; i < 30000; ++i) {
-    const double t = world.time();
-    world.step(1e-4);
-    const double z = world.state(ball).x_world.z() + 1;
-    if (prev < 0 && z >= 0) {
-      const double tc = t + 1e-4 * (-prev) / (z - prev);
-      if (first < 0) first = tc;
-      last = tc, ++ups;
-    }
-    prev = z;
-  }
-  REQUIRE(ups >= 3);
-  CHECK((last - first) / (ups - 1) == Approx(2 * pi / 10).epsilon(0.002));
+  const double period = upward_period(world, ball, 1e-4, 30000);
+  REQUIRE(period > 0);
+  CHECK(period == Approx(2 * pi / 10).epsilon(0.002));
 }
 
 // A slider motor lifts a 2 kg box along a vertical axis at 0.5 m/s against gravity (its force

@@ -14,6 +14,7 @@
 ///               lin_a = d, ang_a = (p_a - x_a) x d, lin_b = -d, ang_b = -((p_b - x_b) x d);
 ///   angle row   a rate of relative rotation about a world axis u: ang_a = u, ang_b = -u.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -151,6 +152,16 @@ void require_valid(const JointSpring<T>& s, std::string_view joint) {
   if (!(s.damping >= T(0)) || !std::isfinite(s.damping))
     throw InvalidArgument(concat(joint, ": spring ", s.frequency ? "damping ratio" : "damping", " must be finite and >= 0, got ",
                                  s.damping));
+}
+
+/// InvalidArgument unless the unit axes u_a (body a's frame) and u_b (body b's) point the same
+/// way, within 1e-4 in cosine, at poses A and B: a joint is added where its axes agree.
+template <Scalar T>
+void require_parallel(const Pose<T>& A, const Vec3<T>& u_a, const Pose<T>& B, const Vec3<T>& u_b, std::string_view joint) {
+  const T cos_angle = (A.rotation * u_a).dot(B.rotation * u_b);
+  if (!(cos_angle > T(1) - T(1e-4)))
+    throw InvalidArgument(concat(joint, ": axis_a and axis_b are ", std::acos(std::clamp(cos_angle, T(-1), T(1))),
+                                 " rad apart in the bodies' poses; they must be parallel where the joint is added"));
 }
 
 /// A unit vector orthogonal to the unit u, chosen from u alone.

@@ -58,10 +58,7 @@ class SliderModel {
     detail::require_finite(local_b_, "anchor_b", name);
     const Vec3<T> axis_a = detail::require_axis(j.axis_a, "axis_a", name);
     axis_b_ = detail::require_axis(j.axis_b, "axis_b", name);
-    const T cos_angle = (A.rotation * axis_a).dot(B.rotation * axis_b_);
-    if (!(cos_angle > T(1) - T(1e-4)))
-      throw InvalidArgument(detail::concat(name, ": axis_a and axis_b are ", std::acos(std::clamp(cos_angle, T(-1), T(1))),
-                                           " rad apart in the bodies' poses; they must be parallel where the joint is added"));
+    detail::require_parallel(A, axis_a, B, axis_b_, name);
     if (limits_) detail::require_valid(*limits_, name);
     if (motor_) detail::require_valid(*motor_, name);
     perp_b1_ = detail::orthogonal(axis_b_);

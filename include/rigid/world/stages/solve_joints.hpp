@@ -555,7 +555,7 @@ class JointSolve {
     }
     N_.resize(m, m);
     N_.setFromTriplets(triplets_.begin(), triplets_.end());
-    lu_.compute(N_);
+    factor_reusing_pattern(lu_, N_, lu_pattern_);
     return lu_.info() == Eigen::Success;
   }
 
@@ -592,8 +592,33 @@ class JointSolve {
     for (Eigen::Index e = 0; e < m; ++e) triplets_.emplace_back(e, e, reg * rows_[equality_[std::size_t(e)]].k);
     K_.resize(m, m);
     K_.setFromTriplets(triplets_.begin(), triplets_.end());
-    ldlt_.compute(K_);
+    factor_reusing_pattern(ldlt_, K_, ldlt_pattern_);
     return ldlt_.info() == Eigen::Success;
+  }
+
+  // The positions of a factorisation's last symbolic analysis (factor_reusing_pattern).
+  struct Pattern {
+    Eigen::Index size = -1;
+    std::vector<std::pair<Eigen::Index, Eigen::Index>> entries;
+  };
+
+  // Factors `matrix` (built from triplets_) with `solver`, redoing the symbolic analysis (the
+  // fill-reducing ordering and the elimination structure) only where the triplets' positions
+  // differ from those of the solver's last analysis: the projection's iterations, and the steps
+  // of an island whose active rows stay the same, share one pattern. The ordering depends on
+  // the pattern alone, so the factors are the ones compute() would give, bit for bit.
+  template <typename Factorisation>
+  void factor_reusing_pattern(Factorisation& solver, const Eigen::SparseMatrix<T>& matrix, Pattern& analysed) const {
+    bool same = analysed.size == matrix.rows() && analysed.entries.size() == triplets_.size();
+    for (std::size_t e = 0; same && e < triplets_.size(); ++e)
+      same = analysed.entries[e].first == triplets_[e].row() && analysed.entries[e].second == triplets_[e].col();
+    if (!same) {
+      analysed.size = matrix.rows();
+      analysed.entries.clear();
+      for (const auto& t : triplets_) analysed.entries.emplace_back(t.row(), t.col());
+      solver.analyzePattern(matrix);
+    }
+    solver.factorize(matrix);
   }
 
   // The poses a position update of h gives the joints' bodies from the solver's poses and
@@ -656,6 +681,7 @@ class JointSolve {
   std::vector<std::uint32_t> equality_, limits_, newton_;  // newton_: the projection's rows now
   std::vector<std::pair<BodyIndex, std::uint32_t>> by_body_;
   std::vector<Eigen::Triplet<T>> triplets_;
+  Pattern lu_pattern_, ldlt_pattern_;  // of lu_ and ldlt_
   Eigen::SparseMatrix<T> K_, N_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<T>, Eigen::Lower> ldlt_;
   Eigen::SparseLU<Eigen::SparseMatrix<T>> lu_;

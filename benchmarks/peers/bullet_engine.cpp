@@ -10,6 +10,10 @@
 // max(e_a, e_b). Each body gets friction sqrt(mu) and the static ground friction sqrt(mu) as well,
 // so every pair in the scenes (all of one friction) sees mu; restitution goes on the dynamic body
 // with the ground at 1, so that the product is the scene's e.
+//
+// Joints: btHingeConstraint and btPoint2PointConstraint (ball) at Bullet's defaults (the same
+// sequential-impulse solver and its ERP), added with collisions between the two bodies off.
+// Bullet has no rigid distance constraint (a rod between two points): such a scene is refused.
 
 #include <btBulletDynamicsCommon.h>
 
@@ -41,6 +45,7 @@ class BulletEngine final : public PeerEngine {
     dt_ = scene.dt;
     world_.setGravity(bt(scene.gravity));
     for (const BodyDesc<double>& d : scene.bodies) add(d, scene.sleeping);
+    for (const PeerJoint& j : scene.joints) add(j);
   }
 
   void step() override { world_.stepSimulation(btScalar(dt_), 0); }
@@ -66,11 +71,13 @@ class BulletEngine final : public PeerEngine {
       shape = new btSphereShape(s->radius);
     } else if (const auto* b = std::get_if<Box<double>>(&*d.shape)) {
       shape = new btBoxShape(bt(b->half_extents()));
+    } else if (const auto* c = std::get_if<Capsule<double>>(&*d.shape)) {
+      shape = new btCapsuleShapeZ(c->radius, c->cylinder_height);  // rigid's capsules lie along body z
     } else if (const auto* h = std::get_if<HalfSpace<double>>(&*d.shape)) {
       shape = new btStaticPlaneShape(bt(h->normal), h->offset);
       ground = true;
     } else {
-      throw InvalidArgument("bullet: only spheres, boxes and half-spaces are translated");
+      throw InvalidArgument("bullet: only spheres, boxes, capsules and half-spaces are translated");
     }
     shapes_.push_back(shape);
     const bool dynamic = d.type == BodyType::dynamic;
@@ -95,7 +102,31 @@ class BulletEngine final : public PeerEngine {
     bodies_.push_back(body);
   }
 
+  void add(const PeerJoint& j) {
+    btRigidBody& a = *bodies_.at(j.body_a);
+    btTypedConstraint* c = nullptr;
+    switch (j.kind) {
+      case PeerJointKind::hinge:
+        c = j.body_b ? new btHingeConstraint(a, *bodies_.at(*j.body_b), bt(j.anchor_a), bt(j.anchor_b), bt(j.axis_a), bt(j.axis_b))
+                     : new btHingeConstraint(a, bt(j.anchor_a), bt(j.axis_a));
+        break;
+      case PeerJointKind::ball:
+        c = j.body_b ? new btPoint2PointConstraint(a, *bodies_.at(*j.body_b), bt(j.anchor_a), bt(j.anchor_b))
+                     : new btPoint2PointConstraint(a, bt(j.anchor_a));
+        break;
+      case PeerJointKind::distance:
+        throw InvalidArgument("bullet: has no rigid distance joint (btPoint2PointConstraint is a ball joint)");
+    }
+    constraints_.push_back(c);
+    world_.addConstraint(c, /*disableCollisionsBetweenLinkedBodies=*/true);
+  }
+
   void clear() {
+    for (btTypedConstraint* c : constraints_) {
+      world_.removeConstraint(c);
+      delete c;
+    }
+    constraints_.clear();
     for (btRigidBody* b : bodies_) {
       world_.removeRigidBody(b);
       delete b;
@@ -115,6 +146,7 @@ class BulletEngine final : public PeerEngine {
   btDiscreteDynamicsWorld world_;
   std::vector<btRigidBody*> bodies_;
   std::vector<btCollisionShape*> shapes_;
+  std::vector<btTypedConstraint*> constraints_;
   double dt_ = 1.0 / 240.0;
 };
 
@@ -129,7 +161,7 @@ std::unique_ptr<PeerEngine> make_peer_engine(const std::string&) { return std::m
 
 std::string variant_settings(const std::string&) {
   return "btDiscreteDynamicsWorld, dbvt broad phase, sequential impulses (10 iterations, split impulse), "
-         "implicit gyroscopic force (body), fixed step";
+         "implicit gyroscopic force (body), fixed step; btHingeConstraint, btPoint2PointConstraint at their defaults";
 }
 
 }  // namespace rigid::peers

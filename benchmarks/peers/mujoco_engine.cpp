@@ -11,6 +11,10 @@
 // zeta = -ln e / sqrt(pi^2 + ln^2 e), the ratio whose free oscillation loses the fraction e of
 // its speed in one half-period (a damped harmonic oscillator, e = exp(-zeta pi / sqrt(1 - zeta^2))).
 // Friction: MuJoCo takes the larger of the two geoms' coefficients; the scenes use one value.
+//
+// Joints are MuJoCo's own: reduced coordinates of a kinematic tree (a hinge is one angle, a ball
+// a quaternion), so they hold by construction; a body and its parent do not collide (MuJoCo's
+// default). MuJoCo 2.2 has no rod between two points as a joint: distance joints are refused.
 
 #include <mujoco/mujoco.h>
 
@@ -20,6 +24,7 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "peer_engine.hpp"
@@ -60,6 +65,29 @@ class MujocoEngine final : public PeerEngine {
   explicit MujocoEngine(int integrator) : integrator_(integrator) { mju_user_warning = warn_on_stderr; }
 
   void build(const PeerScene& scene) override {
+    const std::size_t n = scene.bodies.size();
+    // MuJoCo's joints make a kinematic tree: a jointed body is a child of its joint's body b (of
+    // the world for the static world or a fixed body b), its joint given in its own frame.
+    joint_of_.assign(n, std::nullopt);
+    children_.assign(n, {});
+    for (std::size_t k = 0; k < scene.joints.size(); ++k) {
+      const PeerJoint& j = scene.joints[k];
+      if (j.kind == PeerJointKind::distance)
+        throw InvalidArgument("mujoco: a distance joint (a rod between two points) has no joint of MuJoCo's tree");
+      if (scene.bodies.at(j.body_a).type != BodyType::dynamic) throw InvalidArgument("mujoco: a joint's body a must be dynamic");
+      if (joint_of_[j.body_a])
+        throw InvalidArgument("mujoco: a body held by two joints is not a tree (it would need MuJoCo's equality constraints)");
+      joint_of_[j.body_a] = k;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (joint_of_[i] && (scene.bodies[i].velocity.norm() > 0 || scene.bodies[i].angular_velocity_world.norm() > 0))
+        throw InvalidArgument("mujoco: a jointed body must start at rest here (its velocity is not translated)");
+    std::vector<std::size_t> roots;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto parent = parent_of(scene, i);
+      if (parent) children_[*parent].push_back(i);
+      else roots.push_back(i);
+    }
     std::ostringstream xml;
     xml.precision(17);
     const char* integrator = integrator_ == mjINT_RK4 ? "RK4" : integrator_ == mjINT_IMPLICIT ? "implicit" : "Euler";
@@ -67,33 +95,17 @@ class MujocoEngine final : public PeerEngine {
         << "\" cone=\"elliptic\" gravity=\"" << scene.gravity.x() << ' ' << scene.gravity.y() << ' ' << scene.gravity.z() << "\"/>\n"
         << "<size nconmax=\"" << contact_capacity(scene) << "\" njmax=\"" << rows_per_contact * contact_capacity(scene) << "\"/>\n"
         << "<worldbody>\n";
-    body_of_.assign(scene.bodies.size(), -1);
+    body_of_.assign(n, -1);
     int next_body = 1;  // 0 is the world
-    for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-      const BodyDesc<double>& d = scene.bodies[i];
-      if (!d.shape) throw InvalidArgument("mujoco: every body needs a shape");
-      const bool dynamic = d.type == BodyType::dynamic;
-      if (dynamic) {
-        const Eigen::Quaterniond q(d.orientation);
-        const Vec3<double> I = d.mass->I_body().diagonal();
-        if (!d.mass->I_body().isDiagonal())
-          throw InvalidArgument("mujoco: the body axes must be principal (a diagonal I_body)");
-        xml << "<body pos=\"" << d.position.x() << ' ' << d.position.y() << ' ' << d.position.z() << "\" quat=\""
-            << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << "\">\n<freejoint/>\n<inertial pos=\"0 0 0\" mass=\""
-            << d.mass->mass() << "\" diaginertia=\"" << I.x() << ' ' << I.y() << ' ' << I.z() << "\"/>\n";
-        body_of_[i] = next_body++;
-      }
-      xml << "<geom " << geometry(*d.shape) << " friction=\"" << d.material.friction << " 0 0\" condim=\""
-          << (d.material.friction > 0 ? 3 : 1) << "\" solref=\"0.02 " << damping_ratio_for(d.material.restitution)
-          << "\"/>\n";
-      if (dynamic) xml << "</body>\n";
-    }
+    std::size_t emitted = 0;
+    for (const std::size_t i : roots) emit(scene, i, xml, next_body, emitted);
+    if (emitted != n) throw InvalidArgument("mujoco: the joints make a loop, which MuJoCo's kinematic tree cannot hold");
     xml << "</worldbody>\n</mujoco>\n";
     compile(xml.str());
     // Initial velocities: a free joint's qvel is the world linear velocity, then the angular
-    // velocity in the body frame.
-    for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-      if (body_of_[i] < 0) continue;
+    // velocity in the body frame. A jointed body starts at rest (its joint's qvel is zero).
+    for (std::size_t i = 0; i < n; ++i) {
+      if (body_of_[i] < 0 || joint_of_[i]) continue;
       const BodyDesc<double>& d = scene.bodies[i];
       const int dof = model_->jnt_dofadr[model_->body_jntadr[body_of_[i]]];
       const Vec3<double> w_body = d.orientation.transpose() * d.angular_velocity_world;
@@ -105,7 +117,10 @@ class MujocoEngine final : public PeerEngine {
     mj_forward(model_.get(), data_.get());
   }
 
-  void step() override { mj_step(model_.get(), data_.get()); }
+  void step() override {
+    mj_step(model_.get(), data_.get());
+    poses_stale_ = true;
+  }
 
   [[nodiscard]] std::string warnings() const override {
     std::string out;
@@ -129,6 +144,24 @@ class MujocoEngine final : public PeerEngine {
       m.w.setZero();
       return m;
     }
+    if (joint_of_.at(i)) {
+      // A jointed body's pose is derived from the joint angles: MuJoCo's forward kinematics at
+      // the current qpos (computed here, outside the timed step; mj_step recomputes them itself).
+      if (poses_stale_) {
+        mj_kinematics(model_.get(), data_.get());
+        mj_comPos(model_.get(), data_.get());
+        mj_comVel(model_.get(), data_.get());
+        poses_stale_ = false;
+      }
+      m.x = Vec3<double>(data_->xpos[3 * b], data_->xpos[3 * b + 1], data_->xpos[3 * b + 2]);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) m.R(r, c) = data_->xmat[9 * b + 3 * r + c];
+      mjtNum velocity[6];  // angular, then linear, at the body's origin (its centre), world frame
+      mj_objectVelocity(model_.get(), data_.get(), mjOBJ_BODY, b, velocity, 0);
+      m.w = Vec3<double>(velocity[0], velocity[1], velocity[2]);
+      m.v = Vec3<double>(velocity[3], velocity[4], velocity[5]);
+      return m;
+    }
     // qpos of a free joint: position, then the quaternion (w, x, y, z); exact state, not the
     // derived xpos / xmat of the last forward pass.
     const int adr = model_->jnt_qposadr[model_->body_jntadr[b]];
@@ -143,6 +176,52 @@ class MujocoEngine final : public PeerEngine {
   }
 
  private:
+  // The body a jointed body hangs from in the tree; none for a root (the world's child).
+  [[nodiscard]] std::optional<std::size_t> parent_of(const PeerScene& scene, std::size_t i) const {
+    if (!joint_of_[i]) return std::nullopt;
+    const PeerJoint& j = scene.joints[*joint_of_[i]];
+    if (!j.body_b || scene.bodies.at(*j.body_b).type != BodyType::dynamic) return std::nullopt;
+    return j.body_b;
+  }
+
+  // Body i and its subtree; pos and quat are in the parent's frame.
+  void emit(const PeerScene& scene, std::size_t i, std::ostringstream& xml, int& next_body, std::size_t& emitted) {
+    ++emitted;
+    const BodyDesc<double>& d = scene.bodies[i];
+    if (!d.shape) throw InvalidArgument("mujoco: every body needs a shape");
+    const bool dynamic = d.type == BodyType::dynamic;
+    if (dynamic) {
+      Vec3<double> x = d.position;
+      Mat3<double> R = d.orientation;
+      if (const auto parent = parent_of(scene, i)) {
+        const BodyDesc<double>& p = scene.bodies[*parent];
+        x = p.orientation.transpose() * (d.position - p.position);
+        R = p.orientation.transpose() * d.orientation;
+      }
+      const Eigen::Quaterniond q(R);
+      const Vec3<double> I = d.mass->I_body().diagonal();
+      if (!d.mass->I_body().isDiagonal())
+        throw InvalidArgument("mujoco: the body axes must be principal (a diagonal I_body)");
+      xml << "<body pos=\"" << x.x() << ' ' << x.y() << ' ' << x.z() << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y()
+          << ' ' << q.z() << "\">\n";
+      if (joint_of_[i]) {
+        const PeerJoint& j = scene.joints[*joint_of_[i]];
+        xml << "<joint type=\"" << (j.kind == PeerJointKind::hinge ? "hinge" : "ball") << "\" pos=\"" << j.anchor_a.x() << ' '
+            << j.anchor_a.y() << ' ' << j.anchor_a.z() << "\" axis=\"" << j.axis_a.x() << ' ' << j.axis_a.y() << ' '
+            << j.axis_a.z() << "\"/>\n";
+      } else {
+        xml << "<freejoint/>\n";
+      }
+      xml << "<inertial pos=\"0 0 0\" mass=\"" << d.mass->mass() << "\" diaginertia=\"" << I.x() << ' ' << I.y() << ' '
+          << I.z() << "\"/>\n";
+      body_of_[i] = next_body++;
+    }
+    xml << "<geom " << geometry(*d.shape) << " friction=\"" << d.material.friction << " 0 0\" condim=\""
+        << (d.material.friction > 0 ? 3 : 1) << "\" solref=\"0.02 " << damping_ratio_for(d.material.restitution) << "\"/>\n";
+    for (const std::size_t c : children_[i]) emit(scene, c, xml, next_body, emitted);
+    if (dynamic) xml << "</body>\n";
+  }
+
   static std::string geometry(const Shape<double>& shape) {
     std::ostringstream g;
     g.precision(17);
@@ -151,12 +230,14 @@ class MujocoEngine final : public PeerEngine {
     } else if (const auto* b = std::get_if<Box<double>>(&shape)) {
       const Vec3<double> h = b->half_extents();
       g << "type=\"box\" size=\"" << h.x() << ' ' << h.y() << ' ' << h.z() << "\"";
+    } else if (const auto* c = std::get_if<Capsule<double>>(&shape)) {
+      g << "type=\"capsule\" size=\"" << c->radius << ' ' << c->cylinder_height / 2 << "\"";  // along body z, as rigid's
     } else if (const auto* p = std::get_if<HalfSpace<double>>(&shape)) {
       if (p->normal != Vec3<double>::UnitZ() || p->offset != 0)
         throw InvalidArgument("mujoco: only the ground plane z = 0 is translated");
       g << "type=\"plane\" size=\"0 0 1\"";
     } else {
-      throw InvalidArgument("mujoco: only spheres, boxes and the ground plane are translated");
+      throw InvalidArgument("mujoco: only spheres, boxes, capsules and the ground plane are translated");
     }
     // The bodies' own inertial elements define the mass; geoms only collide.
     g << " mass=\"0\"";
@@ -181,6 +262,9 @@ class MujocoEngine final : public PeerEngine {
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
   std::vector<int> body_of_;
+  std::vector<std::optional<std::size_t>> joint_of_;  // the joint holding each body to its parent
+  std::vector<std::vector<std::size_t>> children_;
+  mutable bool poses_stale_ = false;  // xpos / xmat / velocities behind qpos since the last step
 };
 
 }  // namespace
@@ -194,7 +278,9 @@ std::unique_ptr<PeerEngine> make_peer_engine(const std::string& variant) {
 }
 
 std::string variant_settings(const std::string& variant) {
-  return "integrator " + variant + ", Newton solver, elliptic cones, solref 0.02 s (damping ratio from e), defaults otherwise";
+  return "integrator " + variant +
+         ", Newton solver, elliptic cones, solref 0.02 s (damping ratio from e), hinge and ball joints of a kinematic tree, "
+         "defaults otherwise";
 }
 
 }  // namespace rigid::peers

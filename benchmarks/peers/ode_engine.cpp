@@ -10,6 +10,8 @@
 // friction pyramid scaled by the normal force, the closest ODE has to Coulomb's law) with
 // mu = sqrt(mu_a mu_b) and restitution max(e_a, e_b) above 0.1 m/s (rigid's combine rule and
 // restitution threshold); ERP and CFM at ODE's defaults (0.2 and 1e-10 in double).
+// Joints: dJointCreateHinge, dJointCreateBall and dJointCreateDBall (a rigid rod between two
+// points: the distance joint) at the same ERP and CFM; jointed bodies do not collide.
 
 #include <ode/ode.h>
 
@@ -52,6 +54,7 @@ class OdeEngine final : public PeerEngine {
     materials_.clear();
     bodies_.clear();
     for (const BodyDesc<double>& d : scene.bodies) add(d);
+    for (const PeerJoint& j : scene.joints) add(j);
   }
 
   void step() override {
@@ -94,10 +97,12 @@ class OdeEngine final : public PeerEngine {
       geom = dCreateSphere(space_, s->radius);
     } else if (const auto* b = std::get_if<Box<double>>(&*d.shape)) {
       geom = dCreateBox(space_, b->sides.x(), b->sides.y(), b->sides.z());
+    } else if (const auto* c = std::get_if<Capsule<double>>(&*d.shape)) {
+      geom = dCreateCapsule(space_, c->radius, c->cylinder_height);  // along body z, as rigid's
     } else if (const auto* h = std::get_if<HalfSpace<double>>(&*d.shape)) {
       geom = dCreatePlane(space_, h->normal.x(), h->normal.y(), h->normal.z(), h->offset);
     } else {
-      throw InvalidArgument("ode: only spheres, boxes and half-spaces are translated");
+      throw InvalidArgument("ode: only spheres, boxes, capsules and half-spaces are translated");
     }
     dGeomSetData(geom, reinterpret_cast<void*>(index));
     if (d.type != BodyType::dynamic) {
@@ -122,6 +127,44 @@ class OdeEngine final : public PeerEngine {
     dBodySetFiniteRotationMode(body, 1);
     dGeomSetBody(geom, body);
     bodies_.push_back(body);
+  }
+
+  // ODE takes anchors and axes in the world frame, at the bodies' current poses.
+  void add(const PeerJoint& j) {
+    const dBodyID a = bodies_.at(j.body_a);
+    const dBodyID b = j.body_b ? bodies_.at(*j.body_b) : nullptr;
+    if (!a || (j.body_b && !b)) throw InvalidArgument("ode: a joint's bodies must be dynamic");
+    const auto world_point = [](dBodyID body, const Vec3<double>& p) {
+      if (!body) return p;
+      dVector3 out;
+      dBodyGetRelPointPos(body, p.x(), p.y(), p.z(), out);
+      return Vec3<double>(out[0], out[1], out[2]);
+    };
+    const Vec3<double> pa = world_point(a, j.anchor_a), pb = world_point(b, j.anchor_b);
+    dJointID joint = nullptr;
+    switch (j.kind) {
+      case PeerJointKind::hinge: {
+        joint = dJointCreateHinge(world_, nullptr);
+        dJointAttach(joint, a, b);
+        dVector3 axis;
+        dBodyVectorToWorld(a, j.axis_a.x(), j.axis_a.y(), j.axis_a.z(), axis);
+        dJointSetHingeAnchor(joint, pa.x(), pa.y(), pa.z());
+        dJointSetHingeAxis(joint, axis[0], axis[1], axis[2]);
+        break;
+      }
+      case PeerJointKind::ball:
+        joint = dJointCreateBall(world_, nullptr);
+        dJointAttach(joint, a, b);
+        dJointSetBallAnchor(joint, pa.x(), pa.y(), pa.z());
+        break;
+      case PeerJointKind::distance:
+        joint = dJointCreateDBall(world_, nullptr);
+        dJointAttach(joint, a, b);
+        dJointSetDBallAnchor1(joint, pa.x(), pa.y(), pa.z());
+        dJointSetDBallAnchor2(joint, pb.x(), pb.y(), pb.z());
+        dJointSetDBallDistance(joint, j.length);
+        break;
+    }
   }
 
   static void near_callback(void* data, dGeomID a, dGeomID b) {
@@ -178,7 +221,8 @@ std::unique_ptr<PeerEngine> make_peer_engine(const std::string& variant) {
 
 std::string variant_settings(const std::string& variant) {
   return std::string(variant == "quickstep" ? "dWorldQuickStep (20 SOR iterations)" : "dWorldStep (direct LCP)") +
-         ", gyroscopic mode, finite rotation mode, dContactApprox1, ERP 0.2, CFM 1e-10";
+         ", gyroscopic mode, finite rotation mode, dContactApprox1, ERP 0.2, CFM 1e-10; "
+         "hinge, ball and DBall joints";
 }
 
 }  // namespace rigid::peers

@@ -4,7 +4,9 @@
 // report every body's motion. The driver runs the same scenes and measures the same figures
 // for every engine; an engine file only translates bodies and calls its own step.
 
+#include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,11 +14,27 @@
 
 namespace rigid::peers {
 
+// A joint of the scenes of scenes/joints.hpp, as the engines are given it: bodies by their
+// index in PeerScene::bodies, anchors and axes in each body's frame (from its centre of mass),
+// or in the world frame for the static world. No limits, motors or springs: the scenes that run
+// on the peers have none.
+enum class PeerJointKind { hinge, ball, distance };
+
+struct PeerJoint {
+  PeerJointKind kind = PeerJointKind::ball;
+  std::size_t body_a = 0;
+  std::optional<std::size_t> body_b;  // none: the static world
+  Vec3<double> anchor_a = Vec3<double>::Zero(), anchor_b = Vec3<double>::Zero();
+  Vec3<double> axis_a = Vec3<double>::UnitZ(), axis_b = Vec3<double>::UnitZ();  // hinge: unit, parallel where added
+  double length = 0;  // distance: between the anchors (m)
+};
+
 struct PeerScene {
   std::vector<BodyDesc<double>> bodies;  // in the order scenes:: added them (ground first)
   Vec3<double> gravity = Vec3<double>(0, 0, -9.81);
   double dt = 1.0 / 240.0;
   bool sleeping = true;  // the engine's own deactivation, where it has one
+  std::vector<PeerJoint> joints;  // in the order scenes:: added them
 };
 
 // World frame, the centre of mass.
@@ -30,7 +48,7 @@ struct BodyMotion {
 class PeerEngine {
  public:
   virtual ~PeerEngine() = default;
-  // Throws rigid::InvalidArgument for a body the engine cannot represent.
+  // Throws rigid::InvalidArgument for a body or joint the engine cannot represent.
   virtual void build(const PeerScene& scene) = 0;
   virtual void step() = 0;
   [[nodiscard]] virtual BodyMotion motion(std::size_t body) const = 0;

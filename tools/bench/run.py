@@ -11,6 +11,7 @@ move while the contact solver is being worked on, so they are the ones re-run mo
   bounce      the bouncing ball, dt swept: rigid's bounce example (every integrator, with and
               without exact collision times) and the peers
   scenes      pile / stack / bounce: rigid's examples and the peers, repeated (medians)
+  joints      pendulum / chain: rigid's examples and the peers on the same scenes
   world       bench_world                               scenes, N scaling, the skips
 
 Usage: run.py --build-dir DIR --out DIR [--quick] [--sections step,world,...]
@@ -24,7 +25,7 @@ import subprocess
 import sys
 import time
 
-SECTIONS = ["step", "collision", "precision", "bounce", "scenes", "world"]
+SECTIONS = ["step", "collision", "precision", "bounce", "scenes", "joints", "world"]
 
 
 def log(message):
@@ -251,6 +252,52 @@ def section_scenes(r):
     r.write("scenes", rows)
 
 
+def section_joints(r):
+    """The jointed scenes (scenes/joints.hpp): rigid's pendulum and chain examples beside the peers.
+    One run each: the figures are deterministic but for ms/step, which is a mean over the run's steps."""
+    peers = peer_programs(r)
+    rows = []
+    examples = {name: r.optional_program("examples", name, name) for name in ("pendulum", "chain")}
+    variants = {"bullet": ["default"], "ode": ["step", "quickstep"], "mujoco": ["euler", "implicit"]}
+    # A rod between two points is a joint of ODE (DBall) only; the others refuse the scene.
+    has_rod = {"bullet": False, "ode": True, "mujoco": False}
+
+    def run(label, command, extra=None):
+        rec = r.json_of(command)
+        if rec:
+            rec["label"] = label
+            rec["command"] = " ".join(os.path.relpath(c, r.build) if os.path.isabs(c) else c for c in command)
+            rec.update(extra or {})
+            rows.append(rec)
+
+    time = "20" if r.quick else "100"
+    for joint in ("hinge", "ball", "distance"):
+        for amplitude in ("90", "170"):
+            label = f"pendulum {joint} {amplitude}"
+            log(f"scene {label}")
+            common = ["--length", "1", "--amplitude", amplitude, "--dt", str(1 / 240), "--time", time, "--joint", joint]
+            if examples["pendulum"]:
+                run(label, [examples["pendulum"], *common, "--json"],
+                    {"engine": "rigid", "variant": "default", "scene": "pendulum", "amplitude_deg": float(amplitude)})
+            for engine, path in peers.items():
+                if joint == "distance" and not has_rod[engine]:
+                    continue
+                for variant in variants[engine]:
+                    run(label, [path, "--scene", "pendulum", "--variant", variant, *common, "--json"])
+    for end_mass in ("0", "10"):
+        for dt in (1 / 60, 1 / 240):
+            label = f"chain 20 end {end_mass} dt {dt:.4g}"
+            log(f"scene {label}")
+            common = ["--links", "20", "--link-length", "0.1", "--end-mass", end_mass, "--dt", str(dt), "--time", "10"]
+            if examples["chain"]:
+                run(label, [examples["chain"], *common, "--json"],
+                    {"engine": "rigid", "variant": "default", "scene": "chain", "dt": dt, "end_mass": float(end_mass)})
+            for engine, path in peers.items():
+                for variant in variants[engine]:
+                    run(label, [path, "--scene", "chain", "--variant", variant, *common, "--json"])
+    r.write("joints", rows)
+
+
 def section_world(r):
     r.google_benchmark("bench_world", r.program("benchmarks/world/bench_world"),
                        ["--benchmark_filter=scene/|skip/|scaling/.*/(5|7|10)/"] if r.quick else [])
@@ -271,7 +318,8 @@ def main():
     r = Runner(os.path.abspath(args.build_dir), os.path.abspath(args.out), args.quick)
     loads = {}
     for name, run in (("step", section_step), ("collision", section_collision), ("precision", section_precision),
-                      ("bounce", section_bounce), ("scenes", section_scenes), ("world", section_world)):
+                      ("bounce", section_bounce), ("scenes", section_scenes), ("joints", section_joints),
+                      ("world", section_world)):
         if name in wanted:
             before = load_average()
             started = time.time()

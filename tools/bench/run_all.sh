@@ -4,7 +4,7 @@
 # repetitions, and write JSON + PNG into benchmarks/results/<machine>/ and the tables into
 # benchmarks/RESULTS.md.
 #
-#   tools/bench/run_all.sh [--quick] [--sections step,collision,precision,bounce,scenes,world]
+#   tools/bench/run_all.sh [--quick] [--sections step,collision,precision,bounce,scenes,joints,world]
 #                          [--build-dir DIR] [--machine NAME] [--no-peers] [--no-build]
 #
 #   --quick      few sizes, one repetition (a few minutes): checks the pipeline, not a result;
@@ -20,7 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 quick=0
-sections=step,collision,precision,bounce,scenes,world
+sections=step,collision,precision,bounce,scenes,joints,world
 build_dir=build/bench
 peers=ON
 do_build=1
@@ -59,7 +59,7 @@ mkdir -p "$results"
 if [ "$do_build" = 1 ]; then
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRIGID_WARNINGS_AS_ERRORS=ON \
         -DRIGID_BUILD_BENCHMARKS=ON -DRIGID_BENCH_SWEEPS=ON -DRIGID_BENCH_PEERS="$peers" -DRIGID_BUILD_EXAMPLES=ON
-  targets="bench_step bench_exact_integrators collision_bench bench_mesh_mass bench_world work_precision pile stack bounce"
+  targets="bench_step bench_exact_integrators collision_bench bench_mesh_mass bench_world work_precision pile stack bounce pendulum chain"
   [ "$peers" = ON ] && targets="$targets peer_bullet peer_ode peer_mujoco"
   # shellcheck disable=SC2086
   cmake --build "$build_dir" --target $targets -j "$(nproc)"

@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -375,8 +376,8 @@ class JointSolve {
     const BodyStore<T>& store = step.store;
     T turn = 0;
     for (const BodyIndex i : rattle_bodies_) turn = std::max(turn, step.h * solver.bodies()[i].dyn.w.norm());
-    substeps_ = std::clamp(static_cast<int>(std::ceil(turn / T(0.05))), 1, 256);
-    const T hs = step.h / T(substeps_), half = hs / T(2);
+    substeps_ = std::clamp(static_cast<int>(std::ceil(turn / T(0.05))), 1, max_substeps);
+    T hs = step.h / T(substeps_), half = hs / T(2);
     const auto kick = [&] {
       for (const BodyIndex i : rattle_bodies_) {
         const BodyRecord<T>& b = store.records[i];
@@ -413,47 +414,75 @@ class JointSolve {
         }
       }
     };
-    for (int s = 0; s < substeps_; ++s) {
-      kick();
-      rebuild();
-      project(step, solver, hs);
-      add_impulses();
-      for (const BodyIndex i : rattle_bodies_) {
-        SolverBody<T>& sb = solver.bodies()[i];
-        sb.x += hs * sb.dyn.v;
-        sb.R = so3_cayley<T>(Vec3<T>(hs * sb.dyn.w)) * sb.R;
-        // Momentum kept over the turn (L = I w in the world), the inverse inertia at the new pose.
-        const MassProperties<T>& mp = store.records[i].mass;
-        if (!mp.isotropic()) {
-          const Vec3<T> L = sb.dyn.inv_inertia.inverse() * sb.dyn.w;
-          sb.dyn.inv_inertia = sb.R * mp.I_body_inverse() * sb.R.transpose();
-          sb.dyn.w = sb.dyn.inv_inertia * L;
-        }
+    // The substeps are chosen from the turn rates at the start; a chain whose tip whips faster
+    // within the step can turn one body too far for SHAKE's equation to keep a nearby root. Where
+    // a substep's projection does not converge by Newton's iterations, the step is taken again
+    // from its start in twice the substeps, so that every substep stays the symmetric RATTLE map.
+    started_.clear();
+    for (const BodyIndex i : rattle_bodies_) started_.push_back(solver.bodies()[i]);
+    started_sums_.clear();
+    for (const Active& act : active_) started_sums_.emplace_back(act.linear, act.angular);
+    for (;;) {
+      bool converged = true;
+      for (int s = 0; s < substeps_; ++s) {
+        converged = rattle_substep(step, solver, hs, kick, rebuild, add_impulses) && converged;
+        if (!converged && substeps_ < max_substeps) break;
       }
-      kick();
-      rebuild();
-      if (factor()) {
-        for (std::size_t e = 0; e < equality_.size(); ++e) rhs_[Eigen::Index(e)] = -rate(solver, rows_[equality_[e]]);
-        mu_ = ldlt_.solve(rhs_);
-        for (std::size_t e = 0; e < equality_.size(); ++e) {
-          Row& r = rows_[equality_[e]];
-          const T d = mu_[Eigen::Index(e)];
-          if (!std::isfinite(d)) continue;
-          r.impulse = d;
-          apply(solver, r, d);
-        }
-      }
-      add_impulses();
+      if (converged || substeps_ >= max_substeps) break;
+      for (std::size_t k = 0; k < rattle_bodies_.size(); ++k) solver.bodies()[rattle_bodies_[k]] = started_[k];
+      for (std::size_t k = 0; k < active_.size(); ++k) std::tie(active_[k].linear, active_[k].angular) = started_sums_[k];
+      substeps_ = std::min(2 * substeps_, max_substeps);
+      hs = step.h / T(substeps_), half = hs / T(2);
     }
     rattle_end_.clear();
     for (const BodyIndex i : rattle_bodies_) rattle_end_.push_back({solver.bodies()[i].x, solver.bodies()[i].R});
   }
 
+  // One RATTLE substep of hs (the file comment); false where its position projection did not
+  // converge by Newton's iterations (then it has moved along the rows at the substep's end).
+  template <typename Kick, typename Rebuild, typename AddImpulses>
+  bool rattle_substep(const StepContext<T>& step, SolverBodies<T>& solver, T hs, const Kick& kick, const Rebuild& rebuild,
+                      const AddImpulses& add_impulses) {
+    const BodyStore<T>& store = step.store;
+    kick();
+    rebuild();
+    const bool converged = project(step, solver, hs);
+    add_impulses();
+    for (const BodyIndex i : rattle_bodies_) {
+      SolverBody<T>& sb = solver.bodies()[i];
+      sb.x += hs * sb.dyn.v;
+      sb.R = so3_cayley<T>(Vec3<T>(hs * sb.dyn.w)) * sb.R;
+      // Momentum kept over the turn (L = I w in the world), the inverse inertia at the new pose.
+      const MassProperties<T>& mp = store.records[i].mass;
+      if (!mp.isotropic()) {
+        const Vec3<T> L = sb.dyn.inv_inertia.inverse() * sb.dyn.w;
+        sb.dyn.inv_inertia = sb.R * mp.I_body_inverse() * sb.R.transpose();
+        sb.dyn.w = sb.dyn.inv_inertia * L;
+      }
+    }
+    kick();
+    rebuild();
+    if (factor()) {
+      for (std::size_t e = 0; e < equality_.size(); ++e) rhs_[Eigen::Index(e)] = -rate(solver, rows_[equality_[e]]);
+      mu_ = ldlt_.solve(rhs_);
+      for (std::size_t e = 0; e < equality_.size(); ++e) {
+        Row& r = rows_[equality_[e]];
+        const T d = mu_[Eigen::Index(e)];
+        if (!std::isfinite(d)) continue;
+        r.impulse = d;
+        apply(solver, r, d);
+      }
+    }
+    add_impulses();
+    return converged;
+  }
+
   // The projection onto C = 0 after a position update of h from the solver's poses (the file
   // comment), over the rows equality_ and limits_: a limit takes part as an equality while it is
   // passed or pushes (an active set; its impulse is kept >= 0).
-  void project(const StepContext<T>& step, SolverBodies<T>& solver, T h) {
-    if (equality_.empty() && limits_.empty()) return;
+  // True where Newton's iterations reached the tolerance without the fallback.
+  bool project(const StepContext<T>& step, SolverBodies<T>& solver, T h) {
+    if (equality_.empty() && limits_.empty()) return true;
     const T tol = step.settings.joint_tolerance;
     T previous = std::numeric_limits<T>::infinity();
     along_end_ = false;
@@ -468,14 +497,14 @@ class JointSolve {
         if (e < T(0)) worst = std::max(worst, -e);
         if (e < T(0) || (rows_[i].impulse > T(0) && e > tol)) newton_.push_back(i);
       }
-      if (worst <= tol && newton_.size() == equality_.size()) break;
+      if (worst <= tol && newton_.size() == equality_.size()) return !along_end_;
       // SHAKE's equation has no nearby root when a body turns too far in the step: where its
       // iterations stop converging, the rest of the projection moves along the rows at x_{n+1}
       // instead (the closest point on the constraints, as position based dynamics does),
       // which reaches them; first order there, not symplectic.
       if (!along_end_ && (!(worst < previous / 2) || it == step.settings.joint_projection_iterations)) along_end_ = true;
       previous = worst;
-      if (!newton_factor(step.store, solver, h)) break;
+      if (!newton_factor(step.store, solver, h)) return false;
       for (std::size_t e = 0; e < newton_.size(); ++e) {
         // A pushing limit with a gap is driven to its surface (C = 0); the clamp below lets go.
         rhs_[Eigen::Index(e)] = -predicted_rows_[newton_[e]].error;
@@ -490,6 +519,7 @@ class JointSolve {
         if (d != T(0)) apply(solver, along_end_ ? end_direction(solver, r, predicted_rows_[newton_[e]]) : r, d);
       }
     }
+    return false;
   }
 
   // Row r with the Jacobian `at_end` (the same row at x_{n+1}) and its images by the inverse
@@ -689,12 +719,15 @@ class JointSolve {
   std::vector<Pose<T>> predicted_, rattle_end_;
   std::vector<JointRow<T>> predicted_rows_;
   std::vector<BodyIndex> rattle_bodies_;
+  std::vector<SolverBody<T>> started_;                     // the RATTLE bodies at the step's start
+  std::vector<std::pair<Vec3<T>, Vec3<T>>> started_sums_;  // the joints' impulse sums there
   LocalNumbers local_;
   std::vector<std::uint32_t> parent_;
   std::vector<unsigned char> eligible_;  // by local number (read at the roots): the island takes the RATTLE step
   Row scratch_row_{};
   SolverBody<T> ground_{};  // the static world: immovable, at the origin
   T h_{}, max_error_{}, max_angle_error_{};
+  static constexpr int max_substeps = 256;  // of a RATTLE step
   int substeps_ = 0;
   bool along_end_ = false;  // the projection's fallback is on
 };

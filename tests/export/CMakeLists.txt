@@ -28,10 +28,11 @@ add_test(NAME "export: every example records a glTF file and a CSV"
          COMMAND ${CMAKE_COMMAND} -DOUT=${export_out} -DMESH=${PROJECT_SOURCE_DIR}/tests/mesh/data/box_1x2x4.obj
                  -DSPIN=$<TARGET_FILE:spin> -DINERTIA=$<TARGET_FILE:inertia> -DBOUNCE=$<TARGET_FILE:bounce>
                  -DSTACK=$<TARGET_FILE:stack> -DPILE=$<TARGET_FILE:pile> -DCRADLE=$<TARGET_FILE:cradle>
-                 -DINCLINE=$<TARGET_FILE:incline> -P ${CMAKE_CURRENT_SOURCE_DIR}/record_examples.cmake)
+                 -DINCLINE=$<TARGET_FILE:incline> -DDOOR=$<TARGET_FILE:door> -DRAGDOLL=$<TARGET_FILE:ragdoll>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/record_examples.cmake)
 set_tests_properties("export: every example records a glTF file and a CSV" PROPERTIES
   FIXTURES_SETUP rigid_export_files LABELS "export;example")
-set(example_files spin inertia bounce stack pile cradle incline)
+set(example_files spin inertia bounce stack pile cradle incline door ragdoll)
 list(TRANSFORM example_files PREPEND ${export_out}/)
 list(TRANSFORM example_files APPEND .glb)
 

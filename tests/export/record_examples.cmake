@@ -1,5 +1,5 @@
 # cmake -DOUT=dir -DMESH=file.obj -DSPIN=... -DINERTIA=... -DBOUNCE=... -DSTACK=... -DPILE=...
-#       -DCRADLE=... -DINCLINE=... -P record_examples.cmake
+#       -DCRADLE=... -DINCLINE=... -DDOOR=... -DRAGDOLL=... -P record_examples.cmake
 # Runs every example on a short run with --gltf OUT/<name>.glb (and --csv OUT/<name>.csv where
 # the example has time), and checks what can be checked without a glTF reader:
 # - each run exits 0 and writes a non-empty .glb that starts with the glTF magic;
@@ -30,9 +30,11 @@ run(stack ${STACK} --boxes 5 --time 2 --json --gltf ${OUT}/stack.glb --csv ${OUT
 run(pile ${PILE} --shape box --grid 2 --steps 240 --json --gltf ${OUT}/pile.glb --csv ${OUT}/pile.csv)
 run(cradle ${CRADLE} --balls 5 --speed 2 --json --gltf ${OUT}/cradle.glb --csv ${OUT}/cradle.csv)
 run(incline ${INCLINE} --angle 30 --friction 0.5 --json --gltf ${OUT}/incline.glb --csv ${OUT}/incline.csv)
+run(door ${DOOR} --json --gltf ${OUT}/door.glb --csv ${OUT}/door.csv)
+run(ragdoll ${RAGDOLL} --time 2 --json --gltf ${OUT}/ragdoll.glb --csv ${OUT}/ragdoll.csv)
 
 set(header "t,kinetic_energy,potential_energy,total_energy,px,py,pz,Lx,Ly,Lz,contacts,max_penetration")
-foreach(name bounce stack pile cradle incline)
+foreach(name bounce stack pile cradle incline door ragdoll)
   file(STRINGS ${OUT}/${name}.csv lines)
   list(GET lines 0 first)
   if(NOT first STREQUAL header)

@@ -120,6 +120,28 @@ TEST_CASE("a hanging chain of 20 hinged links keeps its joints, with and without
   }
 }
 
+// The heavy-ended chain at h = 1/240: the substeps chosen from the turn rates at a step's
+// start were too few at 0.44 s, where the end mass whips the tip faster within the step, and
+// the projection fell back after SHAKE stopped converging (9e-4 m left, the energy off by 17 %
+// by the end). Such a step is now taken again in twice the substeps. Before any contact (the
+// links first touch after 0.5 s) the chain is conservative: the energy error of a second-order
+// symplectic step stays at O(h^2): measured 2e-4 of m g n L here.
+TEST_CASE("a chain whose tip whips within a step still holds its joints and its energy") {
+  World<double> world(awake_settings<double>());
+  scenes::chain(world, 20, 0.1, 10.0);
+  const auto energy = [&] { return world.kinetic_energy() + world.potential_energy(); };
+  const double E0 = energy(), scale = 10.0 * 9.81 * 2.0;  // the end mass's fall to the bottom, m g n L
+  double worst = 0, drift = 0;
+  for (int i = 0; i < 120; ++i) {
+    world.step(1.0 / 240);
+    REQUIRE(world.diagnostics().contact_count == 0);
+    worst = std::max(worst, world.diagnostics().max_joint_error);
+    drift = std::max(drift, std::abs(energy() - E0) / scale);
+  }
+  CHECK(worst <= 1e-9);
+  CHECK(drift <= 1e-3);
+}
+
 // A bob hanging at rest: the hinge holds its weight, m g up (1 kg), and no torque about the
 // anchor; it stays where it is and falls asleep with sleeping on.
 TEST_CASE("a pendulum at rest hangs still, its joint carrying its weight, and sleeps") {
@@ -295,27 +317,20 @@ TEST_CASE("jointed bodies do not collide unless the joint says so") {
   }
 }
 
-// A 20 kg door (1 m wide, 2 m high, 5 cm thick) on a vertical hinge at its edge, limits +-0.5
-// rad, swung at 5 rad/s into the upper one: it overshoots by less than 0.5 degrees (issue
-// target; the stop is plastic and exact to the joint tolerance).
+// scenes::door (a 20 kg panel, 1 m wide, 2 m high, 5 cm thick, on a vertical hinge at its
+// edge), stops at +-0.5 rad, swung at 5 rad/s into the upper one: it overshoots by less than
+// 0.5 degrees (the stop is plastic and exact to the joint tolerance).
 TEST_CASE("a door swung into its hinge limit at 5 rad/s overshoots by less than half a degree") {
   World<double> world(awake_settings<double>());
-  const double w = 5, half_width = 0.5;
-  const BodyId door = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_box(20.0, Vec3<double>(1, 0.05, 2)),
-                                                     .position = Vec3<double>(half_width, 0, 1),
-                                                     .velocity = Vec3<double>(0, w * half_width, 0),
-                                                     .angular_velocity_world = Vec3<double>(0, 0, w)});
-  const JointId hinge = world.add_joint(HingeJoint<double>{.body_a = door, .anchor_a = Vec3<double>(-half_width, 0, 0),
-                                                           .anchor_b = Vec3<double>(0, 0, 1),
-                                                           .limits = JointLimits<double>{-0.5, 0.5}});
+  const scenes::Door door = scenes::door(world, 5.0, JointLimits<double>{-0.5, 0.5});
   double widest = 0;
   for (int i = 0; i < 120; ++i) {
     world.step(1.0 / 60);
-    widest = std::max(widest, world.joint_coordinate(hinge));
+    widest = std::max(widest, world.joint_coordinate(door.hinge));
   }
   CHECK(widest >= 0.5 - 1e-9);
   CHECK(widest - 0.5 <= 0.5 * pi / 180);
-  CHECK(std::abs(world.angular_velocity(door).z()) <= 1e-6);  // resting on the stop
+  CHECK(std::abs(world.angular_velocity(door.panel).z()) <= 1e-6);  // resting on the stop
 }
 
 // The issue's motor target: a wheel driven at 10 rad/s with enough torque holds 10 rad/s within

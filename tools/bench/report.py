@@ -403,8 +403,10 @@ def joints_section(results, md):
               "the energy drift max |E - E0| / E0, and the joint error as the distance between a joint's two "
               "anchors after every step (for a rod, its length error), computed from each engine's poses. "
               "MuJoCo's joints are reduced coordinates (the error is zero by construction); Bullet and MuJoCo have "
-              "no rod between two points, so only ODE runs the distance pendulum. ms/step: the mean of the step "
-              "calls of one run.\n")
+              "no rod between two points, so only ODE runs the distance pendulum. The period error of a symplectic "
+              "Euler step (MuJoCo's) is O(h^2) with a coefficient that changes sign near 90 degrees: compare its "
+              "170-degree rows. ms/step: the mean of the step calls of one run (rigid's pendulum: its wall time "
+              "per step, measurement included).\n")
     pend = [r for r in rows if r.get("scene") == "pendulum"]
     if pend:
         t = [[r.get("joint"), fmt(r.get("amplitude_deg")), r["engine"], r.get("variant", ""), fmt(r.get("period_rel_error")),
@@ -508,9 +510,10 @@ def header(results, md, markdown_path):
                   "so absolute times carry the noise of the other jobs, and ratios within a section are "
                   "more reliable than absolute values:\n")
         rows = [[name, ", ".join(f"{x:.1f}" for x in s["load_average_before"]),
-                 ", ".join(f"{x:.1f}" for x in s["load_average_after"]), s["seconds"]]
+                 ", ".join(f"{x:.1f}" for x in s["load_average_after"]), s["seconds"],
+                 s.get("commit", env.get("commit", "")) + (" " + s["date"] if s.get("date") else "")]
                 for name, s in run["sections"].items()]
-        md.append(table(["section", "load before", "load after", "seconds"], rows) + "\n")
+        md.append(table(["section", "load before", "load after", "seconds", "commit (date) of the run"], rows) + "\n")
     md.append(TIMING + "\n")
     if run.get("failures"):
         md.append(f"**{len(run['failures'])} program run(s) failed**; see run.json.\n")

@@ -32,6 +32,16 @@ def log(message):
     print(f"[bench {time.strftime('%H:%M:%S')}] {message}", flush=True)
 
 
+def commit():
+    """The checkout's short commit, marked where the work tree differs from it."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "diff", "--quiet", "HEAD", "--"]).returncode != 0
+        return head + (" (with uncommitted changes)" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
 def load_average():
     return list(os.getloadavg())
 
@@ -325,7 +335,8 @@ def main():
             started = time.time()
             run(r)
             loads[name] = {"load_average_before": before, "load_average_after": load_average(),
-                           "seconds": round(time.time() - started, 1)}
+                           "seconds": round(time.time() - started, 1), "commit": commit(),
+                           "date": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime())}
     # Merged with an earlier run's record, so that re-running one section keeps the others'.
     record_path = os.path.join(r.out, "run.json")
     record = {}

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rigid/body/mass_properties.hpp"
+#include "rigid/error.hpp"
 #include "rigid/collision/shapes.hpp"
 #include "rigid/joints/ball.hpp"
 #include "rigid/joints/distance.hpp"
@@ -55,6 +56,21 @@ Pendulum pendulum(W& world, PendulumJoint kind, typename W::Scalar length, typen
       return {bob, world.add_joint(DistanceJoint<T>{.body_a = bob, .length = length})};
   }
   return {};
+}
+
+// The joint called `name` on the command lines: "hinge", "ball" or "distance".
+inline PendulumJoint pendulum_joint_named(std::string_view name) {
+  if (name == "hinge") return PendulumJoint::hinge;
+  if (name == "ball") return PendulumJoint::ball;
+  if (name == "distance") return PendulumJoint::distance;
+  throw InvalidArgument(detail::concat("no pendulum joint is called '", name, "' (hinge, ball, distance)"));
+}
+
+// The pendulum's moment of inertia about its pivot over its mass, I / m: L^2 + 2/5 r^2 where the
+// bob turns with the link (hinge, ball: a physical pendulum), L^2 where it does not (a rod).
+template <typename T>
+T pendulum_inertia_over_mass(PendulumJoint kind, T length, T radius) {
+  return length * length + (kind == PendulumJoint::distance ? T(0) : T(2) / T(5) * radius * radius);
 }
 
 // The pendulum's exact period: 4 sqrt(I / (m g d)) K(sin^2(amplitude / 2)) for a rigid body of

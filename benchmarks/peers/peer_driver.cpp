@@ -328,17 +328,13 @@ nlohmann::json run_bounce(PeerEngine& engine, const Options& opt) {
 // same JSON keys.
 nlohmann::json run_pendulum(PeerEngine& engine, const Options& opt) {
   SceneRecorder rec;
-  const auto kind = opt.joint == "hinge" ? scenes::PendulumJoint::hinge
-                    : opt.joint == "ball" ? scenes::PendulumJoint::ball
-                                          : scenes::PendulumJoint::distance;
+  const scenes::PendulumJoint kind = scenes::pendulum_joint_named(opt.joint);
   const double amplitude = opt.amplitude * std::numbers::pi / 180, L = opt.length;
   const scenes::Pendulum p = scenes::pendulum(rec, kind, L, amplitude, opt.bob_radius);
   const PeerScene scene{rec.bodies, Vec3<double>(0, 0, -9.81), opt.dt, false, rec.joints};
   EngineAsWorld world(engine, scene);
   const double g = -scene.gravity.z();
-  // The bob turns with the link on a hinge or ball joint (a physical pendulum), not on a rod.
-  const double inertia_over_mass = L * L + (kind == scenes::PendulumJoint::distance ? 0.0 : 0.4 * opt.bob_radius * opt.bob_radius);
-  const double exact = scenes::pendulum_period(inertia_over_mass, L, g, amplitude,
+  const double exact = scenes::pendulum_period(scenes::pendulum_inertia_over_mass(kind, L, opt.bob_radius), L, g, amplitude,
                                                [](double m, double mc) { return elliptic_K(m, mc); });
   const auto run = scenes::measure_pendulum(world, p, L, opt.dt, opt.time, [](const EngineAsWorld&) {});
   if (run.periods < 1) throw InvalidArgument("the run is too short to measure a period: give a longer --time");

@@ -58,13 +58,10 @@ int main(int argc, char** argv) {
     WorldSettings<double> settings;
     settings.sleeping = false;
     W world(settings);
-    const auto kind = opt.joint == "hinge" ? scenes::PendulumJoint::hinge
-                      : opt.joint == "ball" ? scenes::PendulumJoint::ball
-                                            : scenes::PendulumJoint::distance;
+    const scenes::PendulumJoint kind = scenes::pendulum_joint_named(opt.joint);
     const double amplitude = opt.amplitude * std::numbers::pi / 180, L = opt.length, g = -settings.gravity.z();
     const scenes::Pendulum p = scenes::pendulum(world, kind, L, amplitude, opt.radius);
-    const double inertia_over_mass = L * L + (kind == scenes::PendulumJoint::distance ? 0.0 : 0.4 * opt.radius * opt.radius);
-    const double exact = scenes::pendulum_period(inertia_over_mass, L, g, amplitude,
+    const double exact = scenes::pendulum_period(scenes::pendulum_inertia_over_mass(kind, L, opt.radius), L, g, amplitude,
                                                  [](double m, double mc) { return elliptic_K(m, mc); });
     examples::WorldRecorder<W> recorder(opt.record, world);
     const auto t0 = std::chrono::steady_clock::now();

@@ -23,7 +23,11 @@ function(rigid_add_test)
   if(label_count GREATER 1)
     message(FATAL_ERROR "rigid_add_test(${ARG_NAME}): one label per test program, got '${labels}'")
   endif()
-  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}: " PROPERTIES LABELS "${labels}")
+  # Each ctest test runs its program with the test case's name as the filter. Catch2 (2.13)
+  # exits 0 when a filter matches nothing, and its discovery splits a name at every ';' (a CMake
+  # list), so a name with a ';' became two tests that ran nothing and passed. -w NoTests makes a
+  # filter that matches nothing fail.
+  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "${labels}")
 endfunction()
 
 # Each area keeps its tests, and their build rules, in its own folder.

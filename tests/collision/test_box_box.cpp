@@ -148,7 +148,7 @@ TEMPLATE_TEST_CASE("a corner into a face: one point at the corner", "[collision]
   CHECK((cs[0].point_world - Vec3<T>(T(0.3), T(-0.4), T(0.5) - d / 2)).norm() <= T(8) * tol);
 }
 
-TEMPLATE_TEST_CASE("apart beyond the margin: nothing; within it: depth-0 contacts with their gap", "[collision][box_box]",
+TEMPLATE_TEST_CASE("apart beyond the margin: nothing, and within it: depth-0 contacts with their gap", "[collision][box_box]",
                    float, double) {
   using T = TestType;
   const Collider<T> a(Box<T>(T(1), T(1), T(1))), b(Box<T>(T(2), T(2), T(1)));

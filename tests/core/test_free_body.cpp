@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <type_traits>
 
 #include "integrator_list.hpp"
 
@@ -121,7 +122,7 @@ TEMPLATE_LIST_TEST_CASE("torque-free asymmetric body: world L exact, energy boun
   CHECK(double(result.energy_drift) <= bound);
 }
 
-TEMPLATE_LIST_TEST_CASE("re-orthonormalisation keeps R on SO(3) to 1e-12; without it the drift grows",
+TEMPLATE_LIST_TEST_CASE("re-orthonormalisation keeps R on SO(3) to 1e-12, and without it the drift grows",
                         "[integrate][battery]", DoubleSetups) {
   INFO(setup_name<TestType>());
   using T = typename TestType::T;
@@ -129,7 +130,10 @@ TEMPLATE_LIST_TEST_CASE("re-orthonormalisation keeps R on SO(3) to 1e-12; withou
   using I = typename TestType::Integrator;
   const auto m = free_body<T>();
   const T h = T(1e-2);
-  const int n = 5000;
+  // Explicit Euler multiplies the energy by about 1 + (h |w|)^2 a step (|w| ~ 3.2 rad/s here), so
+  // over 5 000 steps w grows until the state overflows (non-finite by t = 10 s without
+  // projection, measured); 500 steps (e^0.5 in energy) keep it finite and still show the drift.
+  const int n = std::is_same_v<I, ExplicitEuler> ? 500 : 5000;
 
   State<O> projected = free_state<O>(m), drifting = projected;
   I with_projection, without_projection;

@@ -176,7 +176,7 @@ TEST_CASE("exact-free-kick is second order with a torque that depends on the ori
   CHECK(std::abs(std::log2(e1 / e2) - 2) <= 0.3L);
 }
 
-TEMPLATE_TEST_CASE("bad input throws before any change; a torque is refused by exact-free",
+TEMPLATE_TEST_CASE("bad input throws before any change, and a torque is refused by exact-free",
                    "[exact-free]", float, double, long double) {
   using T = TestType;
   const MassProperties<T> m = racket<T>();

@@ -48,7 +48,7 @@ TEST_CASE("a hull off its centre of mass is recentred by the one-line body", "[w
   CHECK((d.mass->I_body() - Mat3<double>::Identity()).norm() <= 1e-13);  // m/6 = 1
 }
 
-TEST_CASE("fluent setters place, orient and start the body; angular velocity in either frame", "[world][api]") {
+TEST_CASE("fluent setters place, orient and start the body, with angular velocity in either frame", "[world][api]") {
   const Mat3<double> R = so3_exp<double>(Vec3<double>(0.3, -0.4, 0.5));
   const Vec3<double> w_body(1, -2, 0.5);
   CollisionWorld<double> w;
@@ -96,7 +96,7 @@ TEST_CASE("fixed is the one word for a body that never moves", "[world][api]") {
   CHECK(kinematic_body(Sphere{0.5}).type == BodyType::kinematic);
 }
 
-TEST_CASE("materials combine by the rule they name; the later rule wins; the default is sqrt and max",
+TEST_CASE("materials combine by the rule they name: the later rule wins, the default is sqrt and max",
           "[world][api][material]") {
   using M = Material<double>;
   const M a{.restitution = 0.2, .friction = 0.4};

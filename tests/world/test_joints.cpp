@@ -408,7 +408,7 @@ TEST_CASE("a distance spring of 100 N/m on 1 kg has the period 2 pi sqrt(m / k)"
 
 // A slider motor lifts a 2 kg box along a vertical axis at 0.5 m/s against gravity (its force
 // of 100 N exceeds m g), and the slider's reaction at rest on its lower limit is m g (statics).
-TEST_CASE("a slider motor lifts at its speed; a slider at rest on its limit carries the weight") {
+TEST_CASE("a slider motor lifts at its speed, and a slider at rest on its limit carries the weight") {
   World<double> world(awake_settings<double>());
   const BodyId box = world.add_body(BodyDesc<double>{.mass = MassProperties<double>::solid_box(2.0, Vec3<double>(0.2, 0.2, 0.2))});
   const JointId slider = world.add_joint(SliderJoint<double>{.body_a = box, .axis_a = Vec3<double>::UnitZ(),

@@ -131,7 +131,7 @@ TEST_CASE("a cap's rim anchor lies on the rim, where the cap's support point alo
   CHECK(((R.transpose() * (p - x)).head<2>().norm()) == Approx(0.1).epsilon(1e-14));
 }
 
-TEST_CASE("two bodies colliding in free space conserve momentum and angular momentum; energy never grows",
+TEST_CASE("two bodies colliding in free space conserve momentum and angular momentum, and energy never grows",
           "[world][collision][momentum]") {
   // A sphere hits a cube off-centre (so the cube spins and the sphere slides on its face), no
   // gravity and nothing else in the world: total p and J = sum x x p + L about any fixed point

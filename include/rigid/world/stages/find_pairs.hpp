@@ -42,6 +42,7 @@ class PairFinder {
     moving_.reserve(bodies);
     tree_.reserve(bodies, pairs);
     pairs_.reserve(pairs);
+    merged_.reserve(pairs);
   }
 
   /// Body i was just added with this record and state: its box and leaf (half-spaces: none).
@@ -82,6 +83,7 @@ class PairFinder {
       return dyn && (measure_only || store.active(p) || store.active(q));
     };
     pairs_.clear();
+    std::size_t from_sorted_list = 0;  // pairs_[..this] come sorted from the tree's pair list
     // Measured on a settling pile of 1 000 spheres: a query (a descent visiting the nodes its
     // box overlaps, tens in a pile) costs about what 64 fat pairs of the list search do.
     constexpr std::size_t query_cost = 64;
@@ -102,6 +104,7 @@ class PairFinder {
     } else {
       for (const CandidatePair& pr : tree_.update_pairs())
         if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
+      from_sorted_list = pairs_.size();
     }
     for (const BodyIndex hs : store.half_spaces()) {
       const WorldPlane<T> plane = store.plane(hs);
@@ -119,7 +122,15 @@ class PairFinder {
         for (const BodyIndex i : moving_) test(i);
       }
     }
-    std::sort(pairs_.begin(), pairs_.end());
+    // The tree's pair list is sorted and has no half-space: only the half-space pairs need
+    // sorting, then one merge (a sort of every pair was 7 % of a 10 648-sphere pile's step).
+    const auto sorted_end = pairs_.begin() + static_cast<std::ptrdiff_t>(from_sorted_list);
+    std::sort(sorted_end, pairs_.end());
+    if (from_sorted_list > 0 && sorted_end != pairs_.end()) {
+      merged_.clear();
+      std::merge(pairs_.begin(), sorted_end, sorted_end, pairs_.end(), std::back_inserter(merged_));
+      pairs_.swap(merged_);
+    }
     return pairs_;
   }
 
@@ -173,7 +184,7 @@ class PairFinder {
   AabbTree<T> tree_;
   std::vector<Aabb<T>> boxes_;
   std::vector<BodyIndex> moving_;
-  std::vector<CandidatePair> pairs_, more_;
+  std::vector<CandidatePair> pairs_, more_, merged_;
   std::vector<std::uint32_t> batch_;  // by body: the find_woken() call that woke it (0: none)
   std::uint32_t batches_ = 0;
 };

@@ -12,5 +12,6 @@
 #include "rigid/collision/mass.hpp"
 #include "rigid/collision/narrow_phase.hpp"
 #include "rigid/collision/pose.hpp"
+#include "rigid/collision/ray_cast.hpp"
 #include "rigid/collision/shapes.hpp"
 #include "rigid/collision/time_of_impact.hpp"

@@ -250,6 +250,14 @@ class World {
   /// The solver's constraints of the last step, with their accumulated impulses (bodies by
   /// index, as contacts()).
   [[nodiscard]] const std::vector<ContactConstraint<T>>& constraints() const { return solve_.cache().cache(); }
+  /// The broad phase's tree of the bounded bodies (half-spaces are not in it: half_spaces());
+  /// every leaf's fat box holds its body's shape at its current pose. For the scene queries
+  /// (world/queries.hpp); leaves are labelled by slot (id(index) gives the body's id).
+  [[nodiscard]] const AabbTree<T>& broad_phase_tree() const { return pairs_.tree(); }
+  /// The slots of the bodies whose shape is a half-space, ascending (not in broad_phase_tree()).
+  [[nodiscard]] const std::vector<BodyIndex>& half_spaces() const { return store_.half_spaces(); }
+  /// Body id's collision filter.
+  [[nodiscard]] CollisionFilter filter(BodyId id) const { return store_.records[checked(id)].filter; }
   /// The exact-time impacts of the last step, in the order they were resolved.
   [[nodiscard]] const std::vector<Impact<T>>& impacts() const { return impacts_; }
 
@@ -293,6 +301,7 @@ class World {
     store_.states[i].orientation = R;
     store_.states[i].L_world = inertia_world(store_.records[i].mass, store_.states[i]) * w;
     solve_.cache().drop_anchors(i);
+    pairs_.cover(store_, i, D::enabled);
   }
 
   /// The force f (N) at the centre of mass. Loads for the next step only (cleared after it),
@@ -439,6 +448,7 @@ class World {
       advance(h);
     } catch (...) {
       for (const auto& [i, state] : backup_) store_.states[i] = state;
+      for (const auto& [i, state] : backup_) pairs_.cover(store_, i, D::enabled);
       store_.undo_wakes();
       throw;
     }
@@ -536,6 +546,9 @@ class World {
     impacts_.swap(impacts_scratch_);
     for (const BodyIndex i : store_.awake()) store_.records[i].force.setZero(), store_.records[i].torque.setZero();
     time_ = t0 + h;
+    // The queries between steps see the bodies where they are now (also those about to sleep).
+    for (const auto& set : {&store_.awake(), &store_.kinematic()})
+      for (const BodyIndex i : *set) pairs_.cover(store_, i, D::enabled);
     if (settings_.sleeping) sleep_.update(store_, solve_.cache().cache(), joints_.links(), settings_, h);
     diagnostics_ = diagnose_(store_, contacts_, solve_.cache().cache(), impacts_, settings_, time_, penetration_after);
     diagnostics_.joints = joints_.active_count();

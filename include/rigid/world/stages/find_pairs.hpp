@@ -169,6 +169,29 @@ class PairFinder {
   /// Each body's box as last computed (world, m; the margin of the step it was computed in).
   [[nodiscard]] const std::vector<Aabb<T>>& boxes() const { return boxes_; }
 
+  /// The tree of every bounded body with a shape: each leaf's fat box holds its body's shape at
+  /// the body's current pose (cover() keeps it so between steps), which the scene queries
+  /// (world/queries.hpp) rely on.
+  [[nodiscard]] const AabbTree<T>& tree() const { return tree_; }
+
+  /// Body i has moved since its box was computed (a step, set_pose): its leaf's fat box grows
+  /// to hold its shape at its pose now, if it does not already, and with keep_step_box also
+  /// boxes()[i], which find_woken() relies on the leaf holding. A leaf holds its body's box
+  /// of the step's start until the next find() refits it, so without this a body that moved
+  /// past its margin within the step would be missed by a query until then.
+  void cover(const BodyStore<T>& store, BodyIndex i, bool keep_step_box) {
+    const BodyRecord<T>& b = store.records[i];
+    if (!b.shape || b.half_space) return;
+    Aabb<T> now = world_aabb(*b.shape, store.pose(i), T(0));
+    const auto& fat = tree_.fat_box(b.proxy);
+    if ((fat.lo.array() <= now.lo.array()).all() && (now.hi.array() <= fat.hi.array()).all()) return;
+    if (keep_step_box) {
+      now.lo = now.lo.cwiseMin(boxes_[i].lo);
+      now.hi = now.hi.cwiseMax(boxes_[i].hi);
+    }
+    tree_.move(b.proxy, now);
+  }
+
  private:
   AabbTree<T> tree_;
   std::vector<Aabb<T>> boxes_;

@@ -10,5 +10,6 @@
 #include "rigid/world/body.hpp"
 #include "rigid/world/broad_phase.hpp"
 #include "rigid/world/no_contacts.hpp"
+#include "rigid/world/queries.hpp"
 #include "rigid/world/world.hpp"
 #include "rigid/world/state_hash.hpp"

@@ -6,3 +6,7 @@ if(TARGET rigid_scenes AND TARGET rigid::collision)
   rigid_add_benchmark(NAME bench_world SOURCES bench_world.cpp $<TARGET_OBJECTS:bench_world_core_only>
                       LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/2(/|$)")
 endif()
+if(TARGET rigid_scenes AND TARGET rigid::collision)
+  rigid_add_benchmark(NAME bench_queries SOURCES bench_queries.cpp
+                      LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/1000$")
+endif()

@@ -470,14 +470,27 @@ class AabbTree {
   struct Ray {
     Vec3<T> from, inverse;
     std::array<bool, 3> flat{};
+    bool any_flat = false;
     Ray(const Vec3<T>& a, const Vec3<T>& b) : from(a) {
       for (int k = 0; k < 3; ++k) {
         inverse[k] = T(1) / (b[k] - a[k]);
         flat[k] = !std::isfinite(inverse[k]);
+        any_flat = any_flat || flat[k];
       }
     }
-    // Whether the segment meets box for s in [0, limit]; enter is the first such s.
+    // Whether the segment meets box for s in [0, limit]; enter is the first such s. A segment
+    // that moves along every axis (the usual case) takes the three slabs at once, without a
+    // branch per axis: a tree walk tests about a hundred boxes, half of which it enters, so
+    // branches on the slabs would be mispredicted half the time. Both paths compute the same
+    // crossings, (lo - from) / (to - from) per axis, so they agree to the bit.
     bool enters(const Box& box, T limit, T& enter) const {
+      if (!any_flat) {
+        const auto a = ((box.lo - from).array() * inverse.array()).eval();
+        const auto b = ((box.hi - from).array() * inverse.array()).eval();
+        const T s0 = std::max(T(0), a.min(b).maxCoeff()), s1 = std::min(limit, a.max(b).minCoeff());
+        enter = s0;
+        return s0 <= s1;
+      }
       T s0 = T(0), s1 = limit;
       for (int k = 0; k < 3; ++k) {
         if (flat[k]) {

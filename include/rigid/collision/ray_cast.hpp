@@ -243,14 +243,43 @@ template <Scalar T>
 
 }  // namespace detail::ray
 
+namespace detail::ray {
+
+// ray_cast without its checks of the ray, for callers that checked it once for many shapes
+// (the world's queries): direction_unit is unit, max_distance >= 0, all finite.
+template <Scalar T>
+[[nodiscard]] std::optional<ShapeRayHit<T>> cast_checked(const Shape<T>& shape, const Pose<T>& pose,
+                                                         const Vec3<T>& origin, const Vec3<T>& direction_unit,
+                                                         T max_distance) {
+  const Vec3<T> o_body = pose.to_body(origin);
+  const Vec3<T> d_body = pose.rotation.transpose() * direction_unit;
+  const std::optional<BodyHit<T>> hit = std::visit(
+      [&](const auto& s) -> std::optional<BodyHit<T>> {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, Sphere<T>>) return sphere(Vec3<T>(Vec3<T>::Zero()), s.radius, o_body, d_body, max_distance);
+        else if constexpr (std::is_same_v<S, Box<T>>) return box(s, o_body, d_body, max_distance);
+        else if constexpr (std::is_same_v<S, Capsule<T>>) return capsule(s, o_body, d_body, max_distance);
+        else if constexpr (std::is_same_v<S, Cylinder<T>>) return cylinder(s, o_body, d_body, max_distance);
+        else if constexpr (std::is_same_v<S, HalfSpace<T>>) return half_space(s, o_body, d_body, max_distance);
+        else if constexpr (std::is_same_v<S, ConvexHull<T>>) return convex_hull(s, o_body, d_body, max_distance);
+        else return mesh(s, o_body, d_body, max_distance);
+      },
+      shape);
+  if (!hit) return std::nullopt;
+  return ShapeRayHit<T>{hit->t, Vec3<T>(origin + hit->t * direction_unit),
+                        Vec3<T>((pose.rotation * hit->normal_body).normalized())};
+}
+
+}  // namespace detail::ray
+
 /// The first point where the ray origin + t direction_unit, t in [0, max_distance], enters
 /// `shape` at `pose` (every vector in the world frame, m), with the outward normal there; none
 /// when it misses, starts inside (the file comment) or the shape lies beyond max_distance.
 /// max_distance may be +infinity. The pose is taken as valid (a World's poses are; see
 /// require_valid_pose). T comes from the shape and the pose alone, so the vectors may be Eigen
-/// expressions (Vec3<T>::UnitZ()) and the distance a literal. Throws InvalidArgument, naming the value, for a non-finite origin or
-/// direction, a direction that is not unit (within 64 epsilon) and a max_distance that is
-/// negative or NaN.
+/// expressions (Vec3<T>::UnitZ()) and the distance a literal. Throws InvalidArgument, naming
+/// the value, for a non-finite origin or direction, a direction that is not unit (within 64
+/// epsilon) and a max_distance that is negative or NaN.
 template <Scalar T>
 [[nodiscard]] std::optional<ShapeRayHit<T>> ray_cast(const Shape<T>& shape, const Pose<T>& pose,
                                                      const std::type_identity_t<Vec3<T>>& origin,
@@ -263,24 +292,7 @@ template <Scalar T>
                                          direction_unit.transpose(), ") of length ", direction_unit.norm()));
   if (!(max_distance >= T(0)))
     throw InvalidArgument(detail::concat("ray max distance must be >= 0, got ", max_distance));
-  const Vec3<T> o_body = pose.to_body(origin);
-  const Vec3<T> d_body = pose.rotation.transpose() * direction_unit;
-  const std::optional<detail::ray::BodyHit<T>> hit = std::visit(
-      [&](const auto& s) -> std::optional<detail::ray::BodyHit<T>> {
-        using S = std::decay_t<decltype(s)>;
-        namespace r = detail::ray;
-        if constexpr (std::is_same_v<S, Sphere<T>>) return r::sphere(Vec3<T>(Vec3<T>::Zero()), s.radius, o_body, d_body, max_distance);
-        else if constexpr (std::is_same_v<S, Box<T>>) return r::box(s, o_body, d_body, max_distance);
-        else if constexpr (std::is_same_v<S, Capsule<T>>) return r::capsule(s, o_body, d_body, max_distance);
-        else if constexpr (std::is_same_v<S, Cylinder<T>>) return r::cylinder(s, o_body, d_body, max_distance);
-        else if constexpr (std::is_same_v<S, HalfSpace<T>>) return r::half_space(s, o_body, d_body, max_distance);
-        else if constexpr (std::is_same_v<S, ConvexHull<T>>) return r::convex_hull(s, o_body, d_body, max_distance);
-        else return r::mesh(s, o_body, d_body, max_distance);
-      },
-      shape);
-  if (!hit) return std::nullopt;
-  return ShapeRayHit<T>{hit->t, Vec3<T>(origin + hit->t * direction_unit),
-                        Vec3<T>((pose.rotation * hit->normal_body).normalized())};
+  return detail::ray::cast_checked<T>(shape, pose, origin, direction_unit, max_distance);
 }
 
 }  // namespace rigid

@@ -79,7 +79,7 @@ void cast(const W& world, const Vec3<typename W::Scalar>& origin, const Vec3<typ
   auto test = [&](BodyIndex index) {
     const BodyId id = world.id(index);
     if (options.skip && options.skip(id)) return;
-    const auto hit = ray_cast(*world.shape(id), world.pose(id), origin, d, reach);
+    const auto hit = detail::ray::cast_checked<T>(*world.shape(id), world.pose(id), origin, d, reach);
     if (!hit) return;
     const T fraction = max_distance > T(0) ? std::min(hit->distance / max_distance, T(1)) : T(0);
     reach = on_hit(RayHit<T>{id, hit->distance, fraction, hit->point_world, hit->normal_world}, reach);

@@ -222,7 +222,9 @@ TEMPLATE_TEST_CASE("convex hull and mesh of a box: the same distances and normal
     CHECK((b->normal_world - a->normal_world).norm() <= T(100) * tol);
     CHECK((c->normal_world - a->normal_world).norm() <= T(100) * tol);
   }
-  CHECK(hits > 200);  // about half of the targets' cube lies inside the box
+  // Rays aimed within 1.5 m of the centre meet the box about two times in three (326 of 500
+  // for double on this seed, 335 for float): enough hits that the comparison means something.
+  CHECK(hits > 250);
 }
 
 TEST_CASE("mesh: a non-convex mesh is hit on the face the ray meets first, from either side of the notch",

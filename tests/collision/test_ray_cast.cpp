@@ -242,7 +242,7 @@ TEST_CASE("mesh: a non-convex mesh is hit on the face the ray meets first, from 
             1e-14);
 }
 
-TEMPLATE_TEST_CASE("a ray from inside a solid hits nothing; from the surface inwards it hits at 0", "[collision][ray]",
+TEMPLATE_TEST_CASE("a ray from inside a solid hits nothing, and from the surface inwards it hits at 0", "[collision][ray]",
                    float, double) {
   using T = TestType;
   const Vec3<T> h(T(0.5), T(0.5), T(0.5));
@@ -271,7 +271,7 @@ TEMPLATE_TEST_CASE("a ray from inside a solid hits nothing; from the surface inw
   }
 }
 
-TEST_CASE("ray cast: an infinite max distance is allowed; bad input is refused, naming the value", "[collision][ray]") {
+TEST_CASE("ray cast: an infinite max distance is allowed, and bad input is refused, naming the value", "[collision][ray]") {
   using T = double;
   using Catch::Matchers::Contains;
   const Shape<T> ball = Sphere<T>(1.0);

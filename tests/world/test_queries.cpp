@@ -300,7 +300,7 @@ TEST_CASE("cast_ray: sleeping bodies are hit", "[world][query]") {
   CHECK(all[1].distance == 5.0);
 }
 
-TEST_CASE("cast_ray: removed bodies are never hit; a reused slot answers with its new id", "[world][query]") {
+TEST_CASE("cast_ray: removed bodies are never hit, and a reused slot answers with its new id", "[world][query]") {
   W w(no_gravity());
   populate(w, 200, 14);
   const std::vector<BodyId> ids = w.body_ids();

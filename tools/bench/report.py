@@ -451,12 +451,19 @@ def world_section(results, md):
     fig, ax = plt.subplots(figsize=(7, 5))
     rows = []
     for shape in ("sphere", "box"):
-        pts = sorted((int(e.get("bodies", 0)), ms) for name, (ms, e) in med.items()
-                     if name.startswith(f"scaling/pile_{shape}/"))
-        if len(pts) >= 2:
-            k = fit_exponent([n for n, _ in pts], [t for _, t in pts])
-            ax.plot([n for n, _ in pts], [t for _, t in pts], marker="o", label=f"pile of {shape}es: t ~ N^{k:.2f}" if shape == "box" else f"pile of {shape}s: t ~ N^{k:.2f}")
-            rows.append([f"pile of {shape}es" if shape == "box" else f"pile of {shape}s", ", ".join(f"{n}: {fmt(t)}" for n, t in pts), f"{k:.2f}"])
+        everything = sorted((int(e.get("bodies", 0)), ms, int(e.get("awake", e.get("bodies", 0))))
+                            for name, (ms, e) in med.items() if name.startswith(f"scaling/pile_{shape}/"))
+        # A pile that has fallen asleep by the window costs next to nothing: the exponent is
+        # fitted over the piles still awake in it, or it would measure sleeping, not the step.
+        pts = [(n, t) for n, t, awake in everything if awake == n and t > 0]
+        label = f"pile of {shape}es" if shape == "box" else f"pile of {shape}s"
+        if everything:
+            k = fit_exponent([n for n, _ in pts], [t for _, t in pts]) if len(pts) >= 2 else float("nan")
+            ax.plot([n for n, _, _ in everything], [max(t, 1e-6) for _, t, _ in everything], marker="o",
+                    label=f"{label}: t ~ N^{k:.2f} (awake piles)")
+            rows.append([label, ", ".join(f"{n}: {fmt(t)}" + ("" if awake == n else f" ({awake} awake)")
+                                          for n, t, awake in everything),
+                         f"{k:.2f} over {len(pts)} awake piles" if len(pts) >= 2 else "n/a (fewer than 2 awake piles)"])
     if rows:
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -468,7 +475,9 @@ def world_section(results, md):
         fig.tight_layout()
         fig.savefig(os.path.join(results, "world_scaling.png"), dpi=110)
         md.append("### Time per step against N\n")
-        md.append("Piles of grid^3 bodies, 1 s after release (landing), least-squares exponent of t = c N^k:\n")
+        md.append("Piles of grid^3 bodies, 1 s after release (landing), least-squares exponent of t = c N^k over "
+                  "the piles whose bodies are all awake in the window (a pile asleep by then costs microseconds: "
+                  "that is the sleeping, not the step):\n")
         md.append(table(["scene", "N: ms per step", "fitted k"], rows) + "\n")
         md.append(f"![world scaling](results/{tag}/world_scaling.png)\n")
     plt.close(fig)

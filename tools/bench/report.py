@@ -488,7 +488,7 @@ def world_section(results, md):
     pairs = [("1 000 boxes resting on the ground: sleeping vs awake", "skip/carpet_box_sleeping/1000", "skip/carpet_box_awake/1000"),
              ("1 000 bodies resting on the ground: spheres vs boxes (awake)", "skip/carpet_sphere_awake/1000", "skip/carpet_box_awake/1000"),
              ("1 000 bodies in free flight: rigid::core world vs collision world", "skip/free_flight_core/1000", "skip/free_flight_collision/1000"),
-             ("pile of 1 000, landed: spheres vs boxes", "scene/pile_sphere_landed/10", "scene/pile_box_landed/10")]
+             ("pile of 1 000, landed: spheres (awake) vs boxes (asleep by then)", "scene/pile_sphere_landed/10", "scene/pile_box_landed/10")]
     rows = []
     for label, a, b in pairs:
         ta, tb = ms_of(a), ms_of(b)

@@ -132,6 +132,16 @@ struct Chain {
   BodyId end_mass{};            // none unless an end mass was asked for
 };
 
+// The chain's potential energy hanging straight down at rest, -m g z summed with the pivot at
+// z = 0 (scenes::chain's masses: link i's centre (i + 1/2) L below the pivot, the end mass's
+// n L below it): the energy the chain's measure of drift starts from.
+template <typename T>
+T chain_hanging_energy(int n, T link_length, T end_mass, T g) {
+  T e = 0;
+  for (int i = 0; i < n; ++i) e -= T(0.1) * g * (T(i) + T(0.5)) * link_length;
+  return e - end_mass * g * T(n) * link_length;
+}
+
 // chain: n capsule links of mass 0.1 kg, each `link_length` from hinge to hinge (radius a tenth
 // of it, the hinges at its tips), hinged end to end about y and to a fixed pivot at the origin,
 // laid out horizontally along +x at rest; with end_mass > 0 a solid sphere of that mass

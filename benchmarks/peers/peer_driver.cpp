@@ -361,10 +361,7 @@ nlohmann::json run_chain(PeerEngine& engine, const Options& opt) {
   scenes::chain(rec, opt.links, opt.link_length, opt.end_mass);
   const PeerScene scene{rec.bodies, Vec3<double>(0, 0, -9.81), opt.dt, false, rec.joints};
   EngineAsWorld world(engine, scene);
-  const double g = -scene.gravity.z(), L = opt.link_length;
-  double hanging = 0;  // link i's centre (i + 1/2) L below the pivot, the end mass's n L below it
-  for (int i = 0; i < opt.links; ++i) hanging -= 0.1 * g * (i + 0.5) * L;
-  hanging -= opt.end_mass * g * opt.links * L;
+  const double hanging = scenes::chain_hanging_energy(opt.links, opt.link_length, opt.end_mass, -scene.gravity.z());
   const auto energy = [&] { return world.kinetic_energy() + world.potential_energy() - hanging; };
   const double E0 = energy();
   double drift = 0, joint_error = 0, angle_error = 0;
@@ -381,7 +378,7 @@ nlohmann::json run_chain(PeerEngine& engine, const Options& opt) {
   j["energy_rel_drift"] = drift;
   j["ms_per_step"] = world.ms_per_step();
   j["links"] = opt.links;
-  j["link_length"] = L;
+  j["link_length"] = opt.link_length;
   j["end_mass"] = opt.end_mass;
   j["steps"] = steps;
   return j;

@@ -51,12 +51,7 @@ int main(int argc, char** argv) {
     settings.sleeping = false;
     W world(settings);
     const scenes::Chain chain = scenes::chain(world, opt.links, opt.link_length, opt.end_mass);
-    // The potential energy hanging straight down: link i's centre (i + 1/2) L below the pivot,
-    // the end mass's centre n L below it.
-    const double g = -settings.gravity.z(), L = opt.link_length;
-    double hanging = 0;
-    for (int i = 0; i < opt.links; ++i) hanging -= 0.1 * g * (i + 0.5) * L;
-    hanging -= opt.end_mass * g * opt.links * L;
+    const double hanging = scenes::chain_hanging_energy(opt.links, opt.link_length, opt.end_mass, -settings.gravity.z());
     const auto energy = [&] { return world.kinetic_energy() + world.potential_energy() - hanging; };
     const double E0 = energy();
     examples::WorldRecorder<W> recorder(opt.record, world);

@@ -241,9 +241,12 @@ template <Scalar T>
   return best;
 }
 
-}  // namespace detail::ray
-
-namespace detail::ray {
+// The ray's origin, checked for every ray query (InvalidArgument names the value).
+template <Scalar T>
+void require_finite_origin(const Vec3<T>& origin) {
+  if (!origin.allFinite())
+    throw InvalidArgument(detail::concat("ray origin must be finite, got (", origin.transpose(), ")"));
+}
 
 // ray_cast without its checks of the ray, for callers that checked it once for many shapes
 // (the world's queries): direction_unit is unit, max_distance >= 0, all finite.
@@ -285,8 +288,7 @@ template <Scalar T>
                                                      const std::type_identity_t<Vec3<T>>& origin,
                                                      const std::type_identity_t<Vec3<T>>& direction_unit,
                                                      std::type_identity_t<T> max_distance) {
-  if (!origin.allFinite())
-    throw InvalidArgument(detail::concat("ray origin must be finite, got (", origin.transpose(), ")"));
+  detail::ray::require_finite_origin<T>(origin);
   if (!direction_unit.allFinite() || !(std::abs(direction_unit.norm() - T(1)) <= T(64) * std::numeric_limits<T>::epsilon()))
     throw InvalidArgument(detail::concat("ray direction must be a finite unit vector, got (",
                                          direction_unit.transpose(), ") of length ", direction_unit.norm()));

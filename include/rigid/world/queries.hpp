@@ -58,8 +58,7 @@ namespace detail::query {
 // The unit direction of a ray query, after checking its input (InvalidArgument names the value).
 template <Scalar T>
 [[nodiscard]] Vec3<T> checked_direction(const Vec3<T>& origin, const Vec3<T>& direction, T max_distance) {
-  if (!origin.allFinite())
-    throw InvalidArgument(detail::concat("ray origin must be finite, got (", origin.transpose(), ")"));
+  detail::ray::require_finite_origin(origin);
   const T length = direction.norm();
   if (!direction.allFinite() || !(length > T(0)) || !std::isfinite(length))
     throw InvalidArgument(detail::concat("ray direction must be finite and non-zero, got (", direction.transpose(), ")"));

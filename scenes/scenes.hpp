@@ -163,6 +163,33 @@ BodyId incline(W& world, typename W::Scalar angle_rad, typename W::Scalar mu, ty
   return cube(world, side, T(1), Vec3<T>(T(0.5) * side * Vec3<T>(s, T(0), c)), Material<T>{T(0), mu}, R);
 }
 
+// shoot: a steel sphere of radius r (7 800 kg/m^3) at the origin fired along +x at `speed` (m/s)
+// at a steel plate 1 cm thick (along x) and 0.5 m square whose near face is `gap` metres from
+// the sphere's surface, moving towards it (along -x) at `target_speed`. No ground, no spin:
+// gravity pulls both alike, so their relative motion is a straight line, and the sphere meets
+// the plate at t = gap / (speed + target_speed). Restitution e for both, no friction.
+template <typename W>
+struct ShootBodies {
+  BodyId bullet, plate;
+};
+template <typename W>
+ShootBodies<W> shoot(W& world, typename W::Scalar speed, typename W::Scalar target_speed, typename W::Scalar radius,
+                     typename W::Scalar gap, typename W::Scalar restitution = 0) {
+  using T = typename W::Scalar;
+  constexpr T steel = T(7800);
+  const T thickness = T(0.01), side = T(0.5);
+  const Material<T> m{restitution, T(0)};
+  const T bullet_mass = steel * T(4) / T(3) * std::numbers::pi_v<T> * radius * radius * radius;
+  const BodyId bullet = sphere(world, radius, bullet_mass, Vec3<T>::Zero(), m, Vec3<T>(speed, T(0), T(0)));
+  const T plate_mass = steel * thickness * side * side;
+  const BodyId plate = world.add_body(BodyDesc<T>{.shape = Shape<T>{Box<T>{thickness, side, side}},
+                                                  .mass = MassProperties<T>::solid_box(plate_mass, Vec3<T>(thickness, side, side)),
+                                                  .material = m,
+                                                  .position = Vec3<T>(radius + gap + thickness / 2, T(0), T(0)),
+                                                  .velocity = Vec3<T>(-target_speed, T(0), T(0))});
+  return {bullet, plate};
+}
+
 template <Scalar T>
 [[nodiscard]] Vec3<T> incline_downhill(T angle_rad) {
   return Vec3<T>(std::cos(angle_rad), T(0), -std::sin(angle_rad));

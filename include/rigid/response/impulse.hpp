@@ -12,6 +12,9 @@
 /// I^-1 = 0.
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
 
 #include "rigid/math/types.hpp"
 
@@ -87,6 +90,64 @@ T resolve_impact(ImpulseBody<T>& a, const Vec3<T>& ra, ImpulseBody<T>& b, const 
     }
   }
   return j;
+}
+
+/// One point of an impact at several points (resolve_impact_points): lever arms from each
+/// body's centre of mass and the normal from B towards A (world frame).
+template <Scalar T>
+struct ImpactPoint {
+  Vec3<T> ra = Vec3<T>::Zero();  ///< the point minus A's centre of mass (m)
+  Vec3<T> rb = Vec3<T>::Zero();  ///< the point minus B's centre of mass (m)
+  Vec3<T> n = Vec3<T>::UnitZ();  ///< unit normal, from B towards A
+  T vn0 = 0;     ///< normal relative velocity before the impact (m/s; < 0 approaching)
+  T target = 0;  ///< the normal relative velocity the impact aims at (m/s): -e vn0
+  T k = 0;       ///< inverse effective mass along n (1/kg)
+  T j = 0;       ///< accumulated normal impulse (N s)
+};
+
+/// An impact at several points at once (a face landing on a face), each point given its ra, rb
+/// and n: one point is resolve_impact; several share the impact by sequential impulses, the
+/// accumulated normal impulse of each clamped >= 0, sweeping until every point leaves at -e
+/// times its approach speed (to 64 ulps of `approach`, the largest approach speed) or `sweeps`
+/// sweeps, then each point's Coulomb friction within mu times its normal impulse. Fills each
+/// point's vn0, target, k and j.
+template <Scalar T>
+void resolve_impact_points(ImpulseBody<T>& a, ImpulseBody<T>& b, std::vector<ImpactPoint<T>>& points, T restitution,
+                           T friction, T approach, int sweeps) {
+  if (points.size() == 1) {
+    resolve_impact(a, points[0].ra, b, points[0].rb, points[0].n, restitution, friction);
+    return;
+  }
+  for (auto& p : points) {
+    p.vn0 = p.n.dot(relative_velocity(a, p.ra, b, p.rb));
+    p.target = p.vn0 < T(0) ? -restitution * p.vn0 : T(0);
+    p.k = inverse_effective_mass(a, p.ra, b, p.rb, p.n);
+  }
+  const T met = T(64) * std::numeric_limits<T>::epsilon() * approach;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    T worst = 0;
+    for (auto& p : points) {
+      if (!(p.k > T(0))) continue;
+      const T vn = p.n.dot(relative_velocity(a, p.ra, b, p.rb));
+      const T j = std::max(p.j + (p.target - vn) / p.k, T(0));
+      const T dj = j - p.j;
+      p.j = j;
+      apply_impulse(a, p.ra, b, p.rb, Vec3<T>(dj * p.n));
+      worst = std::max(worst, std::abs(dj) * p.k);
+    }
+    if (worst <= met) break;
+  }
+  if (!(friction > T(0))) return;
+  for (const auto& p : points) {
+    if (!(p.j > T(0))) continue;
+    const Vec3<T> dv = relative_velocity(a, p.ra, b, p.rb);
+    const Vec3<T> vt = dv - p.n.dot(dv) * p.n;
+    const T slip = vt.norm();
+    if (!(slip > T(0))) continue;
+    const Vec3<T> tangent = vt / slip;
+    const T kt = inverse_effective_mass(a, p.ra, b, p.rb, tangent);
+    if (kt > T(0)) apply_impulse(a, p.ra, b, p.rb, Vec3<T>(-std::min(slip / kt, friction * p.j) * tangent));
+  }
 }
 
 }  // namespace rigid

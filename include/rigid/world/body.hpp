@@ -52,6 +52,9 @@ struct BodyDesc {
   Vec3<T> angular_velocity_world = Vec3<T>::Zero();  ///< world frame (rad/s)
   Vec3<T> angular_velocity_body = Vec3<T>::Zero();   ///< body frame (rad/s): w_world = R_wb w_body
   CollisionFilter filter{};                     ///< groups and masks: which bodies it may touch
+  /// Swept by continuous collision every step, however slowly it moves (a projectile; see
+  /// WorldSettings::continuous_collision, which sweeps fast bodies without it).
+  bool bullet = false;
 
   /// Places the centre of mass at x (world, m).
   BodyDesc& at(const Vec3<T>& x) {

@@ -50,6 +50,9 @@ struct BodyRecord {
   bool half_space = false;        ///< an unbounded shape: tested against every box, never in the tree
   T radius = 0;                   ///< a sphere's radius, 0 for other shapes
   bool mesh = false;              ///< a triangle mesh (possibly non-convex)
+  bool bullet = false;            ///< BodyDesc::bullet: swept every step
+  T thickness = 0;                ///< the shape's inner radius (shapes.hpp; 0 for a mesh or no shape)
+  T outer_radius = 0;             ///< the shape's bounding radius about the centre of mass (m)
   CollisionFilter filter{};       ///< groups and masks (BodyDesc::filter)
   ProxyId proxy{};                ///< its leaf in the broad phase (bounded shapes only)
   ///@{
@@ -59,6 +62,7 @@ struct BodyRecord {
   T sleep_time = 0;             ///< s the body has been slower than the sleep speeds
   IslandIndex island = no_island;  ///< its sleeping island
   bool in_contact = false;      ///< scratch of the step: it has a contact the solver sees
+  bool swept = false;           ///< scratch of the step: continuous collision sweeps it
 };
 
 /// The records and states of a world's bodies, body i at index i of both, and the sets of the

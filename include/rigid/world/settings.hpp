@@ -75,12 +75,26 @@ struct WorldSettings {
   ///     against the fixed bodies whose box meets the body's swept box. Several contact points
   ///     (a face landing on a face) share the impact by sequential impulses. A pair with a mesh
   ///     is sampled at the thicker body's inner radius and bisected (mesh against mesh: none).
-  /// Not covered: impacts between two MOVING bodies (dynamic or kinematic) — the contact solver
-  /// handles them at the start of the next step (plastic pairs get speculative contacts); a
-  /// second impact of the same pair within the step after a bounce (left to the
+  /// Not covered here: impacts between two MOVING bodies (continuous_collision below, for swept
+  /// bodies; otherwise the contact solver at the start of the next step); a second impact of the same pair within the step after a bounce (left to the
   /// next step's contacts); and bodies already in contact at the step's start.
   bool exact_toi = true;
   int max_impacts_per_step = 8;  ///< exact-time impacts of one body within one step, at most
+  /// Continuous collision between moving bodies (the swept bodies of Box2D v3's bullets and
+  /// Jolt's linear-cast motion quality; stages/continuous_collision.hpp). A body swept this step
+  /// (one whose motion over the step, a point at its bounding radius included, exceeds
+  /// continuous_fraction of its thickness, or a BodyDesc::bullet) is tested from its pose at the
+  /// step's start to its pose at the end against every other body moving over the same step
+  /// (fixed and sleeping ones standing still): the first time the two touch, by conservative
+  /// advancement along both motions, is the impact; the collision impulse is applied there with
+  /// the pair's restitution and friction and both bodies take the rest of the step from it. At
+  /// most one such impact per swept body per step (the earliest impacts first, each body in at
+  /// most one). A moving pair with a swept body gets no speculative point that approaches faster
+  /// than the restitution threshold: its impact is resolved at its time instead (exact_toi does
+  /// the same against fixed bodies for a body in free flight). Not swept: a triangle mesh (on
+  /// either side of the pair), and a body that already had an exact-time impact in the step.
+  bool continuous_collision = true;
+  T continuous_fraction = T(0.5);  ///< of a body's thickness (shapes.hpp inner_radius) it may move in a step unswept
   /// Sleeping (Box2D: b2_linearSleepTolerance, b2_angularSleepTolerance, b2_timeToSleep).
   bool sleeping = true;  ///< bodies slower than the speeds below for time_to_sleep fall asleep until woken
   T sleep_linear_speed = T(0.01);   ///< m/s
@@ -129,11 +143,12 @@ struct StepDiagnostics {
   [[nodiscard]] T total_energy() const { return kinetic_energy + potential_energy; }
 };
 
-/// One exact-time impact (settings.exact_toi).
+/// One exact-time impact (settings.exact_toi against a fixed body, settings.continuous_collision
+/// between moving ones).
 template <Scalar T>
 struct Impact {
-  BodyId body{};       ///< the dynamic body in free flight
-  BodyId other{};      ///< the fixed body it hit
+  BodyId body{};       ///< the body in free flight (exact_toi), or the swept one (continuous_collision)
+  BodyId other{};      ///< the body it hit: fixed (exact_toi), or any other (continuous_collision)
   T time{};            ///< world time of the impact (s)
   T normal_speed{};    ///< m/s: -v_rel- (> 0), the approach speed along the normal
 };
@@ -173,6 +188,7 @@ void require_valid(const WorldSettings<T>& s) {
   length(s.time_to_sleep, "time_to_sleep");
   length(s.sleep_max_penetration, "sleep_max_penetration");
   length(s.joint_tolerance, "joint_tolerance");
+  length(s.continuous_fraction, "continuous_fraction");
   if (!(v.baumgarte >= T(0) && v.baumgarte <= T(1)))
     throw InvalidArgument(detail::concat("baumgarte must be in [0, 1], got ", v.baumgarte));
 }

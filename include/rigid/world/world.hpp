@@ -24,7 +24,10 @@
 ///   4. contact: warm start, velocity iterations, shock propagation (stages/solve_contacts.hpp)
 ///   5. position update: semi-implicit Euler for bodies in contact, the integrator I for free
 ///      bodies, with exact impacts if enabled (stages/integrate.hpp, stages/free_flight.hpp)
-///   6. position projection (NGS), positions only: no energy added (stages/solve_contacts.hpp)
+///   6. position projection (NGS), positions only: no energy added (stages/solve_contacts.hpp);
+///      then continuous collision: each swept body's first impact with a moving body resolved at
+///      its time (stages/continuous_collision.hpp; which bodies are swept is decided at the
+///      step's start, before the contacts are prepared)
 ///   7. every state finite (else restore the copy and throw, naming the body); commit the
 ///      warm-start cache, clear the applied loads, t += h
 ///   8. sleeping (stages/sleep.hpp); 9. diagnostics (stages/diagnostics.hpp)
@@ -60,6 +63,7 @@
 #include "rigid/world/stages/build_constraints.hpp"
 #include "rigid/world/stages/diagnostics.hpp"
 #include "rigid/world/stages/find_pairs.hpp"
+#include "rigid/world/stages/continuous_collision.hpp"
 #include "rigid/world/stages/free_flight.hpp"
 #include "rigid/world/stages/integrate.hpp"
 #include "rigid/world/stages/margins.hpp"
@@ -109,6 +113,7 @@ class World {
     solver_bodies_.reserve(bodies);
     solve_.reserve(bodies, contacts);
     flight_.reserve(bodies);
+    sweep_.reserve(bodies);
     sleep_.reserve(bodies);
   }
 
@@ -144,10 +149,12 @@ class World {
                     .shape = d.shape,
                     .material = d.material,
                     .filter = d.filter};
+    b.bullet = d.bullet;
     if (d.shape) {
       b.half_space = !is_bounded(*d.shape);
       b.radius = std::holds_alternative<Sphere<T>>(*d.shape) ? std::get<Sphere<T>>(*d.shape).radius : T(0);
       b.mesh = std::holds_alternative<Mesh<T>>(*d.shape);
+      if (!b.half_space) b.thickness = inner_radius(*d.shape), b.outer_radius = bounding_radius(*d.shape);
     }
     BodyState s;
     s.x_world = d.position;
@@ -513,6 +520,7 @@ class World {
     const stages::Margins<T> margins{settings_, store_, h};
     const stages::StepContext<T> step{store_, settings_, h};
     impacts_scratch_.clear();
+    [[maybe_unused]] const std::size_t swept = D::enabled ? sweep_.classify(store_, settings_, h) : 0;
     if constexpr (D::enabled) {
       stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_);
       if (joints_.joints().ignores_any())
@@ -536,6 +544,11 @@ class World {
     const T penetration_after = solve_.solve_position(step, solver_bodies_);
     joints_.solve_position(step, solver_bodies_);
     solver_bodies_.commit(store_);
+    if constexpr (D::enabled) {
+      if (swept > 0)
+        sweep_.run({store_, settings_, integrator_, detector_, pairs_.tree(), backup_, impacts_scratch_}, t0, h,
+                   [&](BodyIndex a, BodyIndex b) { return joints_.joints().ignores_any() && joints_.joints().ignores(a, b); });
+    }
     for (const auto& set : {&store_.awake(), &store_.kinematic()})
       for (const BodyIndex i : *set)
         if (!store_.states[i].all_finite())
@@ -576,6 +589,7 @@ class World {
   stages::ContactSolve<T> solve_;                    // the contact batch, with its warm-start cache
   stages::JointSolve<T> joints_;                     // the joint batch, with the joints
   stages::FreeFlight<T, I, D> flight_;
+  stages::ContinuousCollision<T, I, D> sweep_;
   stages::Sleep<T> sleep_;
   stages::Diagnostics<T> diagnose_;
   std::vector<Impact<T>> impacts_, impacts_scratch_;

@@ -408,12 +408,9 @@ class FreeFlight {
   // that a face landing on a face reports its whole manifold, as FCL's box-box does only for
   // overlapping boxes, not the one nearest point of two faces apart by round-off; the lever arms
   // are those of the impact pose, since the centre and the points move together), then the
-  // collision impulse (docs/conventions.md) with the pair's restitution and friction. One point: resolve_impact,
-  // as for the analytic impacts. Several (a box landing flat): sequential impulses over the
-  // points, the accumulated normal impulse of each clamped >= 0, sweeping until every point
-  // leaves at -e times its approach speed (or toi_impulse_sweeps), then each point's Coulomb
-  // friction within mu times its normal impulse. Records the Impact; returns e, or -1 if no
-  // point approaches (a graze: nothing to do).
+  // collision impulse (docs/conventions.md) with the pair's restitution and friction, shared
+  // by the points (resolve_impact_points, response/impulse.hpp). Records the Impact; returns e,
+  // or -1 if no point approaches (a graze: nothing to do).
   T impact_at_contacts(BodyIndex id, BodyIndex other, const Vec3<T>& n, T when) {
     const BodyRecord<T>& b = world_->store.records[id];
     State& s = world_->store.states[id];
@@ -426,67 +423,28 @@ class FreeFlight {
     A.inv_inertia = inverse_inertia_world(b.mass, s);
     A.v = s.p_world * A.inv_mass;
     A.w = rigid::angular_velocity(b.mass, s);
-    const Vec3<T> rb = Vec3<T>::Zero();
     points_.clear();
     T approach = 0;
     bool approaching = false;
     for (const auto& c : contacts_) {
-      ImpactPoint p;
-      p.r = c.point_world - x_probe;
+      ImpactPoint<T> p;
+      p.ra = c.point_world - x_probe;
       p.n = c.normal_world;
-      p.vn0 = p.n.dot(relative_velocity(A, p.r, B, rb));
+      p.vn0 = p.n.dot(relative_velocity(A, p.ra, B, p.rb));
       approach = std::max(approach, -p.vn0);
-      approaching = approaching || -p.vn0 > round_off_speed(A.v, A.w, p.r);
+      approaching = approaching || -p.vn0 > round_off_speed(A.v, A.w, p.ra);
       points_.push_back(p);
     }
     if (!approaching) return T(-1);
     const T e = approach > world_->settings.solver.restitution_threshold
                     ? combine_restitution(b.material, world_->store.records[other].material) : T(0);
     const T friction = combine_friction(b.material, world_->store.records[other].material);
-    if (points_.size() == 1) {
-      resolve_impact(A, points_[0].r, B, rb, points_[0].n, e, friction);
-    } else {
-      for (auto& p : points_) {
-        p.target = p.vn0 < T(0) ? -e * p.vn0 : T(0);
-        p.k = inverse_effective_mass(A, p.r, B, rb, p.n);
-      }
-      const T met = T(64) * std::numeric_limits<T>::epsilon() * approach;
-      for (int sweep = 0; sweep < toi_impulse_sweeps; ++sweep) {
-        T worst = 0;
-        for (auto& p : points_) {
-          if (!(p.k > T(0))) continue;
-          const T vn = p.n.dot(relative_velocity(A, p.r, B, rb));
-          const T j = std::max(p.j + (p.target - vn) / p.k, T(0));
-          const T dj = j - p.j;
-          p.j = j;
-          apply_impulse(A, p.r, B, rb, Vec3<T>(dj * p.n));
-          worst = std::max(worst, std::abs(dj) * p.k);
-        }
-        if (worst <= met) break;
-      }
-      if (friction > T(0)) {
-        for (const auto& p : points_) {
-          if (!(p.j > T(0))) continue;
-          const Vec3<T> dv = relative_velocity(A, p.r, B, rb);
-          const Vec3<T> vt = dv - p.n.dot(dv) * p.n;
-          const T slip = vt.norm();
-          if (!(slip > T(0))) continue;
-          const Vec3<T> tangent = vt / slip;
-          const T kt = inverse_effective_mass(A, p.r, B, rb, tangent);
-          if (kt > T(0)) apply_impulse(A, p.r, B, rb, Vec3<T>(-std::min(slip / kt, friction * p.j) * tangent));
-        }
-      }
-    }
+    resolve_impact_points(A, B, points_, e, friction, approach, toi_impulse_sweeps);
     s.p_world = b.mass.mass() * A.v;
     s.L_world = inertia_world(b.mass, s) * A.w;
     world_->impacts.push_back({world_->store.id(id), world_->store.id(other), when, approach});
     return e;
   }
-
-  struct ImpactPoint {
-    Vec3<T> r = Vec3<T>::Zero(), n = Vec3<T>::UnitZ();  // lever arm from the centre of mass; normal
-    T vn0 = 0, target = 0, k = 0, j = 0;  // approach before, wanted normal speed, 1/effective mass, impulse
-  };
 
   // The smallest t > 0 with A t^2 + B t + C = 0 where the gap C > 0 is closing (derivative
   // < 0); +inf if none. The root is taken from the numerically stable pair q / A, C / q.
@@ -507,7 +465,7 @@ class FreeFlight {
   std::vector<BodyIndex> targets_;        // exact_toi: the fixed bodies, this step (bounded first)
   std::size_t bounded_targets_ = 0;    // ... of which bounded
   std::vector<Contact<T>> contacts_;   // scratch of the separation queries
-  std::vector<ImpactPoint> points_;    // the points of one impact
+  std::vector<ImpactPoint<T>> points_;  // the points of one impact
 };
 
 }  // namespace stages

@@ -31,7 +31,20 @@ namespace rigid::stages {
 ///     the step (predicted with this step's gravity and loads): then the body flies on with
 ///     the world's integrator. Below the threshold an impact is plastic for every pair, so
 ///     there the elastic pair gets the plastic pair's speculative contact: a restitution of
-///     0.01 and one of 0 make the same resting contact.
+///     0.01 and one of 0 make the same resting contact;
+///   - a speculative point of a moving pair that continuous collision sweeps (a swept body, no
+///     fixed one, no mesh: stages/continuous_collision.hpp) and that approaches faster than
+///     the restitution threshold is dropped for every restitution: the pair meets at its impact
+///     time there.
+/// Whether continuous collision sweeps the pair (a, b) as a pair of moving bodies
+/// (stages/continuous_collision.hpp): one of them swept this step, neither fixed, no mesh.
+template <Scalar T>
+[[nodiscard]] bool swept_moving_pair(const BodyStore<T>& store, BodyIndex a, BodyIndex b) {
+  const BodyRecord<T>& ra = store.records[a];
+  const BodyRecord<T>& rb = store.records[b];
+  return (ra.swept || rb.swept) && ra.type != BodyType::fixed && rb.type != BodyType::fixed && !ra.mesh && !rb.mesh;
+}
+
 template <Scalar T>
 bool speculative_target(ContactConstraint<T>& c, const std::vector<SolverBody<T>>& bodies, const BodyStore<T>& store,
                         const WorldSettings<T>& settings, T h) {
@@ -47,6 +60,8 @@ bool speculative_target(ContactConstraint<T>& c, const std::vector<SolverBody<T>
   };
   const T bend = c.n.dot(curvature(A, c.local_a) - curvature(B, c.local_b));
   const T gap = c.separation + bend;
+  if (swept_moving_pair(store, c.a, c.b) && -row_velocity(c.row_n, A.dyn, B.dyn) > settings.solver.restitution_threshold)
+    return false;  // it meets at its impact time instead
   if (c.restitution > T(0)) {
     const T vn = row_velocity(c.row_n, A.dyn, B.dyn);
     if (-vn > settings.solver.restitution_threshold) return false;

@@ -11,6 +11,9 @@
 //   scene/pyramid/20                    210 boxes, dt = 1/60, sleeping off, steps 61-180
 //   scaling/pile_{sphere,box}/<grid>    grid^3 = 125 ... 10 648 bodies, landed window; the
 //                                       growth exponent is fitted by tools/bench/report.py
+//   scene/shoot_ccd_{on,off}            scenes::shoot at 1000 m/s against 20 m/s, dt = 1/60: the
+//                                       step in which the sphere meets the plate, from the same
+//                                       state every iteration
 //   skip/...                            see the comments at each
 //
 //   bench_world --benchmark_filter=scene/         the scene table
@@ -105,6 +108,41 @@ void free_flight_collision(benchmark::State& state) {
   state.counters["bodies"] = double(w.body_count());
 }
 
+// The step of the shoot scene in which the 1 cm sphere meets the plate (scenes::shoot, 1 m
+// apart, closing at 1020 m/s, dt = 1/60), each iteration from the same start: with continuous
+// collision the impact is found and resolved at its time; without it (and without speculative
+// contacts) the sphere passes through. The ratio is what the sweep costs the step it works in.
+void shoot(benchmark::State& state, bool continuous) {
+  WorldSettings<double> settings;
+  settings.sleeping = false;
+  settings.continuous_collision = continuous;
+  settings.speculative_contacts = continuous;
+  W w(settings);
+  const auto bodies = scenes::shoot(w, 1000.0, 20.0, 0.005, 1.0);
+  const auto start_bullet = w.state(bodies.bullet), start_plate = w.state(bodies.plate);
+  const Vec3<double> v_bullet = w.velocity(bodies.bullet), v_plate = w.velocity(bodies.plate);
+  for (auto _ : state) {
+    w.set_pose(bodies.bullet, start_bullet.x_world, start_bullet.orientation);
+    w.set_velocity(bodies.bullet, v_bullet, Vec3<double>::Zero());
+    w.set_pose(bodies.plate, start_plate.x_world, start_plate.orientation);
+    w.set_velocity(bodies.plate, v_plate, Vec3<double>::Zero());
+    w.step(stack_dt);
+    benchmark::DoNotOptimize(w.diagnostics());
+  }
+  state.counters["impacts"] = double(w.diagnostics().impacts);
+}
+
+// Skip: continuous collision in a scene without fast bodies. The landed window of the sphere
+// pile with the sweep on (the default) and off: no body there moves half its radius in a step,
+// so the sweep costs such a scene only the pass that decides which bodies it sweeps.
+void pile_continuous(benchmark::State& state, bool continuous) {
+  WorldSettings<double> settings;
+  settings.continuous_collision = continuous;
+  W w(settings);
+  scenes::pile(w, scenes::PileShape::sphere, int(state.range(0)));
+  run_window(state, w, pile_dt, 240);
+}
+
 constexpr int window = 120;
 
 const bool registered = [] {
@@ -120,6 +158,10 @@ const bool registered = [] {
     RegisterBenchmark("scaling/pile_sphere", pile, scenes::PileShape::sphere, 240)->Arg(grid)->Iterations(window)->Unit(ms);
     RegisterBenchmark("scaling/pile_box", pile, scenes::PileShape::box, 240)->Arg(grid)->Iterations(window)->Unit(ms);
   }
+  RegisterBenchmark("scene/shoot_ccd_on", shoot, true)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("scene/shoot_ccd_off", shoot, false)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("skip/pile_sphere_continuous_on", pile_continuous, true)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
+  RegisterBenchmark("skip/pile_sphere_continuous_off", pile_continuous, false)->Arg(2)->Arg(10)->Iterations(window)->Unit(ms);
   RegisterBenchmark("skip/carpet_box_sleeping", carpet_rest, true, false)->Arg(2)->Arg(1000)->Iterations(window)->Unit(ms);
   RegisterBenchmark("skip/carpet_box_awake", carpet_rest, false, false)->Arg(2)->Arg(1000)->Iterations(window)->Unit(ms);
   RegisterBenchmark("skip/carpet_sphere_awake", carpet_rest, false, true)->Arg(2)->Arg(1000)->Iterations(window)->Unit(ms);

@@ -1,5 +1,6 @@
 # cmake "-DCOMMAND=prog;args" "-DCHECKS=key;op;value;..." -P check_json.cmake
-# op is LESS, GREATER, EQUAL, or EXISTS (the value is then ignored).
+# op is LESS, GREATER, EQUAL, IS (the value as text: true, false, null or a string), or EXISTS
+# (the value is then ignored).
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "exit code ${result}: ${COMMAND}\n${out}\n${err}")
@@ -28,6 +29,24 @@ if(n GREATER 0)
       message(FATAL_ERROR "key ${key} missing: ${get_error}\n${out}")
     endif()
     if(op STREQUAL "EXISTS")
+      continue()
+    endif()
+    if(op STREQUAL "IS")
+      # string(JSON GET) gives a boolean as ON/OFF and null as an empty string.
+      string(JSON kind TYPE "${out}" ${path})
+      if(kind STREQUAL "BOOLEAN")
+        if(value)
+          set(value true)
+        else()
+          set(value false)
+        endif()
+      elseif(kind STREQUAL "NULL")
+        set(value null)
+      endif()
+      if(NOT value STREQUAL bound)
+        message(FATAL_ERROR "check failed: ${key} = ${value}, expected ${bound}\n${out}")
+      endif()
+      message(STATUS "${key} = ${value}")
       continue()
     endif()
     # CMake's if() and math() compare only integers; awk, on every POSIX system, compares

@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rigid/collision/advancement.hpp"
 #include "rigid/collision/narrow_phase.hpp"
 
 namespace rigid {
@@ -141,26 +142,27 @@ template <Scalar T>
   detail::validate_motion(a0, a1, b0, b1);
   detail::validate_options(options);
   const T mu = detail::motion_bound(a, a0, a1, b, b0, b1);
+  auto d_at = [&](T s) { return detail::separation(a, interpolate(a0, a1, s), b, interpolate(b0, b1, s)); };
   TimeOfImpact<T> r;
-  T s = 0;
-  for (int it = 0; it < options.max_iterations; ++it) {
-    r.iterations = it + 1;
-    const T d = detail::separation(a, interpolate(a0, a1, s), b, interpolate(b0, b1, s));
-    if (d <= options.distance_tolerance) {
-      r.hit = true;
-      r.time = s;
-      r.upper = s;
-      return r;
-    }
-    if (!(mu > T(0))) return r;  // not moving relative to each other
-    const T next = s + d / mu;
-    if (next > T(1)) return r;
-    s = next;
+  r.iterations = 1;
+  const T d0 = d_at(T(0));
+  if (d0 <= options.distance_tolerance) {
+    r.hit = true, r.time = T(0), r.upper = T(0);
+    return r;
   }
-  // Not converged: report what is known to be safe.
-  r.hit = true;
-  r.time = s;
-  r.upper = T(1);
+  // max_iterations counts distance queries, the one at the start included.
+  const Advancement<T> advanced = advance_to_touch(d_at, d0, mu, T(1), options.distance_tolerance, options.max_iterations - 1);
+  r.iterations = 1 + advanced.steps;
+  using Result = typename Advancement<T>::Result;
+  if (advanced.result == Result::apart) return r;
+  if (advanced.result == Result::touching) {
+    r.hit = true, r.time = advanced.time, r.upper = advanced.time;
+    return r;
+  }
+  // Not converged: one more safe step, and report what is known to be safe.
+  const T next = advanced.time + advanced.distance / mu;
+  if (next > T(1)) return r;
+  r.hit = true, r.time = next, r.upper = T(1);
   return r;
 }
 

@@ -85,14 +85,16 @@ struct WorldSettings {
   /// (one whose motion over the step, a point at its bounding radius included, exceeds
   /// continuous_fraction of its thickness, or a BodyDesc::bullet) is tested from its pose at the
   /// step's start to its pose at the end against every other body moving over the same step
-  /// (fixed and sleeping ones standing still): the first time the two touch, by conservative
+  /// (sleeping ones standing still; fixed ones are exact_toi's), unless the contact solver held
+  /// the pair this step: the first time the two touch, by conservative
   /// advancement along both motions, is the impact; the collision impulse is applied there with
   /// the pair's restitution and friction and both bodies take the rest of the step from it. At
   /// most one such impact per swept body per step (the earliest impacts first, each body in at
   /// most one). A moving pair with a swept body gets no speculative point that approaches faster
   /// than the restitution threshold: its impact is resolved at its time instead (exact_toi does
   /// the same against fixed bodies for a body in free flight). Not swept: a triangle mesh (on
-  /// either side of the pair), and a body that already had an exact-time impact in the step.
+  /// either side of the pair). A body that had an exact-time impact earlier in the step is swept
+  /// along the chord between its two poses, not along its broken path.
   bool continuous_collision = true;
   T continuous_fraction = T(0.5);  ///< of a body's thickness (shapes.hpp inner_radius) it may move in a step unswept
   /// Sleeping (Box2D: b2_linearSleepTolerance, b2_angularSleepTolerance, b2_timeToSleep).

@@ -546,7 +546,8 @@ class World {
     solver_bodies_.commit(store_);
     if constexpr (D::enabled) {
       if (swept > 0)
-        sweep_.run({store_, settings_, integrator_, detector_, pairs_.tree(), backup_, impacts_scratch_}, t0, h,
+        sweep_.run({store_, settings_, integrator_, detector_, pairs_.tree(), backup_, impacts_scratch_},
+                   solve_.cache().constraints(), t0, h,
                    [&](BodyIndex a, BodyIndex b) { return joints_.joints().ignores_any() && joints_.joints().ignores(a, b); });
     }
     for (const auto& set : {&store_.awake(), &store_.kinematic()})

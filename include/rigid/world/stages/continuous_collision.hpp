@@ -6,9 +6,12 @@
 /// In:  every moving body's state at the step's start (the step's copy) and at its end (after
 ///      the position update and the projection); the records (swept, from classify() at the
 ///      step's start; in_contact); the broad phase's tree; the detector; this step's impacts.
-/// Out: for the first impact of each swept body with another body within the step, both
+/// Out: for the first impact of each swept body with another moving (or sleeping) body within
+///      the step that the contact solver did not hold this step, both
 ///      bodies' states from the impact on (the collision impulse at the impact's time, the rest
-///      of the step after it); the Impact appended; a sleeping body that was hit woken.
+///      of the step after it); the Impact appended; a sleeping body that was hit woken. Fixed
+///      bodies are not swept against: free flight meets them at their exact times (exact_toi)
+///      and the contact solver's speculative contacts hold the rest.
 ///
 /// The motion. Over the step each body turns as interpolate() (collision/pose.hpp) from its
 /// orientation at the start to the one at the end (a constant angular velocity); its centre
@@ -17,7 +20,7 @@
 /// same end), else the straight line between its two positions; a fixed or sleeping body stands
 /// still. Two bodies under the same gravity then approach each other along a straight line.
 ///
-/// The time of impact: conservative advancement (Mirtich 1996, PhD thesis §2.3) on the pair's
+/// The time of impact: conservative advancement (collision/advancement.hpp) on the pair's
 /// separation from the detector. No point of A moves relative to B by more than
 ///     mu = max |d/ds (x_A - x_B)| + theta_A rho_A + theta_B rho_B
 /// per unit of the step fraction s (theta: the angle turned, rho: the bounding radius), so
@@ -44,9 +47,11 @@
 #include <vector>
 
 #include "rigid/body/derived.hpp"
+#include "rigid/collision/advancement.hpp"
 #include "rigid/collision/filter.hpp"
 #include "rigid/math/so3.hpp"
 #include "rigid/response/impulse.hpp"
+#include "rigid/response/contact_solver.hpp"
 #include "rigid/response/material.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/broad_phase.hpp"
@@ -105,9 +110,11 @@ class ContinuousCollision {
   }
 
   /// The file comment's sweep of every swept body, after the position update; `ignores(a, b)`
-  /// is true for a pair that never collides (a joint's bodies). t0: the step's start (s).
+  /// is true for a pair that never collides (a joint's bodies). `solved` are this step's
+  /// contact constraints: a pair the contact solver held this step is its own, not swept again
+  /// (its impulse would be applied twice). t0: the step's start (s).
   template <typename Ignores>
-  void run(const SweepWorld<T, I, D>& world, T t0, T h, Ignores&& ignores) {
+  void run(const SweepWorld<T, I, D>& world, const std::vector<ContactConstraint<T>>& solved, T t0, T h, Ignores&& ignores) {
     BodyStore<T>& store = world.store;
     sweeps_.clear();
     for (std::size_t k = 0; k < world.start.size(); ++k) {
@@ -120,6 +127,10 @@ class ContinuousCollision {
     for (std::size_t k = 0; k < world.start.size(); ++k) start_slot_[world.start[k].first] = static_cast<std::uint32_t>(k);
     world_ = &world;
     t0_ = t0, h_ = h;
+    solved_.clear();
+    for (const auto& c : solved)
+      if (store.records[c.a].swept || store.records[c.b].swept) solved_.push_back(ordered(c.a, c.b));
+    std::sort(solved_.begin(), solved_.end());
     events_.clear();
     for (const BodyIndex swept_body : sweeps_) {
       const BodyRecord<T>& ra = store.records[swept_body];
@@ -132,16 +143,16 @@ class ContinuousCollision {
       Aabb<T> swept{box0.lo.cwiseMin(box1.lo), box0.hi.cwiseMax(box1.hi)};
       swept.lo.array() -= grow;
       swept.hi.array() += grow;
-      // A body in free flight with exact_toi met the fixed bodies at their exact times already.
-      const bool fixed_done = world.settings.exact_toi && ra.type == BodyType::dynamic && !ra.in_contact;
       Event first{std::numeric_limits<T>::infinity(), swept_body, swept_body, Vec3<T>::UnitZ()};
       const auto test = [&](BodyIndex other) {
         if (other == swept_body) return;
         const BodyRecord<T>& rb = store.records[other];
-        if (!rb.shape || rb.mesh || !filters_accept(ra.filter, rb.filter) || ignores(swept_body, other)) return;
-        if (rb.type == BodyType::fixed && fixed_done) return;
+        // Fixed bodies are exact_toi's (free flight) and the contact solver's.
+        if (!rb.shape || rb.mesh || rb.type == BodyType::fixed || !filters_accept(ra.filter, rb.filter)) return;
         if (rb.swept && other < swept_body) return;  // that sweep tests the pair
-        if (rb.type == BodyType::fixed && ra.type == BodyType::kinematic) return;
+        if (ra.type == BodyType::kinematic && rb.type == BodyType::kinematic) return;  // neither can respond
+        if (ignores(swept_body, other) || std::binary_search(solved_.begin(), solved_.end(), ordered(swept_body, other)))
+          return;
         const Touch touch = first_touch(ma, motion(other));
         if (touch.hit && touch.s < first.s) first = {touch.s, swept_body, other, touch.normal};
       };
@@ -183,6 +194,10 @@ class ContinuousCollision {
       return {p0.position + s * c + (s * s / T(2)) * bend, chord.rotation};
     }
   };
+  [[nodiscard]] static std::pair<BodyIndex, BodyIndex> ordered(BodyIndex a, BodyIndex b) {
+    return a < b ? std::pair{a, b} : std::pair{b, a};
+  }
+
   struct Touch {
     bool hit = false;
     T s = T(1);
@@ -245,20 +260,13 @@ class ContinuousCollision {
       const T margin = std::max(mu * (T(1) - s), T(0)) + T(2) * tol;
       return separation(a.body, a.at(s), b.body, b.at(s), margin, &touch.normal);
     };
-    T s = 0;
-    T d = d_at(s);
-    if (d <= tol || !(mu > T(0))) return {};
-    for (int it = 0; it < max_advancements; ++it) {
-      s += d / mu;
-      if (!(s <= T(1))) return {};
-      d = d_at(s);
-      if (d <= tol) {
-        touch.hit = true;
-        touch.s = s;
-        return touch;
-      }
-    }
-    return {};
+    const T d0 = d_at(T(0));
+    if (d0 <= tol) return {};
+    const Advancement<T> advanced = advance_to_touch(d_at, d0, mu, T(1), tol, max_advancements);
+    if (advanced.result != Advancement<T>::Result::touching) return {};
+    touch.hit = true;
+    touch.s = advanced.time;
+    return touch;
   }
 
   // Whether body i flew this step with the integrator from its start state along one path: in
@@ -384,6 +392,7 @@ class ContinuousCollision {
   std::vector<BodyIndex> sweeps_;          // the swept bodies, ascending
   std::vector<std::uint32_t> start_slot_;  // by body: its slot in the step's copy, or no_slot
   std::vector<Event> events_;
+  std::vector<std::pair<BodyIndex, BodyIndex>> solved_;  // the contact solver's pairs with a swept body, sorted
   std::vector<BodyIndex> hit_;             // bodies in an impact this step
   std::vector<Contact<T>> contacts_;
   std::vector<ImpactPoint<T>> points_;

@@ -20,6 +20,7 @@
 
 #include "rigid/body/derived.hpp"
 #include "rigid/body/forces.hpp"
+#include "rigid/collision/advancement.hpp"
 #include "rigid/collision/filter.hpp"
 #include "rigid/response/impulse.hpp"
 #include "rigid/response/material.hpp"
@@ -153,7 +154,7 @@ class FreeFlight {
  private:
   // ---- exact impacts against any fixed body (settings.exact_toi) -----------------------
   //
-  // Conservative advancement (Mirtich 1996, PhD thesis §2.3) along the trajectory the
+  // Conservative advancement (collision/advancement.hpp) along the trajectory the
   // integrator itself gives: d(tau) is the signed separation of the body at the pose
   // world_->integrator.step(copy, tau) reaches against the fixed body, and no point of the body
   // moves faster than mu (in m per unit tau, below), so it cannot touch before
@@ -320,15 +321,12 @@ class FreeFlight {
       return {T(0), other, true, n};
     }
     if (!(mu > T(0))) return none;  // not moving: d never changes
-    T tau_prev = 0, d_prev = d;
-    for (int it = 0; d > tol; ++it) {
-      if (it == toi_max_advancement_iterations) return {tau, other, false, n};  // tau is safe
-      const T next = tau + d / mu;
-      if (!(next <= horizon)) return none;
-      tau_prev = tau, d_prev = d;
-      tau = next;
-      d = d_at(tau, &n);
-    }
+    const Advancement<T> advanced =
+        advance_to_touch([&](T at) { return d_at(at, &n); }, d, mu, horizon, tol, toi_max_advancement_iterations);
+    if (advanced.result == Advancement<T>::Result::apart) return none;
+    if (advanced.result == Advancement<T>::Result::gave_up) return {advanced.time, other, false, n};  // a safe time
+    tau = advanced.time, d = advanced.distance;
+    const T tau_prev = advanced.previous_time, d_prev = advanced.previous_distance;
     // Refinement: a secant on d(tau) from the last two iterates, kept inside the bracket
     // [lo, hi] (d(lo) > 0 >= d(hi)) once one is known (bisection if it leaves it); before that
     // it may extrapolate past tau only so far that no point moves more than 16 tol (an

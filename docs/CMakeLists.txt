@@ -20,7 +20,7 @@ set(RIGID_DOCUMENTED_HEADERS
   collision/contact.hpp collision/pose.hpp collision/shapes.hpp collision/mass.hpp collision/manifold.hpp
   collision/time_of_impact.hpp collision/collider.hpp
   collision/narrow_phase.hpp collision/convex_hull.hpp collision/filter.hpp collision/aabb_tree.hpp collision/box_box.hpp
-  collision/ray_cast.hpp
+  collision/ray_cast.hpp collision/advancement.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
   mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp
   mesh/operations.hpp mesh/principal_axes.hpp mesh/principal_body.hpp mesh/validation.hpp mesh/weld.hpp
@@ -34,7 +34,7 @@ set(RIGID_DOCUMENTED_HEADERS
   world/stages/build_constraints.hpp world/stages/speculative.hpp world/stages/contact_levels.hpp
   world/stages/solve_contacts.hpp world/stages/integrate.hpp world/stages/free_flight.hpp world/stages/sleep.hpp
   world/stages/diagnostics.hpp world/stages/local_numbers.hpp world/stages/solver_bodies.hpp
-  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/joint_store.hpp
+  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/stages/continuous_collision.hpp world/joint_store.hpp
   joints/joint_row.hpp joints/ball.hpp joints/hinge.hpp joints/slider.hpp joints/fixed.hpp joints/distance.hpp
 )
 # Every public header is in the list above; a new one joins it with its /// lines.

@@ -14,6 +14,15 @@
 
 namespace rigid::stages {
 
+/// Whether continuous collision sweeps the pair (a, b) as a pair of moving bodies
+/// (stages/continuous_collision.hpp): one of them swept this step, neither fixed, no mesh.
+template <Scalar T>
+[[nodiscard]] bool swept_moving_pair(const BodyStore<T>& store, BodyIndex a, BodyIndex b) {
+  const BodyRecord<T>& ra = store.records[a];
+  const BodyRecord<T>& rb = store.records[b];
+  return (ra.swept || rb.swept) && ra.type != BodyType::fixed && rb.type != BodyType::fixed && !ra.mesh && !rb.mesh;
+}
+
 /// The normal target of a contact (bias: the solve keeps v_n >= bias), with the velocities
 /// before this step's forces; false for a speculative point the solve must not see.
 ///   - touching (within the touching margin): 0, and the collision pass may bounce it;
@@ -36,15 +45,6 @@ namespace rigid::stages {
 ///     fixed one, no mesh: stages/continuous_collision.hpp) and that approaches faster than
 ///     the restitution threshold is dropped for every restitution: the pair meets at its impact
 ///     time there.
-/// Whether continuous collision sweeps the pair (a, b) as a pair of moving bodies
-/// (stages/continuous_collision.hpp): one of them swept this step, neither fixed, no mesh.
-template <Scalar T>
-[[nodiscard]] bool swept_moving_pair(const BodyStore<T>& store, BodyIndex a, BodyIndex b) {
-  const BodyRecord<T>& ra = store.records[a];
-  const BodyRecord<T>& rb = store.records[b];
-  return (ra.swept || rb.swept) && ra.type != BodyType::fixed && rb.type != BodyType::fixed && !ra.mesh && !rb.mesh;
-}
-
 template <Scalar T>
 bool speculative_target(ContactConstraint<T>& c, const std::vector<SolverBody<T>>& bodies, const BodyStore<T>& store,
                         const WorldSettings<T>& settings, T h) {

@@ -1,0 +1,204 @@
+#pragma once
+/// @file
+/// A bounded query shape against one target shape: their signed separation with the target's
+/// outward normal and surface point (shape_gap), and the first contact of the query shape swept
+/// along a straight line (shape_cast). Both are what the world's overlap and shape-cast queries
+/// (world/queries/) ask of each candidate body.
+///
+/// Separation. Against a half-space, the query shape's lowest support point along the plane's
+/// normal; for a query sphere, the exact closest point of the target (point_query.hpp) minus
+/// the radius, for every target shape; otherwise FCL's GJK distance with its nearest points
+/// (GST_LIBCCD, as everywhere in rigid), and when the shapes overlap the deepest contact of the
+/// narrow phase, whose normal then is the penetration direction (from target to query).
+///
+/// The sweep: conservative advancement along the translation (Mirtich 1996, as in
+/// time_of_impact.hpp, restricted to a pure translation u, |u| = 1). Separated by d with the
+/// separating plane of normal n (out of the target through its nearest point), a convex target
+/// and the query shape cannot touch before the query shape has moved d / (-u . n): its point
+/// nearest the plane is d away from it and closes in at -u . n per metre. Each step lands on a
+/// lower bound of the contact distance, so the sweep never passes through a body; it stops when
+/// the separation is within the tolerance, and reports that distance. A target that is not
+/// convex (a mesh) has no separating plane, so its steps are d (no point moves faster than 1
+/// per metre). For a sphere falling onto a plane or a face it lands in one step; grazing
+/// approaches converge in a few. When -u . n <= 0 the query shape moves away from the plane and
+/// can never reach a convex target: a miss.
+///
+/// A query shape that starts within the tolerance of the target (touching or overlapping) hits
+/// at distance 0, with the penetration normal (the normal of the deepest contact) and point.
+/// Where the distance comes from GJK (neither a query sphere nor a half-space target) the hit's
+/// normal and point are those 1 um (or 1000 tolerances) before the contact, where GJK's
+/// nearest points still have a direction; the target's point moves by about that much.
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "rigid/collision/narrow_phase.hpp"
+#include "rigid/collision/point_query.hpp"
+#include "rigid/world/broad_phase.hpp"
+
+namespace rigid {
+
+/// How far a query shape is from a target shape, and where.
+template <Scalar T>
+struct ShapeGap {
+  /// The distance between the shapes (m), minus the penetration depth when they overlap.
+  T separation{};
+  /// The target's surface point nearest the query shape, or the deepest contact's point when
+  /// they overlap (world, m).
+  Vec3<T> point_world = Vec3<T>::Zero();
+  /// Unit, out of the target towards the query shape (the contact normal with the target as B).
+  Vec3<T> normal_world = Vec3<T>::UnitZ();
+  /// The plane through point_world with normal_world separates the shapes (a convex target).
+  bool separating_plane = false;
+};
+
+/// Where a swept query shape first touches a target.
+template <Scalar T>
+struct ShapeCastContact {
+  /// How far the query shape moved along the unit direction before it touched (m).
+  T distance{};
+  /// The contact point on the target (world, m).
+  Vec3<T> point_world = Vec3<T>::Zero();
+  /// The target's outward unit normal there (world), towards the query shape.
+  Vec3<T> normal_world = Vec3<T>::UnitZ();
+};
+
+/// The limits of a sweep.
+template <Scalar T>
+struct ShapeCastOptions {
+  /// m: surfaces this close count as touching (the sweep's distance is within it of the exact
+  /// contact, over -u . n). Raised to 64 ulps of the scene's scale for a coarse scalar.
+  T tolerance = T(1e-9);
+  /// Advancement steps before the sweep stops and reports where it has got to as the contact.
+  int max_iterations = 64;
+};
+
+namespace detail::cast {
+
+// FCL geometry for a target shape. Primitive geometry is cheap to build; a hull's or mesh's is
+// kept per thread for the last few shapes seen, keyed by the address of their shared data (the
+// cached collider holds that data, so the address cannot be reused while it is cached).
+template <Scalar T>
+[[nodiscard]] std::shared_ptr<const Collider<T>> collider_for(const Shape<T>& shape) {
+  const void* key = nullptr;
+  if (const auto* h = std::get_if<ConvexHull<T>>(&shape)) key = h->data.get();
+  if (const auto* m = std::get_if<Mesh<T>>(&shape)) key = m->data.get();
+  if (!key) return std::make_shared<const Collider<T>>(shape);
+  constexpr std::size_t capacity = 64;
+  thread_local std::vector<std::pair<const void*, std::shared_ptr<const Collider<T>>>> cache;
+  for (const auto& [k, c] : cache)
+    if (k == key) return c;
+  if (cache.size() == capacity) cache.erase(cache.begin());
+  cache.emplace_back(key, std::make_shared<const Collider<T>>(shape));
+  return cache.back().second;
+}
+
+template <Scalar T>
+[[nodiscard]] T tolerance_for(const ShapeCastOptions<T>& options, T scale) {
+  return std::max(options.tolerance, T(64) * std::numeric_limits<T>::epsilon() * (T(1) + scale));
+}
+
+}  // namespace detail::cast
+
+/// The separation of `query` (a Collider of a bounded shape) at `query_pose` from `target` at
+/// `target_pose`, with the target's nearest point and outward normal (see the file comment).
+template <Scalar T>
+[[nodiscard]] ShapeGap<T> shape_gap(const Collider<T>& query, const Pose<T>& query_pose, const Shape<T>& target,
+                                    const Pose<T>& target_pose) {
+  ShapeGap<T> g;
+  if (const auto* h = std::get_if<HalfSpace<T>>(&target)) {
+    const WorldPlane<T> plane = world_plane(*h, target_pose);
+    const Vec3<T> lowest =
+        query_pose.to_world(support<T>(query.shape(), Vec3<T>(-(query_pose.rotation.transpose() * plane.normal))));
+    g.separation = plane.normal.dot(lowest) - plane.offset;
+    g.point_world = lowest - g.separation * plane.normal;
+    g.normal_world = plane.normal;
+    g.separating_plane = true;
+    return g;
+  }
+  const bool convex_target = !std::holds_alternative<Mesh<T>>(target);
+  if (const auto* s = std::get_if<Sphere<T>>(&query.shape())) {
+    const PointProjection<T> p = closest_point(target, target_pose, query_pose.position);
+    g.separation = p.signed_distance - s->radius;
+    g.point_world = p.point_world;
+    g.normal_world = p.normal_world;
+    g.separating_plane = convex_target;
+    return g;
+  }
+  const auto body = detail::cast::collider_for(target);
+  fcl::DistanceRequestd request(/*enable_nearest_points=*/true);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  request.distance_tolerance = 1e-12;
+  fcl::DistanceResultd result;
+  const double d = fcl::distance(query.geometry().get(), detail::to_fcl(query_pose), body->geometry().get(),
+                                 detail::to_fcl(target_pose), request, result);
+  const bool o1_is_query = query.geometry() == body->geometry() || result.o1 == query.geometry().get();
+  const fcl::Vector3d on_query = result.nearest_points[o1_is_query ? 0 : 1];
+  const fcl::Vector3d on_target = result.nearest_points[o1_is_query ? 1 : 0];
+  const fcl::Vector3d gap = on_query - on_target;
+  if (std::isfinite(d) && d > 0.0 && gap.norm() > 0.0 && on_target.allFinite()) {
+    g.separation = T(d);
+    g.point_world = on_target.cast<T>();
+    g.normal_world = (gap / gap.norm()).cast<T>();
+    g.separating_plane = convex_target;
+    return g;
+  }
+  // Touching or overlapping: the narrow phase's deepest contact (normal from target to query).
+  thread_local std::vector<Contact<T>> scratch;
+  scratch.clear();
+  ContactOptions<T> contact_options;
+  contact_options.margin = T(0);
+  append_contacts(query, query_pose, 0, *body, target_pose, 1, scratch, contact_options);
+  g.separation = T(0);
+  g.point_world = on_target.allFinite() ? Vec3<T>(on_target.cast<T>()) : target_pose.position;
+  const Vec3<T> apart = query_pose.position - target_pose.position;
+  g.normal_world = apart.norm() > T(0) ? Vec3<T>(apart.normalized()) : Vec3<T>::UnitZ();
+  const auto deepest = std::max_element(scratch.begin(), scratch.end(),
+                                        [](const Contact<T>& x, const Contact<T>& y) { return x.depth < y.depth; });
+  if (deepest != scratch.end()) {
+    g.separation = -deepest->depth;
+    g.point_world = deepest->point_world;
+    g.normal_world = deepest->normal_world;
+  }
+  return g;
+}
+
+/// Sweeps `query` (a Collider of a bounded shape) from `start` along unit `direction` (world)
+/// up to `max_distance` (m) against `target` at `target_pose`: the first contact, or none (see
+/// the file comment). Inputs are the caller's to check (the world queries check them once).
+template <Scalar T>
+[[nodiscard]] std::optional<ShapeCastContact<T>> shape_cast(const Collider<T>& query, const Pose<T>& start,
+                                                            const Vec3<T>& direction, T max_distance,
+                                                            const Shape<T>& target, const Pose<T>& target_pose,
+                                                            const ShapeCastOptions<T>& options = {}) {
+  // Not scaled by max_distance: a closest-hit query shortens it, and must stop where a loop
+  // over every body would.
+  const T tol = detail::cast::tolerance_for(options, start.position.norm() + target_pose.position.norm());
+  const bool hull_like = !std::holds_alternative<Mesh<T>>(target);
+  const bool exact = std::holds_alternative<Sphere<T>>(query.shape()) || std::holds_alternative<HalfSpace<T>>(target);
+  T t = 0;
+  Pose<T> at = start;
+  for (int it = 0;; ++it) {
+    at.position = start.position + t * direction;
+    const ShapeGap<T> g = shape_gap(query, at, target, target_pose);
+    if (g.separation <= tol || it + 1 >= options.max_iterations) {
+      if (exact || t == T(0)) return ShapeCastContact<T>{t, g.point_world, g.normal_world};
+      // GJK's nearest points lose their direction as the gap closes (and at touching have
+      // none): the normal and point are taken a little way back, where the gap is clear.
+      const T back = std::min(t, std::max(T(1e-6), T(1000) * tol));
+      at.position = start.position + (t - back) * direction;
+      const ShapeGap<T> clear = shape_gap(query, at, target, target_pose);
+      return ShapeCastContact<T>{t, clear.point_world, clear.normal_world};
+    }
+    const T rate = hull_like && g.separating_plane ? -direction.dot(g.normal_world) : T(1);
+    if (!(rate > T(0))) return std::nullopt;  // leaving the separating plane: never meets it
+    t += g.separation / rate;
+    if (t > max_distance) return std::nullopt;
+  }
+}
+
+}  // namespace rigid

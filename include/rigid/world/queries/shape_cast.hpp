@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// Shape casts against a World: a bounded shape swept along a straight line from a pose, the
+/// first body it touches (cast_shape) or every body it would touch (cast_shape_all). The
+/// candidates are the tree's leaves whose fat box meets the box swept by the shape, and every
+/// half-space it reaches; each is swept exactly by conservative advancement
+/// (collision/shape_cast.hpp), so the answer is the loop over every body's.
+///
+/// A shape that starts touching or overlapping a body hits it at distance 0, with the
+/// penetration normal (the deepest contact's, out of the body) and point; a caller that wants
+/// to move out of a body it starts in skips it (QueryFilter::skip). The shape's orientation is
+/// kept through the sweep.
+
+#include <algorithm>
+#include <optional>
+#include <vector>
+
+#include "rigid/world/queries/overlap.hpp"
+
+namespace rigid {
+
+/// Where a swept shape first touches a body.
+template <Scalar T>
+struct ShapeHit {
+  /// The body hit (a live id of the world queried).
+  BodyId body;
+  /// How far the shape moved before it touched (m), in [0, max_distance].
+  T distance{};
+  /// distance / max_distance, in [0, 1] (0 when max_distance is 0).
+  T fraction{};
+  /// The contact point on the body (world, m).
+  Vec3<T> point_world = Vec3<T>::Zero();
+  /// The body's outward unit normal there (world): the contact normal with the body hit as B,
+  /// pointing towards the cast shape, as RayHit's.
+  Vec3<T> normal_world = Vec3<T>::UnitZ();
+};
+
+namespace detail::query {
+
+// Calls on_hit(ShapeHit, reach) for every body the sweep touches within reach, which on_hit
+// returns, shortened for a closest hit.
+template <typename W, typename OnHit>
+void sweep(const W& world, const Shape<typename W::Scalar>& shape, const Pose<typename W::Scalar>& pose,
+           const Vec3<typename W::Scalar>& direction, typename W::Scalar max_distance, const QueryFilter& options,
+           const ShapeCastOptions<typename W::Scalar>& cast_options, OnHit&& on_hit) {
+  using T = typename W::Scalar;
+  const Collider<T> query = query_collider(shape, pose);
+  const Vec3<T> u = unit_direction(direction, "shape cast direction");
+  require_non_negative(max_distance, "shape cast max distance");
+  Pose<T> end = pose;
+  end.position += max_distance * u;
+  const Aabb<T> a = world_aabb(shape, pose, T(0)), b = world_aabb(shape, end, T(0));
+  std::vector<BodyId> candidates;
+  for_each_candidate(world, Aabb<T>{a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi)}, options,
+                     [&](BodyId id) { candidates.push_back(id); });
+  T reach = max_distance;
+  for (const BodyId id : candidates) {
+    const auto hit = shape_cast(query, pose, u, reach, *world.shape(id), world.pose(id), cast_options);
+    if (!hit) continue;
+    const T fraction = max_distance > T(0) ? std::min(hit->distance / max_distance, T(1)) : T(0);
+    reach = on_hit(ShapeHit<T>{id, hit->distance, fraction, hit->point_world, hit->normal_world}, reach);
+  }
+}
+
+}  // namespace detail::query
+
+/// The first body that `shape` (bounded) at `pose` touches when it moves by t direction, t in
+/// [0, max_distance] (world frame, m; direction need not be unit, the orientation is kept),
+/// among those `options` admits; none if it touches none. The distance is within
+/// cast_options.tolerance of the exact first contact. Of two hits at the same distance, the
+/// lower id. Throws InvalidArgument, naming the value, for a half-space, an invalid pose, a
+/// non-finite or zero direction and a max_distance that is negative or not finite.
+template <typename W>
+[[nodiscard]] std::optional<ShapeHit<typename W::Scalar>> cast_shape(
+    const W& world, const Shape<typename W::Scalar>& shape, const Pose<typename W::Scalar>& pose,
+    const Vec3<typename W::Scalar>& direction, typename W::Scalar max_distance, const QueryFilter& options = {},
+    const ShapeCastOptions<typename W::Scalar>& cast_options = {}) {
+  using T = typename W::Scalar;
+  std::optional<ShapeHit<T>> best;
+  detail::query::sweep(world, shape, pose, direction, max_distance, options, cast_options,
+                       [&](const ShapeHit<T>& hit, T reach) {
+                         if (!best || hit.distance < best->distance ||
+                             (hit.distance == best->distance && hit.body < best->body))
+                           best = hit;
+                         return std::min(reach, best->distance);
+                       });
+  return best;
+}
+
+/// Every body the swept shape touches (as cast_shape), each once with its first contact,
+/// nearest first (ties by id). Throws as cast_shape.
+template <typename W>
+[[nodiscard]] std::vector<ShapeHit<typename W::Scalar>> cast_shape_all(
+    const W& world, const Shape<typename W::Scalar>& shape, const Pose<typename W::Scalar>& pose,
+    const Vec3<typename W::Scalar>& direction, typename W::Scalar max_distance, const QueryFilter& options = {},
+    const ShapeCastOptions<typename W::Scalar>& cast_options = {}) {
+  using T = typename W::Scalar;
+  std::vector<ShapeHit<T>> hits;
+  detail::query::sweep(world, shape, pose, direction, max_distance, options, cast_options,
+                       [&](const ShapeHit<T>& hit, T reach) {
+                         hits.push_back(hit);
+                         return reach;
+                       });
+  std::sort(hits.begin(), hits.end(), [](const ShapeHit<T>& x, const ShapeHit<T>& y) {
+    return x.distance != y.distance ? x.distance < y.distance : x.body < y.body;
+  });
+  return hits;
+}
+
+}  // namespace rigid

@@ -7,8 +7,16 @@
 //   query/miss/N           a 100 m ray 5 m above the cube: it enters no box of the tree
 //   query/all/N            every hit of a 100 m ray across the cube
 //   brute/closest_near/N   the near rays by the loop over every body
+//   query/overlap/N        overlap of a 0.5 m sphere centred 1 m from a body's centre (it
+//                          touches that body or a neighbour about half the time)
+//   query/overlap_box/N    the same with a 0.6 m box at a random orientation (GJK per candidate)
+//   brute/overlap/N        the sphere overlaps by the exact test against every body
+//   query/cast_sphere/N    closest hit of a 0.25 m sphere swept 100 m from 1.5 m off a body's
+//                          centre towards it (hits within ~1 m)
+//   brute/cast_sphere/N    the same sweeps against every body
 //
-// Each iteration casts one ray of a fixed set of 1 024, cycled; the time is per ray.
+// Each iteration casts one ray (or poses one shape) of a fixed set of 1 024, cycled; the time
+// is per query.
 //   bench_queries --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -152,9 +160,88 @@ void brute_closest(benchmark::State& state) {
   state.counters["hit_rate"] = double(hits) / double(state.iterations());
 }
 
+// Centres 1 m from a random body's centre, in a random direction.
+std::vector<Vec3<double>> near_points(const Scene& s) {
+  std::mt19937 rng(10);
+  std::uniform_int_distribution<std::size_t> pick(0, s.centres.size() - 1);
+  std::vector<Vec3<double>> points;
+  for (std::size_t k = 0; k < ray_count; ++k) points.push_back(s.centres[pick(rng)] + random_unit(rng));
+  return points;
+}
+
+void overlap_query(benchmark::State& state, bool sphere) {
+  const Scene& s = scene(int(state.range(0)));
+  const std::vector<Vec3<double>> points = near_points(s);
+  const Shape<double> shape = sphere ? Shape<double>(Sphere<double>(0.5)) : Shape<double>(Box<double>(0.6, 0.6, 0.6));
+  const Mat3<double> R = Eigen::AngleAxisd(0.5, Vec3<double>(1, 2, 3).normalized()).toRotationMatrix();
+  std::size_t k = 0, found = 0;
+  for (auto _ : state) {
+    const auto ids = overlap(*s.world, shape, Pose<double>{points[k++ % ray_count], R});
+    found += ids.size();
+    benchmark::DoNotOptimize(ids.data());
+  }
+  state.counters["bodies_per_query"] = double(found) / double(state.iterations());
+}
+
+void brute_overlap(benchmark::State& state) {
+  const Scene& s = scene(int(state.range(0)));
+  const std::vector<Vec3<double>> points = near_points(s);
+  const W& w = *s.world;
+  const std::vector<BodyId> ids = w.body_ids();
+  const Collider<double> probe(Sphere<double>(0.5));
+  std::size_t k = 0, found = 0;
+  for (auto _ : state) {
+    const Pose<double> pose{points[k++ % ray_count], Mat3<double>::Identity()};
+    for (const BodyId id : ids) found += shape_gap(probe, pose, *w.shape(id), w.pose(id)).separation <= 0.0;
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["bodies_per_query"] = double(found) / double(state.iterations());
+}
+
+void cast_sphere(benchmark::State& state) {
+  const Scene& s = scene(int(state.range(0)));
+  const std::vector<Ray> rays = near_rays(s);
+  const Shape<double> probe = Sphere<double>(0.25);
+  std::size_t k = 0, hits = 0;
+  for (auto _ : state) {
+    const Ray& r = rays[k++ % ray_count];
+    const auto hit = cast_shape(*s.world, probe, Pose<double>{r.origin, Mat3<double>::Identity()}, r.direction, ray_length);
+    hits += hit.has_value();
+    benchmark::DoNotOptimize(hit);
+  }
+  state.counters["hit_rate"] = double(hits) / double(state.iterations());
+}
+
+void brute_cast_sphere(benchmark::State& state) {
+  const Scene& s = scene(int(state.range(0)));
+  const std::vector<Ray> rays = near_rays(s);
+  const W& w = *s.world;
+  const std::vector<BodyId> ids = w.body_ids();
+  const Collider<double> probe(Sphere<double>(0.25));
+  std::size_t k = 0, hits = 0;
+  for (auto _ : state) {
+    const Ray& r = rays[k++ % ray_count];
+    const Pose<double> start{r.origin, Mat3<double>::Identity()};
+    double best = ray_length;
+    bool hit = false;
+    for (const BodyId id : ids) {
+      const auto c = shape_cast(probe, start, r.direction, best, *w.shape(id), w.pose(id));
+      if (c) best = c->distance, hit = true;
+    }
+    hits += hit;
+    benchmark::DoNotOptimize(best);
+  }
+  state.counters["hit_rate"] = double(hits) / double(state.iterations());
+}
+
 BENCHMARK_CAPTURE(closest, near, near_rays)->Name("query/closest_near")->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(closest, miss, miss_rays)->Name("query/miss")->Arg(1000)->Arg(10000);
 BENCHMARK(all)->Name("query/all")->Arg(1000)->Arg(10000);
 BENCHMARK(brute_closest)->Name("brute/closest_near")->Arg(1000)->Arg(10000);
+BENCHMARK_CAPTURE(overlap_query, sphere, true)->Name("query/overlap")->Arg(1000)->Arg(10000);
+BENCHMARK_CAPTURE(overlap_query, box, false)->Name("query/overlap_box")->Arg(1000)->Arg(10000);
+BENCHMARK(brute_overlap)->Name("brute/overlap")->Arg(1000)->Arg(10000);
+BENCHMARK(cast_sphere)->Name("query/cast_sphere")->Arg(1000)->Arg(10000);
+BENCHMARK(brute_cast_sphere)->Name("brute/cast_sphere")->Arg(1000)->Arg(10000);
 
 }  // namespace

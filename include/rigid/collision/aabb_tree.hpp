@@ -299,10 +299,34 @@ class AabbTree {
     if (!from.allFinite() || !to.allFinite())
       throw InvalidArgument(detail::concat("ray given to AabbTree::ray_cast is not finite: from (", from.x(), ", ",
                                            from.y(), ", ", from.z(), ") to (", to.x(), ", ", to.y(), ", ", to.z(), ")"));
+    walk_segment(Ray(from, to, Vec3<T>::Zero()), std::forward<F>(f), max_fraction, filter);
+  }
+
+  /// Sweeps the box `moving` (world, m) along s displacement, s in [0, max_fraction], through
+  /// the fat boxes nearest first, as ray_cast does a point: f(ProxyId, BodyIndex, s_enter) for
+  /// each proxy whose fat box the moving box first touches at s_enter <= the current maximum and
+  /// whose filter and `filter` accept each other, f returning the new maximum as for ray_cast.
+  /// The candidates of a shape cast.
+  template <typename F>
+  void box_cast(const Box& moving, const Vec3<T>& displacement, F&& f, T max_fraction = T(1),
+                CollisionFilter filter = CollisionFilter::everything()) const {
+    require_box(moving, "box given to AabbTree::box_cast");
+    if (!displacement.allFinite())
+      throw InvalidArgument(detail::concat("box cast displacement must be finite, got (", displacement.x(), ", ",
+                                           displacement.y(), ", ", displacement.z(), ")"));
+    // The moving box touches a box where its centre enters that box grown by its half extents.
+    const Vec3<T> centre = T(0.5) * (moving.lo + moving.hi), half = T(0.5) * (moving.hi - moving.lo);
+    walk_segment(Ray(centre, centre + displacement, half), std::forward<F>(f), max_fraction, filter);
+  }
+
+ private:
+  struct Ray;
+
+  template <typename F>
+  void walk_segment(const Ray& ray, F&& f, T max_fraction, CollisionFilter filter) const {
     if (!(max_fraction >= T(0)) || !std::isfinite(max_fraction))
       throw InvalidArgument(detail::concat("ray max fraction must be finite and >= 0, got ", max_fraction));
     if (root_ == null) return;
-    const Ray ray(from, to);
     T limit = max_fraction;
     Stack<RayItem> stack;
     T s0 = T(0);
@@ -339,6 +363,7 @@ class AabbTree {
     }
   }
 
+ public:
   /// Checks every invariant of the tree and throws LogicError naming the first that fails:
   /// parent and child links, leaf and proxy links, heights and their balance, each internal box
   /// the exact union of its children's, the filter unions, the node and proxy counts, the free
@@ -469,9 +494,10 @@ class AabbTree {
   // the start point.
   struct Ray {
     Vec3<T> from, inverse;
+    Vec3<T> grow;  // every box is met grown by this on each side (a box cast's half extents)
     std::array<bool, 3> flat{};
     bool any_flat = false;
-    Ray(const Vec3<T>& a, const Vec3<T>& b) : from(a) {
+    Ray(const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& g) : from(a), grow(g) {
       for (int k = 0; k < 3; ++k) {
         inverse[k] = T(1) / (b[k] - a[k]);
         flat[k] = !std::isfinite(inverse[k]);
@@ -483,7 +509,8 @@ class AabbTree {
     // branch per axis: a tree walk tests about a hundred boxes, half of which it enters, so
     // branches on the slabs would be mispredicted half the time. Both paths compute the same
     // crossings, (lo - from) / (to - from) per axis, so they agree to the bit.
-    bool enters(const Box& box, T limit, T& enter) const {
+    bool enters(const Box& tight, T limit, T& enter) const {
+      const Box box{tight.lo - grow, tight.hi + grow};
       if (!any_flat) {
         const auto a = ((box.lo - from).array() * inverse.array()).eval();
         const auto b = ((box.hi - from).array() * inverse.array()).eval();

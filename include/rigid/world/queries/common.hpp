@@ -60,19 +60,30 @@ template <typename W>
   return *shape;
 }
 
-// Calls f(BodyId) once for every body the options admit whose box may meet `box` (world): the
-// tree's leaves whose fat box overlaps it and every half-space the box reaches.
-template <typename W, typename F>
-void for_each_candidate(const W& world, const Aabb<typename W::Scalar>& box, const QueryFilter& options, F&& f) {
+// Calls f(BodyId) for every half-space the options admit (filter, then skip) and `reaches`
+// accepts (given its world plane), until f returns false.
+template <typename W, typename Reaches, typename F>
+void for_each_half_space(const W& world, const QueryFilter& options, Reaches&& reaches, F&& f) {
   for (const BodyIndex index : world.half_spaces()) {
     const BodyId id = world.id(index);
     if (!filters_accept(options.filter, world.filter(id))) continue;
     const auto& h = std::get<HalfSpace<typename W::Scalar>>(*world.shape(id));
-    const auto plane = world_plane(h, world.pose(id));
-    if (!touches_half_space(box, plane.normal, plane.offset)) continue;
+    if (!reaches(world_plane(h, world.pose(id)))) continue;
     if (options.skip && options.skip(id)) continue;
-    f(id);
+    if (!f(id)) return;
   }
+}
+
+// Calls f(BodyId) once for every body the options admit whose box may meet `box` (world): the
+// tree's leaves whose fat box overlaps it and every half-space the box reaches.
+template <typename W, typename F>
+void for_each_candidate(const W& world, const Aabb<typename W::Scalar>& box, const QueryFilter& options, F&& f) {
+  for_each_half_space(
+      world, options, [&](const auto& plane) { return touches_half_space(box, plane.normal, plane.offset); },
+      [&](BodyId id) {
+        f(id);
+        return true;
+      });
   world.broad_phase_tree().query(
       box,
       [&](auto, BodyIndex index) {

@@ -61,25 +61,26 @@ void cast(const W& world, const Vec3<typename W::Scalar>& origin, const Vec3<typ
   using T = typename W::Scalar;
   const Vec3<T> d = checked_direction(origin, direction, max_distance);
   T reach = max_distance;  // the ray is cast up to here: the nearest hit so far for a closest hit
-  auto test = [&](BodyIndex index) {
-    const BodyId id = world.id(index);
-    if (options.skip && options.skip(id)) return;
+  auto test = [&](BodyId id) {
     const auto hit = detail::ray::cast_checked<T>(*world.shape(id), world.pose(id), origin, d, reach);
     if (!hit) return;
     const T fraction = max_distance > T(0) ? std::min(hit->distance / max_distance, T(1)) : T(0);
     reach = on_hit(RayHit<T>{id, hit->distance, fraction, hit->point_world, hit->normal_world}, reach);
   };
   // Half-spaces first: a ground hit clips the tree walk of a closest-hit query.
-  for (const BodyIndex index : world.half_spaces()) {
-    if (!filters_accept(options.filter, world.filter(world.id(index)))) continue;
-    test(index);
-    if (reach < T(0)) return;
-  }
+  for_each_half_space(
+      world, options, [](const auto&) { return true; },
+      [&](BodyId id) {
+        test(id);
+        return reach >= T(0);
+      });
+  if (reach < T(0)) return;
   const Vec3<T> end = origin + max_distance * d;
   world.broad_phase_tree().ray_cast(
       origin, end,
       [&](auto, BodyIndex index, T) -> T {
-        test(index);
+        const BodyId id = world.id(index);
+        if (!(options.skip && options.skip(id))) test(id);
         if (reach < T(0)) return T(0);  // stop
         // The tree clips by fraction of the segment; a box entered beyond reach holds no nearer hit.
         return max_distance > T(0) ? reach / max_distance : std::numeric_limits<T>::infinity();

@@ -2,8 +2,9 @@
 /// @file
 /// Shape casts against a World: a bounded shape swept along a straight line from a pose, the
 /// first body it touches (cast_shape) or every body it would touch (cast_shape_all). The
-/// candidates are the tree's leaves whose fat box meets the box swept by the shape, and every
-/// half-space it reaches; each is swept exactly by conservative advancement
+/// candidates are the tree's leaves whose fat box the shape's box meets as it moves
+/// (AabbTree::box_cast, nearest first, so a closest hit skips every box behind it), and every
+/// half-space the swept box reaches; each is swept exactly by conservative advancement
 /// (collision/shape_cast.hpp), so the answer is the loop over every body's.
 ///
 /// A shape that starts touching or overlapping a body hits it at distance 0, with the
@@ -47,19 +48,32 @@ void sweep(const W& world, const Shape<typename W::Scalar>& shape, const Pose<ty
   const Collider<T> query = query_collider(shape, pose);
   const Vec3<T> u = unit_direction(direction, "shape cast direction");
   require_non_negative(max_distance, "shape cast max distance");
-  Pose<T> end = pose;
-  end.position += max_distance * u;
-  const Aabb<T> a = world_aabb(shape, pose, T(0)), b = world_aabb(shape, end, T(0));
-  std::vector<BodyId> candidates;
-  for_each_candidate(world, Aabb<T>{a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi)}, options,
-                     [&](BodyId id) { candidates.push_back(id); });
-  T reach = max_distance;
-  for (const BodyId id : candidates) {
+  T reach = max_distance;  // the sweep goes up to here: the nearest hit so far for a closest hit
+  auto test = [&](BodyId id) {
     const auto hit = shape_cast(query, pose, u, reach, *world.shape(id), world.pose(id), cast_options);
-    if (!hit) continue;
+    if (!hit) return;
     const T fraction = max_distance > T(0) ? std::min(hit->distance / max_distance, T(1)) : T(0);
     reach = on_hit(ShapeHit<T>{id, hit->distance, fraction, hit->point_world, hit->normal_world}, reach);
-  }
+  };
+  // Half-spaces first (a ground hit clips the tree walk), each if the swept box reaches it.
+  const Aabb<T> a = world_aabb(shape, pose, T(0));
+  const Vec3<T> sweep = max_distance * u;
+  const Aabb<T> swept{a.lo.cwiseMin(a.lo + sweep), a.hi.cwiseMax(a.hi + sweep)};
+  for_each_half_space(
+      world, options, [&](const auto& plane) { return touches_half_space(swept, plane.normal, plane.offset); },
+      [&](BodyId id) {
+        test(id);
+        return true;
+      });
+  // The tree nearest box first: a box the shape's box first touches beyond reach holds no nearer hit.
+  world.broad_phase_tree().box_cast(
+      a, sweep,
+      [&](auto, BodyIndex index, T) -> T {
+        const BodyId id = world.id(index);
+        if (!(options.skip && options.skip(id))) test(id);
+        return max_distance > T(0) ? reach / max_distance : std::numeric_limits<T>::infinity();
+      },
+      T(1), options.filter);
 }
 
 }  // namespace detail::query

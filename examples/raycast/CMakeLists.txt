@@ -1,0 +1,4 @@
+if(NOT TARGET rigid_scenes OR NOT TARGET rigid::collision)
+  return()
+endif()
+rigid_add_example(NAME raycast LIBRARIES rigid_scenes)

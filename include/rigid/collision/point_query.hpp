@@ -2,7 +2,7 @@
 /// @file
 /// The closest surface point of one shape at a pose to a world point, with the signed distance
 /// (negative inside) and the outward unit normal there, exactly (to round-off) for every shape.
-/// Eigen only. The point is taken to body coordinates (p_b = R^T (p - x)), where each shape has
+/// The point is taken to body coordinates (p_b = R^T (p - x)), where each shape has
 /// a closed form, and the answer turned back:
 ///
 ///   Sphere      along the ray from the centre
@@ -31,6 +31,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "rigid/collision/narrow_phase.hpp"  // closest_on_triangle
 #include "rigid/collision/pose.hpp"
 #include "rigid/collision/shapes.hpp"
 #include "rigid/error.hpp"
@@ -108,30 +109,6 @@ template <Scalar T>
   return {Vec3<T>(p.x(), p.y(), zsign * half), Vec3<T>(zsign * Vec3<T>::UnitZ()), cap_gap};
 }
 
-// The point of triangle (a, b, c) nearest to p, by the Voronoi region of p: a vertex, an edge
-// or the interior (barycentric coordinates from the edge dot products).
-template <Scalar T>
-[[nodiscard]] Vec3<T> nearest_on_triangle(const Vec3<T>& p, const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& c) {
-  const Vec3<T> ab = b - a, ac = c - a, ap = p - a;
-  const T d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= T(0) && d2 <= T(0)) return a;
-  const Vec3<T> bp = p - b;
-  const T d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= T(0) && d4 <= d3) return b;
-  const T vc = d1 * d4 - d3 * d2;
-  if (vc <= T(0) && d1 >= T(0) && d3 <= T(0)) return a + ab * (d1 / (d1 - d3));
-  const Vec3<T> cp = p - c;
-  const T d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= T(0) && d5 <= d6) return c;
-  const T vb = d5 * d2 - d1 * d6;
-  if (vb <= T(0) && d2 >= T(0) && d6 <= T(0)) return a + ac * (d2 / (d2 - d6));
-  const T va = d3 * d6 - d5 * d4;
-  if (va <= T(0) && (d4 - d3) >= T(0) && (d5 - d6) >= T(0)) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const T denom = va + vb + vc;
-  if (!(denom > T(0))) return a;  // a degenerate (zero-area) triangle: its vertex tests above decide
-  return a + ab * (vb / denom) + ac * (vc / denom);
-}
-
 // The nearest point over triangles, with the normal of the nearest triangle for a point on it.
 template <Scalar T, typename Tri>
 [[nodiscard]] Local<T> nearest_over(const Vec3<T>& p, const std::vector<Vec3<T>>& vs, const std::vector<Tri>& tris) {
@@ -141,7 +118,8 @@ template <Scalar T, typename Tri>
     const Vec3<T>& a = vs[t[0]];
     const Vec3<T>& b = vs[t[1]];
     const Vec3<T>& c = vs[t[2]];
-    const Vec3<T> x = nearest_on_triangle(p, a, b, c);
+    bool interior = false;
+    const Vec3<T> x = closest_on_triangle(p, a, b, c, interior);
     const T d2 = (p - x).squaredNorm();
     if (d2 < best) {
       best = d2, q = x;

@@ -30,6 +30,23 @@ struct QueryFilter {
 /// The options of a ray query: the same as every query's (its name before the other queries).
 using RayQuery = QueryFilter;
 
+/// Where a ray (RayHit) or a swept shape (ShapeHit) first touches a body.
+template <Scalar T>
+struct QueryHit {
+  /// The body hit (a live id of the world queried).
+  BodyId body;
+  /// How far the ray or the swept shape travelled to the hit (m), in [0, max_distance].
+  T distance{};
+  /// distance / max_distance, in [0, 1] (0 when max_distance is 0).
+  T fraction{};
+  /// The hit point on the body (world frame, m).
+  Vec3<T> point_world = Vec3<T>::Zero();
+  /// The body's outward unit normal at the hit (world frame): the contact normal with the
+  /// body hit as B (collision/contact.hpp), pointing out of it towards the ray's or the cast
+  /// shape's side.
+  Vec3<T> normal_world = Vec3<T>::UnitZ();
+};
+
 namespace detail::query {
 
 template <Scalar T>

@@ -26,21 +26,10 @@
 
 namespace rigid {
 
-/// Where a ray enters a body.
+/// Where a ray enters a body (QueryHit: the distance is along the ray from its origin, the
+/// point where the ray enters, the normal the body's there).
 template <Scalar T>
-struct RayHit {
-  /// The body hit (a live id of the world queried).
-  BodyId body;
-  /// The distance from the ray's origin to the hit (m), in [0, max_distance].
-  T distance{};
-  /// distance / max_distance, in [0, 1] (0 when max_distance is 0).
-  T fraction{};
-  /// The hit point (world frame, m).
-  Vec3<T> point_world = Vec3<T>::Zero();
-  /// The body's outward unit normal at the hit (world frame): the contact normal with the
-  /// body hit as B (collision/contact.hpp), pointing out of it towards the ray's side.
-  Vec3<T> normal_world = Vec3<T>::UnitZ();
-};
+using RayHit = QueryHit<T>;
 
 namespace detail::query {
 

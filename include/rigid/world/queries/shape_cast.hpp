@@ -20,21 +20,10 @@
 
 namespace rigid {
 
-/// Where a swept shape first touches a body.
+/// Where a swept shape first touches a body (QueryHit: the distance is how far the shape moved
+/// before it touched, the point the contact point on the body).
 template <Scalar T>
-struct ShapeHit {
-  /// The body hit (a live id of the world queried).
-  BodyId body;
-  /// How far the shape moved before it touched (m), in [0, max_distance].
-  T distance{};
-  /// distance / max_distance, in [0, 1] (0 when max_distance is 0).
-  T fraction{};
-  /// The contact point on the body (world, m).
-  Vec3<T> point_world = Vec3<T>::Zero();
-  /// The body's outward unit normal there (world): the contact normal with the body hit as B,
-  /// pointing towards the cast shape, as RayHit's.
-  Vec3<T> normal_world = Vec3<T>::UnitZ();
-};
+using ShapeHit = QueryHit<T>;
 
 namespace detail::query {
 

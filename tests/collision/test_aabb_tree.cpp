@@ -296,6 +296,42 @@ TEMPLATE_TEST_CASE("AABB tree: ray casts (closest, all, any) equal brute force",
                   InvalidArgument);
 }
 
+TEMPLATE_TEST_CASE("AABB tree: box casts offer every fat box the moving box touches", "[aabb_tree]",
+                   float, double) {
+  // Brute force by another route: a moving box of half extents h touches a box exactly when
+  // its centre's segment meets that box grown by h (the Minkowski sum of two boxes), found
+  // face by face (face_hit) rather than by the tree's slabs.
+  using T = TestType;
+  const T tol = std::is_same_v<T, float> ? T(1e-4) : T(1e-9);
+  const int n = scaled(3000, 400);
+  Scene<T> sc(23, T(2.5) * std::cbrt(T(n)));
+  for (int i = 0; i < n; ++i) sc.add();
+  std::size_t offered_total = 0;
+  for (int q = 0; q < 200; ++q) {
+    CAPTURE(q);
+    const Vec3<T> c(sc.uniform(-2, sc.extent + 2), sc.uniform(-2, sc.extent + 2), sc.uniform(-2, sc.extent + 2));
+    const Vec3<T> h(sc.uniform(T(0.01), T(1)), sc.uniform(T(0.01), T(1)), sc.uniform(T(0.01), T(1)));
+    const Vec3<T> d(sc.uniform(-8, 8), sc.uniform(-8, 8), q % 10 == 0 ? T(0) : sc.uniform(-8, 8));
+    const auto grown_hit = [&](const TBox<T>& b) { return face_hit(TBox<T>{b.lo - h, b.hi + h}, c, d); };
+    std::vector<BodyIndex> offered;
+    sc.tree.box_cast(TBox<T>{c - h, c + h}, d, [&](ProxyId id, BodyIndex body, T enter) {
+      CHECK(std::abs(enter - grown_hit(sc.tree.fat_box(id))) <= tol * (T(1) + T(1) / d.norm()));
+      offered.push_back(body);
+      return std::numeric_limits<T>::infinity();
+    });
+    std::vector<BodyIndex> brute;
+    for (std::size_t k = 0; k < sc.ids.size(); ++k)
+      if (grown_hit(sc.tree.fat_box(sc.ids[k])) <= T(1)) brute.push_back(BodyIndex(k));
+    std::sort(offered.begin(), offered.end());
+    CHECK(offered == brute);
+    offered_total += offered.size();
+  }
+  CHECK(offered_total > 200);  // sweeps of up to 14 m through boxes ~2.5 m apart meet several each
+  CHECK_THROWS_AS(sc.tree.box_cast(TBox<T>{Vec3<T>::Zero(), Vec3<T>::Ones()}, Vec3<T>::Constant(std::numeric_limits<T>::infinity()),
+                                   [](ProxyId, BodyIndex, T) { return T(1); }),
+                  InvalidArgument);
+}
+
 TEMPLATE_TEST_CASE("AABB tree: invariants hold after every operation of random sequences", "[aabb_tree]", float,
                    double) {
   using T = TestType;

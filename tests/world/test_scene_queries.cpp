@@ -383,6 +383,28 @@ TEST_CASE("cast_shape: a shape that starts overlapping hits at 0 with the penetr
   CHECK_FALSE(cast_shape(w, Sphere<double>(0.5), at({0.1, 0.3, 0.8}), V::UnitX(), 5.0, skip));
 }
 
+TEST_CASE("cast_shape and overlap: a non-convex mesh is met by its surface, not its hull", "[query]") {
+  // A torus (major radius 2, minor 0.5, in the xy plane) as a fixed mesh. Its hole (radius
+  // 1.5) lets a 0.3 m sphere or a 0.6 m cube fall straight through along the axis, where its
+  // convex hull would stop them; over the tube (x = 2) the sphere meets the tube's top z = 0.5
+  // after 5 - 0.5 - 0.3 = 4.2 m. The facets lie up to ~1.2 cm inside the true surface (the
+  // sagitta of 32 and 16 segments), hence the margins.
+  W w(no_gravity());
+  const BodyId torus = w.add_body(fixed_body(Mesh<double>(tessellate::torus<double>(2.0, 0.5, 32, 16))));
+  const V down(0, 0, -1);
+  CHECK_FALSE(cast_shape(w, Sphere<double>(0.3), at({0, 0, 5}), down, 10.0));
+  CHECK_FALSE(cast_shape(w, Box<double>(0.6, 0.6, 0.6), at({0, 0, 5}), down, 10.0));
+  const auto hit = cast_shape(w, Sphere<double>(0.3), at({2, 0, 5}), down, 10.0);
+  REQUIRE(hit);
+  CHECK(hit->body == torus);
+  CHECK(hit->distance == Approx(4.2).margin(0.03));
+  CHECK(hit->normal_world.z() > 0.99);
+  // In the hole nothing is touched; on the tube's centre circle the torus is.
+  CHECK(overlap(w, Sphere<double>(0.3), at({0, 0, 0})).empty());
+  CHECK(overlap(w, Box<double>(0.6, 0.6, 0.6), at({0, 0, 0})).empty());
+  CHECK(overlap(w, Box<double>(0.2, 0.2, 0.2), at({0, -2, 0})) == std::vector<BodyId>{torus});
+}
+
 TEST_CASE("cast_shape: the tree's first hit and every hit are brute force's", "[query]") {
   W w(no_gravity());
   populate(w, 200, 27);

@@ -9,7 +9,9 @@
 /// normal; for a query sphere, the exact closest point of the target (point_query.hpp) minus
 /// the radius, for every target shape; otherwise FCL's GJK distance with its nearest points
 /// (GST_LIBCCD, as everywhere in rigid), and when the shapes overlap the deepest contact of the
-/// narrow phase, whose normal then is the penetration direction (from target to query).
+/// narrow phase, whose normal then is the penetration direction (from target to query). A
+/// shape wholly inside a non-convex mesh, which FCL's triangles do not see, is found by the
+/// winding number at its origin (point_query.hpp) and overlaps by minus its gap to the surface.
 ///
 /// The sweep: conservative advancement along the translation (Mirtich 1996, as in
 /// time_of_impact.hpp, restricted to a pure translation u, |u| = 1). Separated by d with the
@@ -145,6 +147,14 @@ template <Scalar T>
     g.point_world = on_target.cast<T>();
     g.normal_world = (gap / gap.norm()).cast<T>();
     g.separating_plane = convex_target;
+    // FCL sees a non-convex mesh as its triangles: a shape wholly inside it crosses none and
+    // is "apart". Its origin's winding number tells; then it overlaps by at least the gap to
+    // the surface, which it would cross leaving towards the nearest surface point.
+    if (!body->convex() && closest_point(target, target_pose, query_pose.position).signed_distance < T(0)) {
+      g.separation = -g.separation;
+      g.normal_world = -g.normal_world;
+      g.separating_plane = false;
+    }
     return g;
   }
   // Touching or overlapping: the narrow phase's deepest contact (normal from target to query).

@@ -261,6 +261,39 @@ TEST_CASE("overlap: the tree's answer is brute force's for every query shape", "
   CHECK(total > 20);
 }
 
+TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute force's", "[query]") {
+  // Closed forms first: the box 2 x 2 x 2 at the origin holds (0.9, 0, 0) and its face point
+  // (1, 0, 0), not (1 + 1e-9, 0, 0); the ground z <= 0 holds every point below it.
+  W w(no_gravity());
+  const BodyId ground = w.add_body(fixed_body(HalfSpace<double>(V::UnitZ(), 0.0)));
+  const BodyId box = w.add_body(fixed_body(Box<double>(2, 2, 2)).at({0, 0, 0}));
+  CHECK(overlap_point(w, V(0.9, 0, 0.5)) == std::vector<BodyId>{box});
+  CHECK(overlap_point(w, V(1, 0, 0.5)) == std::vector<BodyId>{box});
+  CHECK(overlap_point(w, V(1 + 1e-9, 0, 0.5)).empty());
+  CHECK(overlap_point(w, V(0, 0, -0.5)) == std::vector<BodyId>{ground, box});
+  CHECK(overlap_point(w, V(5, 0, -0.5)) == std::vector<BodyId>{ground});
+  // A seeded scene: the same set as every body's signed distance says.
+  W many(no_gravity());
+  populate(many, 300, 30);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-11.0, 11.0);
+  std::size_t inside = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const V p(u(rng), u(rng), u(rng));
+    std::vector<BodyId> expected;
+    many.for_each_body([&](BodyId id) {
+      if (closest_point(many, id, p).signed_distance <= 0.0) expected.push_back(id);
+    });
+    const auto got = overlap_point(many, p);
+    CHECK(got == expected);
+    inside += got.size();
+  }
+  // 300 bodies of ~0.3 m^3 fill ~1 % of the 10 648 m^3 sampled: ~30 of 3000 points are in one.
+  CHECK(inside > 10);
+  CHECK_THROWS_WITH(overlap_point(w, V(0, 0, std::numeric_limits<double>::infinity())),
+                    Contains("point") && Contains("inf"));
+}
+
 TEST_CASE("overlap and cast_shape: groups, masks and the skip callback", "[query]") {
   W w(no_gravity());
   const BodyId a = w.add_body(fixed_body(Sphere<double>(1.0)).at({3, 0, 0}).filtered({1u, 0xffffffffu}));

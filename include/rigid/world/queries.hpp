@@ -5,7 +5,7 @@
 ///
 ///   queries/ray.hpp            cast_ray, cast_ray_all, cast_ray_any
 ///   queries/shape_cast.hpp     cast_shape, cast_shape_all: a swept bounded shape
-///   queries/overlap.hpp        overlap: the bodies a shape at a pose touches
+///   queries/overlap.hpp        overlap: the bodies a shape at a pose touches; overlap_point
 ///   queries/closest_point.hpp  closest_point (one body), nearest_body (within a distance)
 ///
 /// Every result names a body by its id and carries a world point and the body's outward normal

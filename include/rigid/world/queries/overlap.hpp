@@ -2,11 +2,13 @@
 /// @file
 /// Overlap queries against a World: the bodies a bounded shape at a pose touches, through the
 /// broad phase's tree (a box query with the shape's box) and every half-space, then the exact
-/// separation of collision/shape_cast.hpp (shape_gap) for each candidate.
+/// separation of collision/shape_cast.hpp (shape_gap) for each candidate; and the bodies a
+/// point is in (the signed distance of collision/point_query.hpp).
 
 #include <algorithm>
 #include <vector>
 
+#include "rigid/collision/point_query.hpp"
 #include "rigid/collision/shape_cast.hpp"
 #include "rigid/world/queries/common.hpp"
 
@@ -38,6 +40,22 @@ template <typename W>
   std::vector<BodyId> found;
   detail::query::for_each_candidate(world, world_aabb(shape, pose, tolerance), options, [&](BodyId id) {
     if (shape_gap(query, pose, *world.shape(id), world.pose(id)).separation <= tolerance) found.push_back(id);
+  });
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+/// Every body `point_world` is inside or on the surface of (signed distance <= 0; a mesh's
+/// inside by its winding number), among those `options` admits, sorted by id. Throws
+/// InvalidArgument, naming the value, for a non-finite point.
+template <typename W>
+[[nodiscard]] std::vector<BodyId> overlap_point(const W& world, const Vec3<typename W::Scalar>& point_world,
+                                                const QueryFilter& options = {}) {
+  using T = typename W::Scalar;
+  detail::query::require_finite(point_world, "query point");
+  std::vector<BodyId> found;
+  detail::query::for_each_candidate(world, Aabb<T>{point_world, point_world}, options, [&](BodyId id) {
+    if (closest_point(*world.shape(id), world.pose(id), point_world).signed_distance <= T(0)) found.push_back(id);
   });
   std::sort(found.begin(), found.end());
   return found;

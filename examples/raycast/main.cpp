@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/world_recorder.hpp"
+#include "rigid/world/queries.hpp"
 #include "scenes/scenes.hpp"
 
 namespace {

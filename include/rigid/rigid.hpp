@@ -15,3 +15,4 @@
 #include "rigid/debug/shape_mesh.hpp"
 #include "rigid/world/all.hpp"
 #include "rigid/world/collision_world.hpp"
+#include "rigid/world/queries.hpp"

@@ -8,6 +8,9 @@
 ///   queries/overlap.hpp        overlap: the bodies a shape at a pose touches; overlap_point
 ///   queries/closest_point.hpp  closest_point (one body), nearest_body (within a distance)
 ///
+/// The rays need only rigid::core (world/all.hpp includes them); the others use the narrow
+/// phase and FCL (rigid::collision).
+///
 /// Every result names a body by its id and carries a world point and the body's outward normal
 /// (the contact normal's convention, the body as B).
 

@@ -432,6 +432,16 @@ TEST_CASE("cast_shape and overlap: a non-convex mesh is met by its surface, not 
   CHECK(hit->body == torus);
   CHECK(hit->distance == Approx(4.2).margin(0.03));
   CHECK(hit->normal_world.z() > 0.99);
+  // Gliding along +x from (-5, 0, z) over the tube's top (the mesh's highest points are the
+  // vertices at z = 0.5, e.g. (-2, 0, 0.5) and (2, 0, 0.5)): 1 cm clear (z = 0.81) it meets
+  // nothing, however many small steps the gap allows; 1 cm low (z = 0.79) it meets the left
+  // tube no later than the vertex (-2, 0, 0.5), whose contact is at x = -2 - sqrt(0.09 - 0.29^2),
+  // and not before its front passes the tube's outer edge x = -2.5 (centre at -2.8).
+  CHECK_FALSE(cast_shape(w, Sphere<double>(0.3), at({-5, 0, 0.81}), V::UnitX(), 10.0));
+  const auto low = cast_shape(w, Sphere<double>(0.3), at({-5, 0, 0.79}), V::UnitX(), 10.0);
+  REQUIRE(low);
+  CHECK(low->distance <= 3.0 - std::sqrt(0.09 - 0.29 * 0.29) + 1e-9);
+  CHECK(low->distance >= 2.2);
   // In the hole nothing is touched; on the tube's centre circle the torus is.
   CHECK(overlap(w, Sphere<double>(0.3), at({0, 0, 0})).empty());
   CHECK(overlap(w, Box<double>(0.6, 0.6, 0.6), at({0, 0, 0})).empty());

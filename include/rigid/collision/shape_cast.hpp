@@ -21,8 +21,9 @@
 /// lower bound of the contact distance, so the sweep never passes through a body; it stops when
 /// the separation is within the tolerance, and reports that distance. A target that is not
 /// convex (a mesh) has no separating plane, so its steps are d (no point moves faster than 1
-/// per metre). For a sphere falling onto a plane or a face it lands in one step; grazing
-/// approaches converge in a few. When -u . n <= 0 the query shape moves away from the plane and
+/// per metre), except for a query sphere, which is swept over each of the mesh's triangles
+/// (convex each) and meets the first. For a sphere falling onto a plane or a face it lands in
+/// one step; grazing approaches converge in a few. When -u . n <= 0 the query shape moves away from the plane and
 /// can never reach a convex target: a miss.
 ///
 /// A query shape that starts within the tolerance of the target (touching or overlapping) hits
@@ -75,7 +76,8 @@ struct ShapeCastOptions {
   /// m: surfaces this close count as touching (the sweep's distance is within it of the exact
   /// contact, over -u . n). Raised to 64 ulps of the scene's scale for a coarse scalar.
   T tolerance = T(1e-9);
-  /// Advancement steps before the sweep stops and reports where it has got to as the contact.
+  /// Advancement steps before the sweep stops: within 1 um (or 1000 tolerances) of the target
+  /// it reports where it has got to as the contact, further away a miss.
   int max_iterations = 64;
 };
 
@@ -104,6 +106,47 @@ template <Scalar T>
   return std::max(options.tolerance, T(64) * std::numeric_limits<T>::epsilon() * (T(1) + scale));
 }
 
+// A sphere (radius r, centre c0 + t u, body frame of the mesh) swept over each triangle of a
+// mesh that is not convex: each triangle is convex, so conservative advancement with the exact
+// closest point of the triangle lands on its first contact, and the mesh's is the first of
+// theirs. Triangles whose box the swept sphere's box misses are skipped.
+template <Scalar T>
+[[nodiscard]] std::optional<ShapeCastContact<T>> sphere_on_triangles(T r, const Vec3<T>& c0, const Vec3<T>& u,
+                                                                     T max_distance, const TriangleMesh<T>& m,
+                                                                     T tol, int max_iterations) {
+  const Vec3<T> end = c0 + max_distance * u;
+  const Vec3<T> lo = c0.cwiseMin(end).array() - r, hi = c0.cwiseMax(end).array() + r;
+  std::optional<ShapeCastContact<T>> best;
+  T reach = max_distance;
+  for (const auto& tri : m.triangles) {
+    const Vec3<T>& a = m.vertices[tri[0]];
+    const Vec3<T>& b = m.vertices[tri[1]];
+    const Vec3<T>& c = m.vertices[tri[2]];
+    if ((a.cwiseMax(b).cwiseMax(c).array() < lo.array()).any() || (a.cwiseMin(b).cwiseMin(c).array() > hi.array()).any())
+      continue;
+    T t = 0;
+    for (int it = 0; it < max_iterations; ++it) {
+      const Vec3<T> p = c0 + t * u;
+      bool interior = false;
+      const Vec3<T> q = closest_on_triangle(p, a, b, c, interior);
+      const Vec3<T> v = p - q;
+      const T len = v.norm();
+      if (len - r <= tol) {
+        const Vec3<T> face = (b - a).cross(c - a);
+        const Vec3<T> n = len > T(0) ? Vec3<T>(v / len) : Vec3<T>(face.normalized());
+        best = ShapeCastContact<T>{t, q, n};
+        reach = t;
+        break;
+      }
+      const T rate = -u.dot(v / len);
+      if (!(rate > T(0))) break;  // leaving the triangle's separating plane
+      t += (len - r) / rate;
+      if (t > reach) break;
+    }
+  }
+  return best;
+}
+
 }  // namespace detail::cast
 
 /// The separation of `query` (a Collider of a bounded shape) at `query_pose` from `target` at
@@ -122,13 +165,13 @@ template <Scalar T>
     g.separating_plane = true;
     return g;
   }
-  const bool convex_target = !std::holds_alternative<Mesh<T>>(target);
   if (const auto* s = std::get_if<Sphere<T>>(&query.shape())) {
     const PointProjection<T> p = closest_point(target, target_pose, query_pose.position);
     g.separation = p.signed_distance - s->radius;
     g.point_world = p.point_world;
     g.normal_world = p.normal_world;
-    g.separating_plane = convex_target;
+    // A mesh's convexity is its collider's (cached per mesh, so asked once).
+    g.separating_plane = !std::holds_alternative<Mesh<T>>(target) || detail::cast::collider_for(target)->convex();
     return g;
   }
   const auto body = detail::cast::collider_for(target);
@@ -146,7 +189,7 @@ template <Scalar T>
     g.separation = T(d);
     g.point_world = on_target.cast<T>();
     g.normal_world = (gap / gap.norm()).cast<T>();
-    g.separating_plane = convex_target;
+    g.separating_plane = body->convex();
     // FCL sees a non-convex mesh as its triangles: a shape wholly inside it crosses none and
     // is "apart". Its origin's winding number tells; then it overlaps by at least the gap to
     // the surface, which it would cross leaving towards the nearest surface point.
@@ -188,14 +231,17 @@ template <Scalar T>
   // Not scaled by max_distance: a closest-hit query shortens it, and must stop where a loop
   // over every body would.
   const T tol = detail::cast::tolerance_for(options, start.position.norm() + target_pose.position.norm());
-  const bool hull_like = !std::holds_alternative<Mesh<T>>(target);
   const bool exact = std::holds_alternative<Sphere<T>>(query.shape()) || std::holds_alternative<HalfSpace<T>>(target);
   T t = 0;
   Pose<T> at = start;
   for (int it = 0;; ++it) {
     at.position = start.position + t * direction;
     const ShapeGap<T> g = shape_gap(query, at, target, target_pose);
-    if (g.separation <= tol || it + 1 >= options.max_iterations) {
+    const bool last = it + 1 >= options.max_iterations;
+    // Out of steps and still clearly apart (steps of the gap alone along a mesh it never
+    // meets): a miss, not a contact it has not reached.
+    if (last && g.separation > T(1e-6) + T(1000) * tol) return std::nullopt;
+    if (g.separation <= tol || last) {
       if (exact || t == T(0)) return ShapeCastContact<T>{t, g.point_world, g.normal_world};
       // GJK's nearest points lose their direction as the gap closes (and at touching have
       // none): the normal and point are taken a little way back, where the gap is clear.
@@ -204,7 +250,19 @@ template <Scalar T>
       const ShapeGap<T> clear = shape_gap(query, at, target, target_pose);
       return ShapeCastContact<T>{t, clear.point_world, clear.normal_world};
     }
-    const T rate = hull_like && g.separating_plane ? -direction.dot(g.normal_world) : T(1);
+    if (t == T(0) && !g.separating_plane) {
+      const auto* sphere = std::get_if<Sphere<T>>(&query.shape());
+      const auto* mesh = std::get_if<Mesh<T>>(&target);
+      if (sphere && mesh) {
+        // Apart at the start: the sweep is the first of the triangles' sweeps, exactly.
+        const auto c = detail::cast::sphere_on_triangles(sphere->radius, target_pose.to_body(start.position),
+                                                         Vec3<T>(target_pose.rotation.transpose() * direction),
+                                                         max_distance, *mesh->data, tol, options.max_iterations);
+        if (!c) return std::nullopt;
+        return ShapeCastContact<T>{c->distance, target_pose.to_world(c->point_world), target_pose.rotation * c->normal_world};
+      }
+    }
+    const T rate = g.separating_plane ? -direction.dot(g.normal_world) : T(1);
     if (!(rate > T(0))) return std::nullopt;  // leaving the separating plane: never meets it
     t += g.separation / rate;
     if (t > max_distance) return std::nullopt;

@@ -5,6 +5,8 @@
 
 #include "rigid/collision/aabb_tree.hpp"
 #include "rigid/collision/collider.hpp"
+#include "rigid/collision/compound.hpp"
+#include "rigid/collision/compound_contacts.hpp"
 #include "rigid/collision/contact.hpp"
 #include "rigid/collision/convex_hull.hpp"
 #include "rigid/collision/filter.hpp"

@@ -12,3 +12,6 @@ rigid_add_test(NAME collision_box_box SOURCES test_box_box.cpp LIBRARIES rigid::
 rigid_add_test(NAME collision_time_of_impact SOURCES test_time_of_impact.cpp LIBRARIES rigid::collision)
 rigid_add_test(NAME collision_convex_hull SOURCES test_convex_hull.cpp LIBRARIES rigid::collision)
 rigid_add_test(NAME collision_ray_cast SOURCES test_ray_cast.cpp LIBRARIES rigid::collision LABELS query)
+if(TARGET rigid::io)
+  rigid_add_test(NAME collision_compound SOURCES test_compound.cpp LIBRARIES rigid::collision rigid::io LABELS compound)
+endif()

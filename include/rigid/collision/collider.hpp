@@ -26,6 +26,7 @@
 #include "rigid/collision/contact.hpp"
 #include "rigid/collision/pose.hpp"
 #include "rigid/collision/shapes.hpp"
+#include "rigid/mesh/operations.hpp"
 
 namespace rigid {
 
@@ -39,24 +40,6 @@ template <Scalar T>
   tf.linear() = p.rotation.template cast<double>();
   tf.translation() = p.position.template cast<double>();
   return tf;
-}
-
-/// Whether every vertex lies on the inner side of every triangle's plane (to a relative
-/// tolerance): O(V F), once per mesh.
-template <Scalar T>
-[[nodiscard]] bool mesh_is_convex(const TriangleMesh<T>& m) {
-  T scale = 0;
-  for (const auto& v : m.vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
-  const T tol = T(1e-9) * (T(1) + scale);
-  for (const auto& t : m.triangles) {
-    const Vec3<T>& a = m.vertices[t[0]];
-    const Vec3<T> n = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a);
-    const T len = n.norm();
-    if (!(len > T(0))) return false;
-    for (const auto& v : m.vertices)
-      if ((v - a).dot(n) / len > tol) return false;
-  }
-  return true;
 }
 
 template <Scalar T>
@@ -85,6 +68,10 @@ template <Scalar T>
             for (auto i : t) faces->push_back(static_cast<int>(i));
           }
           return std::make_shared<fcl::Convexd>(verts, static_cast<int>(s.data->triangles.size()), faces);
+        } else if constexpr (std::is_same_v<S, Compound<T>>) {
+          // A bound only: every query on a compound goes to its children's own geometry
+          // (Collider::children()), never to this.
+          return std::make_shared<fcl::Sphered>(double(bounding_radius(Shape<T>(s))));
         } else if (mesh_is_convex(*s.data)) {
           // A convex mesh collides as the polyhedron it is: GJK/EPA on fcl::Convex gives one
           // true contact normal and depth, where the triangle soup gives one per triangle
@@ -116,19 +103,33 @@ template <Scalar T>
   return g;
 }
 
+template <Scalar T>
+struct ChildCollider;
+
 }  // namespace detail
 
-/// A shape with its FCL geometry, built once and shared by every copy.
+/// A shape with its FCL geometry, built once and shared by every copy. A compound's collider
+/// holds one collider per child instead (children()).
 template <Scalar T>
 class Collider {
  public:
   /// Builds the FCL geometry of shape (body frame, m).
   explicit Collider(Shape<T> shape)
       : shape_(std::move(shape)), geometry_(detail::make_fcl_geometry<T>(shape_)),
-        convex_(kind() != ShapeKind::half_space &&
+        convex_(kind() != ShapeKind::half_space && kind() != ShapeKind::compound &&
                 (kind() != ShapeKind::mesh || detail::mesh_is_convex(*std::get<Mesh<T>>(shape_).data))) {
     if (kind() == ShapeKind::mesh && !convex_) build_neighbours(*std::get<Mesh<T>>(shape_).data);
+    if (kind() == ShapeKind::compound) build_children(std::get<Compound<T>>(shape_));
   }
+
+  /// A compound's children, each with its own collider, its pose in the compound's frame and
+  /// its box there; empty for any other shape.
+  [[nodiscard]] const std::vector<detail::ChildCollider<T>>& children() const {
+    static const std::vector<detail::ChildCollider<T>> none;
+    return children_ ? *children_ : none;
+  }
+  /// The shape is a compound (children() is not empty).
+  [[nodiscard]] bool compound() const { return children_ != nullptr; }
 
   /// The shape, in body coordinates.
   [[nodiscard]] const Shape<T>& shape() const { return shape_; }
@@ -181,11 +182,45 @@ class Collider {
     neighbours_ = std::move(csr);
   }
 
+  void build_children(const Compound<T>& c);
+
   Shape<T> shape_;
   std::shared_ptr<fcl::CollisionGeometryd> geometry_;
   bool convex_;
   std::shared_ptr<const std::pair<std::vector<std::size_t>, std::vector<int>>> neighbours_;
+  std::shared_ptr<const std::vector<detail::ChildCollider<T>>> children_;
 };
+
+namespace detail {
+
+/// A compound's child as the collision code uses it: its collider, its pose in the compound's
+/// frame, and its axis-aligned box in that frame (centre, half extents), from which the box at
+/// any pose of the compound is one rotation away (the narrow phase skips far child pairs by it).
+template <Scalar T>
+struct ChildCollider {
+  Collider<T> collider;   ///< the child's own shape and geometry
+  Pose<T> pose;           ///< child frame -> compound frame
+  Vec3<T> box_centre;     ///< compound frame (m)
+  Vec3<T> box_half;       ///< half extents along the compound's axes (m)
+};
+
+}  // namespace detail
+
+template <Scalar T>
+void Collider<T>::build_children(const Compound<T>& c) {
+  auto out = std::make_shared<std::vector<detail::ChildCollider<T>>>();
+  out->reserve(c.data->children.size());
+  for (const CompoundChild<T>& child : c.data->children) {
+    Vec3<T> lo, hi;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3<T> e_child = child.pose.rotation.row(k).transpose();  // compound axis k, child frame
+      hi[k] = child.pose.to_world(support(child.shape, e_child))[k];
+      lo[k] = child.pose.to_world(support(child.shape, Vec3<T>(-e_child)))[k];
+    }
+    out->push_back({Collider<T>(child.shape), child.pose, T(0.5) * (lo + hi), T(0.5) * (hi - lo)});
+  }
+  children_ = std::move(out);
+}
 
 namespace detail {
 
@@ -308,6 +343,17 @@ bool fcl_margin_contact(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a,
 /// (then it is not a penetration depth). Returns NaN if FCL produced nothing usable.
 template <Scalar T>
 [[nodiscard]] double fcl_distance(const Collider<T>& a, const Pose<T>& pa, const Collider<T>& b, const Pose<T>& pb) {
+  if (a.compound() || b.compound()) {  // the union's distance: the least of its children's
+    const bool on_a = a.compound();
+    double d = std::numeric_limits<double>::infinity();
+    for (const ChildCollider<T>& c : (on_a ? a : b).children()) {
+      const Pose<T> pc = c.pose.moved_by(on_a ? pa : pb);
+      const double dc = on_a ? fcl_distance(c.collider, pc, b, pb) : fcl_distance(a, pa, c.collider, pc);
+      if (std::isnan(dc)) return dc;
+      d = std::min(d, dc);
+    }
+    return d;
+  }
   fcl::DistanceRequestd request;
   request.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::DistanceResultd result;

@@ -16,6 +16,8 @@
 ///                   keeps only the overlapping points: a box tilted by 1e-6 rad on another
 ///                   then rests on one edge.
 ///
+/// Compounds: child pair by child pair, in compound_contacts.hpp.
+///
 /// Contact::feature: box-box and the analytic kernels give each point a key of the features
 /// that produced it (see contact.hpp); the FCL paths and mesh faces give 0.
 ///                   If FCL reports nothing but GJK puts them within the margin (or exactly
@@ -603,6 +605,12 @@ std::size_t append_contacts_fcl(const Collider<T>& a, const Pose<T>& pa, BodyInd
   return finish_contacts(out, first, options);
 }
 
+// The narrow phase of a compound pair (compound_contacts.hpp, included at the end).
+template <Scalar T>
+std::size_t compound_contacts(const Collider<T>& a, const Pose<T>& pa, BodyIndex id_a, const Collider<T>& b,
+                              const Pose<T>& pb, BodyIndex id_b, std::vector<Contact<T>>& out,
+                              const ContactOptions<T>& options);
+
 }  // namespace detail
 
 /// append_contacts for a caller whose poses are valid by construction (the world's: its states
@@ -616,6 +624,7 @@ std::size_t append_contacts_at_valid_poses(const Collider<T>& a, const Pose<T>& 
   RIGID_ASSERT(pa.all_finite() && orthonormality_error(pa.rotation) <= T(1e-3));
   RIGID_ASSERT(pb.all_finite() && orthonormality_error(pb.rotation) <= T(1e-3));
   require_valid(options);
+  if (a.compound() || b.compound()) return detail::compound_contacts(a, pa, id_a, b, pb, id_b, out, options);
   const std::size_t first = out.size();
   detail::Sink<T> sink{out, id_a, id_b, options.margin, options.manifold_reach};
   const auto* box_a = std::get_if<Box<T>>(&a.shape());
@@ -702,3 +711,5 @@ template <Scalar T>
 }
 
 }  // namespace rigid
+
+#include "rigid/collision/compound_contacts.hpp"  // after append_contacts_at_valid_poses, which it calls

@@ -18,6 +18,8 @@
 ///   ConvexHull  Cyrus-Beck clipping against the plane of every face
 ///   Mesh        every triangle (Moller & Trumbore 1997), front faces only; O(triangles):
 ///               a bounding volume tree over the triangles is a later optimisation
+///   Compound    the nearest hit over its children, each by its own rule (so a ray starting
+///               inside one child still enters a child it then meets)
 ///
 /// A ray only hits a surface it enters. A ray that starts inside a solid shape (strictly: the
 /// origin is not on the surface) reports no hit, as Box2D and Jolt do by default, so that a
@@ -254,6 +256,14 @@ template <Scalar T>
 [[nodiscard]] std::optional<ShapeRayHit<T>> cast_checked(const Shape<T>& shape, const Pose<T>& pose,
                                                          const Vec3<T>& origin, const Vec3<T>& direction_unit,
                                                          T max_distance) {
+  if (const auto* compound = std::get_if<Compound<T>>(&shape)) {  // the nearest child hit
+    std::optional<ShapeRayHit<T>> best;
+    for (const CompoundChild<T>& c : compound->data->children) {
+      auto hit = cast_checked<T>(c.shape, c.pose.moved_by(pose), origin, direction_unit, best ? best->distance : max_distance);
+      if (hit && (!best || hit->distance < best->distance)) best = hit;
+    }
+    return best;
+  }
   const Vec3<T> o_body = pose.to_body(origin);
   const Vec3<T> d_body = pose.rotation.transpose() * direction_unit;
   const std::optional<BodyHit<T>> hit = std::visit(
@@ -265,7 +275,8 @@ template <Scalar T>
         else if constexpr (std::is_same_v<S, Cylinder<T>>) return cylinder(s, o_body, d_body, max_distance);
         else if constexpr (std::is_same_v<S, HalfSpace<T>>) return half_space(s, o_body, d_body, max_distance);
         else if constexpr (std::is_same_v<S, ConvexHull<T>>) return convex_hull(s, o_body, d_body, max_distance);
-        else return mesh(s, o_body, d_body, max_distance);
+        else if constexpr (std::is_same_v<S, Mesh<T>>) return mesh(s, o_body, d_body, max_distance);
+        else return std::nullopt;  // a compound: its children, above
       },
       shape);
   if (!hit) return std::nullopt;

@@ -11,6 +11,7 @@
 ///   HalfSpace   the solid {r : normal . r <= offset}; infinite, so only for static bodies
 ///   ConvexHull  the convex hull of a point set (rigid/collision/convex_hull.hpp builds it)
 ///   Mesh        a closed triangle mesh (rigid::TriangleMesh), shared, not copied
+///   Compound    bounded shapes (not compounds) at fixed poses in the compound's frame, shared
 ///
 /// Hull and mesh data sit behind shared_ptr<const ...> so that a Shape is cheap to copy and
 /// many bodies can share one mesh.
@@ -21,9 +22,11 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <variant>
 #include <vector>
 
+#include "rigid/collision/pose.hpp"
 #include "rigid/error.hpp"
 #include "rigid/math/types.hpp"
 #include "rigid/mesh/triangle_mesh.hpp"
@@ -170,14 +173,69 @@ struct Mesh {
   explicit Mesh(TriangleMesh<T> mesh) : Mesh(std::make_shared<const TriangleMesh<T>>(std::move(mesh))) {}
 };
 
+template <Scalar T>
+struct CompoundData;
+
+/// Several bounded shapes held as one body's shape, each at a fixed pose in the compound's
+/// frame (the children are in CompoundData, defined after Shape since a child is a Shape).
+/// Shared between copies, like hull and mesh data.
+template <Scalar T>
+struct Compound {
+  using Scalar = T;  ///< the scalar type
+  /// The children (compound frame).
+  std::shared_ptr<const CompoundData<T>> data;
+  /// Shares children (make_compound() builds them from a list); throws InvalidArgument naming
+  /// the child (index and name) for a half-space or a compound among them, an invalid pose, or
+  /// for no child at all.
+  explicit Compound(std::shared_ptr<const CompoundData<T>> children);
+};
+
 /// Any collision shape, in body coordinates.
 template <Scalar T>
-using Shape = std::variant<Sphere<T>, Box<T>, Capsule<T>, Cylinder<T>, HalfSpace<T>, ConvexHull<T>, Mesh<T>>;
+using Shape = std::variant<Sphere<T>, Box<T>, Capsule<T>, Cylinder<T>, HalfSpace<T>, ConvexHull<T>, Mesh<T>, Compound<T>>;
 
 /// The kind of a shape, in the variant's order (used to dispatch pairs and to name them).
-enum class ShapeKind : std::uint8_t { sphere, box, capsule, cylinder, half_space, convex_hull, mesh };
+enum class ShapeKind : std::uint8_t { sphere, box, capsule, cylinder, half_space, convex_hull, mesh, compound };
 /// How many kinds of shape there are.
-inline constexpr int shape_kind_count = 7;
+inline constexpr int shape_kind_count = 8;
+
+/// One child of a compound: a shape placed in the compound's frame by pose (a point r of the
+/// child is at pose.rotation r + pose.position in the compound's frame).
+template <Scalar T>
+struct CompoundChild {
+  Shape<T> shape;      ///< bounded, not a compound
+  Pose<T> pose{};      ///< child frame -> compound frame
+  std::string name{};  ///< for messages (an OBJ piece's o/g name); may be empty
+};
+
+/// The children of a compound.
+template <Scalar T>
+struct CompoundData {
+  std::vector<CompoundChild<T>> children;  ///< at least one
+};
+
+template <Scalar T>
+Compound<T>::Compound(std::shared_ptr<const CompoundData<T>> children) : data(std::move(children)) {
+  if (!data || data->children.empty()) throw InvalidArgument("a compound needs at least one child, got none");
+  for (std::size_t i = 0; i < data->children.size(); ++i) {
+    const CompoundChild<T>& c = data->children[i];
+    const std::string label =
+        detail::concat("compound child ", i, c.name.empty() ? "" : " '", c.name, c.name.empty() ? "" : "'");
+    if (std::holds_alternative<HalfSpace<T>>(c.shape))
+      throw InvalidArgument(label + " is a half-space: a compound's children must be bounded");
+    if (std::holds_alternative<Compound<T>>(c.shape))
+      throw InvalidArgument(label + " is a compound: compounds do not nest (give its children instead)");
+    require_valid_pose(c.pose, label + " pose");
+  }
+}
+
+/// A compound of these children (checked as Compound's constructor says).
+template <Scalar T>
+[[nodiscard]] Compound<T> make_compound(std::vector<CompoundChild<T>> children) {
+  auto data = std::make_shared<CompoundData<T>>();
+  data->children = std::move(children);
+  return Compound<T>(std::move(data));
+}
 
 /// Which alternative s holds.
 template <Scalar T>
@@ -188,8 +246,19 @@ template <Scalar T>
 /// "sphere", "box", ...: the kind's name in messages.
 [[nodiscard]] inline const char* name(ShapeKind k) {
   constexpr std::array<const char*, shape_kind_count> names{"sphere",     "box",         "capsule", "cylinder",
-                                                            "half-space", "convex hull", "mesh"};
+                                                            "half-space", "convex hull", "mesh",    "compound"};
   return names[static_cast<std::size_t>(k)];
+}
+
+/// The shape is a triangle mesh or a compound with one among its children (the paths that
+/// treat meshes apart, such as speculative contacts, then treat it so).
+template <Scalar T>
+[[nodiscard]] bool has_mesh(const Shape<T>& s) {
+  if (std::holds_alternative<Mesh<T>>(s)) return true;
+  if (const auto* c = std::get_if<Compound<T>>(&s))
+    for (const CompoundChild<T>& child : c->data->children)
+      if (std::holds_alternative<Mesh<T>>(child.shape)) return true;
+  return false;
 }
 
 /// Every shape but the half-space is bounded.
@@ -233,8 +302,15 @@ template <Scalar T>
           return p;
         } else if constexpr (std::is_same_v<S, HalfSpace<T>>) {
           throw InvalidArgument("a half-space has no support point (it is unbounded)");
-        } else if constexpr (std::is_same_v<S, ConvexHull<T>>) {
-          return max_vertex(s.data->vertices);
+        } else if constexpr (std::is_same_v<S, Compound<T>>) {
+          // The union's extreme point is the most extreme of the children's.
+          Vec3<T> best = Vec3<T>::Zero();
+          T best_dot = -std::numeric_limits<T>::infinity();
+          for (const CompoundChild<T>& c : s.data->children) {
+            const Vec3<T> p = c.pose.to_world(support(c.shape, Vec3<T>(c.pose.rotation.transpose() * d)));
+            if (p.dot(d) > best_dot) best_dot = p.dot(d), best = p;
+          }
+          return best;
         } else {
           return max_vertex(s.data->vertices);
         }
@@ -259,7 +335,12 @@ template <Scalar T>
         else if constexpr (std::is_same_v<S, Capsule<T>>) return s.radius + s.cylinder_height / T(2);
         else if constexpr (std::is_same_v<S, Cylinder<T>>) return std::hypot(s.radius, s.height / T(2));
         else if constexpr (std::is_same_v<S, HalfSpace<T>>) return std::numeric_limits<T>::infinity();
-        else return max_norm(s.data->vertices);
+        else if constexpr (std::is_same_v<S, Compound<T>>) {
+          T r = 0;
+          for (const CompoundChild<T>& c : s.data->children)
+            r = std::max(r, c.pose.position.norm() + bounding_radius(c.shape));
+          return r;
+        } else return max_norm(s.data->vertices);
       },
       shape);
 }
@@ -268,7 +349,8 @@ template <Scalar T>
 /// the origin inside the shape for the primitives (half the thinnest extent). For a hull it is
 /// the distance from the origin to the nearest face plane (0 if the origin is outside); for a
 /// mesh, which may be arbitrarily thin, 0 — the bisection time of impact then needs an explicit
-/// sample count (see time_of_impact.hpp).
+/// sample count (see time_of_impact.hpp). For a compound, the least of its children's (each
+/// about its own origin): no child is thinner, which is what the bisection's sampling needs.
 template <Scalar T>
 [[nodiscard]] T inner_radius(const Shape<T>& shape) {
   return std::visit(
@@ -288,6 +370,10 @@ template <Scalar T>
             if (len > T(0)) r = std::min(r, a.dot(n) / len);  // > 0 when the origin is inside
           }
           return std::max(r, T(0));
+        } else if constexpr (std::is_same_v<S, Compound<T>>) {
+          T r = std::numeric_limits<T>::infinity();
+          for (const CompoundChild<T>& c : s.data->children) r = std::min(r, inner_radius(c.shape));
+          return r;
         } else return T(0);
       },
       shape);

@@ -16,7 +16,8 @@
 ///   Advancing by that bound never steps over the first contact, and for a pure translation
 ///   along the separating direction it lands on it in one step (exact for a sphere falling on
 ///   a plane or a box face). Separation comes from the analytic half-space support, the
-///   sphere-sphere formula, or FCL's GJK distance (GST_LIBCCD) — meshes included.
+///   sphere-sphere formula, or FCL's GJK distance (GST_LIBCCD) — meshes included; a compound's
+///   is the least over its children.
 ///
 /// bisection   samples the step uniformly, finely enough that the relative motion between two
 ///   samples is below the thinner body's inner radius (shapes.hpp), so a small fast body
@@ -74,6 +75,15 @@ template <Scalar T>
     const Vec3<T> n = ph.rotation * h.normal;
     const Vec3<T> lowest = ps.to_world(support<T>(s, Vec3<T>(-(ps.rotation.transpose() * n))));
     return n.dot(lowest) - (n.dot(ph.position) + h.offset);
+  }
+  if (a.compound() || b.compound()) {  // the union's separation: the least of its children's
+    const bool on_a = a.compound();
+    T least = std::numeric_limits<T>::infinity();
+    for (const ChildCollider<T>& c : (on_a ? a : b).children()) {
+      const Pose<T> pc = c.pose.moved_by(on_a ? pa : pb);
+      least = std::min(least, on_a ? separation(c.collider, pc, b, pb) : separation(a, pa, c.collider, pc));
+    }
+    return least;
   }
   const auto* sa = std::get_if<Sphere<T>>(&a.shape());
   const auto* sb = std::get_if<Sphere<T>>(&b.shape());

@@ -117,7 +117,17 @@ template <Scalar T>
         } else if constexpr (std::is_same_v<S, Cylinder<T>>) return tessellate::cylinder(s.radius, s.height, how.segments);
         else if constexpr (std::is_same_v<S, HalfSpace<T>>) return detail::half_space_square(s, how.half_space_size);
         else if constexpr (std::is_same_v<S, ConvexHull<T>>) return TriangleMesh<T>{s.data->vertices, s.data->triangles};
-        else return *s.data;
+        else if constexpr (std::is_same_v<S, Mesh<T>>) return *s.data;
+        else {  // a compound: its children's triangles, each moved to its pose, in one mesh
+          TriangleMesh<T> all;
+          for (const CompoundChild<T>& c : s.data->children) {
+            const TriangleMesh<T> part = shape_mesh(c.shape, how);
+            const auto offset = static_cast<std::uint32_t>(all.vertices.size());
+            for (const auto& v : part.vertices) all.vertices.push_back(c.pose.to_world(v));
+            for (const auto& t : part.triangles) all.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+          }
+          return all;
+        }
       },
       shape);
 }

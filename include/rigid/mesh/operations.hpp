@@ -1,9 +1,11 @@
 #pragma once
 /// @file
 /// Whole-mesh edits that keep the TriangleMesh layout: reversing the winding and moving a
-/// mesh rigidly. Both are used to re-express a mesh in another frame, and by the tests to
-/// build inside-out and far-from-origin copies of a mesh.
+/// mesh rigidly (both are used to re-express a mesh in another frame, and by the tests to
+/// build inside-out and far-from-origin copies of a mesh), and the convexity test the collision
+/// code and the compound builder share.
 
+#include <algorithm>
 #include <type_traits>
 #include <utility>
 
@@ -49,5 +51,27 @@ template <Scalar T>
   }
   return lo + (hi - lo) / T(2);
 }
+
+namespace detail {
+
+/// Whether every vertex lies on the inner side of every triangle's plane (to a relative
+/// tolerance): O(V F), once per mesh.
+template <Scalar T>
+[[nodiscard]] bool mesh_is_convex(const TriangleMesh<T>& m) {
+  T scale = 0;
+  for (const auto& v : m.vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  const T tol = T(1e-9) * (T(1) + scale);
+  for (const auto& t : m.triangles) {
+    const Vec3<T>& a = m.vertices[t[0]];
+    const Vec3<T> n = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a);
+    const T len = n.norm();
+    if (!(len > T(0))) return false;
+    for (const auto& v : m.vertices)
+      if ((v - a).dot(n) / len > tol) return false;
+  }
+  return true;
+}
+
+}  // namespace detail
 
 }  // namespace rigid

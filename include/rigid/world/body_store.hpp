@@ -49,7 +49,7 @@ struct BodyRecord {
   Material<T> material{};         ///< its surface
   bool half_space = false;        ///< an unbounded shape: tested against every box, never in the tree
   T radius = 0;                   ///< a sphere's radius, 0 for other shapes
-  bool mesh = false;              ///< a triangle mesh (possibly non-convex)
+  bool mesh = false;              ///< a triangle mesh (possibly non-convex), or a compound with one
   CollisionFilter filter{};       ///< groups and masks (BodyDesc::filter)
   ProxyId proxy{};                ///< its leaf in the broad phase (bounded shapes only)
   ///@{

@@ -147,7 +147,7 @@ class World {
     if (d.shape) {
       b.half_space = !is_bounded(*d.shape);
       b.radius = std::holds_alternative<Sphere<T>>(*d.shape) ? std::get<Sphere<T>>(*d.shape).radius : T(0);
-      b.mesh = std::holds_alternative<Mesh<T>>(*d.shape);
+      b.mesh = has_mesh(*d.shape);
     }
     BodyState s;
     s.x_world = d.position;

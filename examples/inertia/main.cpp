@@ -1,5 +1,5 @@
 // inertia FILE.obj|FILE.stl [--density RHO] [--shell] [--json] [--weld TOL] [--flip]
-//                           [--degenerate drop|reject]
+//                           [--degenerate drop|reject] [--compound]
 //
 // Mass properties of the solid a triangle mesh bounds (or, with --shell, of a thin shell of
 // uniform surface density on it): volume, mass, centre of mass, inertia tensor about the
@@ -12,6 +12,11 @@
 // (--degenerate reject refuses them instead). A mesh wound inside out is refused unless
 // --flip, which takes it flipped. Messages number facets (STL), faces (OBJ) and vertices as
 // the file does, from 1, before welding; notes on what was dropped or flipped go to stderr.
+//
+// --compound reads an OBJ's o/g records as separate closed pieces (a convex decomposition, as
+// V-HACD writes it), each validated on its own, so pieces may share faces; it prints the
+// compound's mass properties (the exact sum of the pieces at the density) and its piece count
+// (JSON key "pieces"). Not with --shell or --flip.
 //
 // --gltf OUT.glb writes the mesh as a glTF 2.0 binary: one fixed node, in the file's axes and
 // units, no animation (there is no time here, so there is no --csv time series either).
@@ -26,6 +31,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/recording_options.hpp"
+#include "rigid/collision/compound.hpp"
+#include "rigid/debug/shape_mesh.hpp"
 #include "rigid/io/mesh_reader.hpp"
 #include "rigid/mesh/mass_properties.hpp"
 #include "rigid/mesh/principal_axes.hpp"
@@ -53,6 +60,59 @@ std::string input_triangles(const std::vector<std::size_t>& mesh_triangles, cons
   return out;
 }
 
+// --compound: the pieces' sum. Returns the exit code.
+int print_compound(const std::string& file, const rigid::io::ReadOptions<T>& read, T density, bool reject_degenerate,
+                   bool json, const std::string& gltf) {
+  const std::vector<rigid::MeshPiece<T>> pieces = rigid::io::read_obj_pieces<T>(file, read);
+  rigid::PieceOptions options;
+  options.degenerate = reject_degenerate ? rigid::DegeneratePolicy::reject : rigid::DegeneratePolicy::drop_if_closed;
+  const rigid::Compound<T> compound = rigid::compound_from_pieces(pieces, options);
+  const rigid::Shape<T> shape(compound);
+  if (!gltf.empty()) {
+    rigid::io::Recording rec;
+    rec.add_body("compound " + std::filesystem::path(file).filename().string(), rigid::BodyType::fixed,
+                 rigid::shape_mesh(shape), rigid::Pose<T>{});
+    rigid::examples::write_gltf(rec, gltf);
+  }
+  const rigid::ShapeMassProperties<T> p = rigid::mass_properties(shape, rigid::Density<T>{density});
+  const rigid::Mat3<T>& I = p.properties.I_body();
+  const auto principal = rigid::principal_axes(I);
+  std::size_t vertices = 0, triangles = 0, hulls = 0;
+  for (const auto& c : compound.data->children) {
+    const auto* hull = std::get_if<rigid::ConvexHull<T>>(&c.shape);
+    hulls += hull ? 1 : 0;
+    vertices += hull ? hull->data->vertices.size() : std::get<rigid::Mesh<T>>(c.shape).data->vertices.size();
+    triangles += hull ? hull->data->triangles.size() : std::get<rigid::Mesh<T>>(c.shape).data->triangles.size();
+  }
+  if (json) {
+    nlohmann::json out;
+    out["pieces"] = pieces.size();
+    out["convex_pieces"] = hulls;
+    out["volume"] = p.volume;
+    out["mass"] = p.properties.mass();
+    out["com"] = {p.centre_of_mass.x(), p.centre_of_mass.y(), p.centre_of_mass.z()};
+    out["inertia"] = rows(I);
+    out["principal_moments"] = {principal.moments[0], principal.moments[1], principal.moments[2]};
+    out["principal_axes"] = rows(principal.axes);
+    out["vertices"] = vertices;  // over all pieces, after welding each
+    out["triangles"] = triangles;
+    std::cout << out.dump(2) << '\n';
+    return 0;
+  }
+  std::printf("file:      %s (%zu pieces, %zu convex; %zu vertices, %zu triangles after welding)\n", file.c_str(),
+              pieces.size(), hulls, vertices, triangles);
+  std::printf("model:     compound of solid pieces, density %.12g kg/m^3\n", density);
+  std::printf("pieces:    %zu\n", pieces.size());
+  std::printf("volume:    %.15e m^3\n", p.volume);
+  std::printf("mass:      %.15e kg\n", p.properties.mass());
+  std::printf("com:       [% .15e % .15e % .15e] m\n", p.centre_of_mass.x(), p.centre_of_mass.y(), p.centre_of_mass.z());
+  print_matrix("inertia about the centre of mass, file axes (kg m^2):", I);
+  std::printf("principal moments (ascending, kg m^2): [%.15e %.15e %.15e]\n", principal.moments[0], principal.moments[1],
+              principal.moments[2]);
+  print_matrix("principal axes (columns, a rotation):", principal.axes);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,7 +122,7 @@ int main(int argc, char** argv) {
       "before welding (an STL's vertices are its corners in order: facet f has 3f-2, 3f-1, 3f).\n");
   std::string file;
   T density = 1, weld = 0;
-  bool shell = false, json = false, flip = false;
+  bool shell = false, json = false, flip = false, compound = false;
   std::string degenerate = "drop";
   rigid::examples::RecordingOptions record;
   app.add_option("FILE", file, "mesh file, .obj or .stl")->required();
@@ -81,12 +141,18 @@ int main(int argc, char** argv) {
                  "zero-area triangles: drop (default) leaves them out when the mesh stays closed and "
                  "consistently wound without them, else refuses it naming one; reject refuses any")
       ->check(CLI::IsMember({"drop", "reject"}));
+  app.add_flag("--compound", compound,
+               "OBJ only: each o/g record is a closed piece of its own (a convex decomposition); prints the "
+               "compound's mass properties and piece count. Pieces may share faces")
+      ->excludes("--shell")
+      ->excludes("--flip");
   CLI11_PARSE(app, argc, argv);
 
   try {
     rigid::examples::require_gltf_writable(record.gltf);
     rigid::io::ReadOptions<T> read;
     read.weld_tolerance = weld;
+    if (compound) return print_compound(file, read, density, degenerate == "reject", json, record.gltf);
     const rigid::io::NumberedMesh<T> input = rigid::io::read_mesh_numbered<T>(file, read);
     const rigid::TriangleMesh<T>& mesh = input.mesh;
     if (!record.gltf.empty()) {

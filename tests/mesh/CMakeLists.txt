@@ -68,4 +68,18 @@ if(TARGET rigid::io AND RIGID_BUILD_EXAMPLES)
     MESSAGE "inward orientation.*signed volume -1 .*--flip")
   rigid_inertia_test(NAME "--flip takes an inside-out mesh flipped" ARGS ${data}/cube_inside_out.stl --flip
     CHECKS volume EQUAL 1 signed_volume EQUAL -1 flipped EXISTS 0 com[0] EQUAL 0.5)
+  # Two unit cubes as two `o` objects sharing a face: one mesh is non-manifold, the compound is
+  # the 2x1x1 box (volume 2; at density 3, mass 6 and I = m/12 (2, 5, 5) = (1, 2.5, 2.5)).
+  rigid_inertia_rejects(NAME "pieces sharing a face are refused as one mesh" ARGS ${data}/two_cubes_sharing_a_face.obj
+    MESSAGE "non-manifold")
+  rigid_inertia_test(NAME "--compound sums pieces that share a face" ARGS ${data}/two_cubes_sharing_a_face.obj
+    --compound --density 3
+    CHECKS pieces EQUAL 2 convex_pieces EQUAL 2 volume GREATER 1.999999999999 volume LESS 2.000000000001
+           mass GREATER 5.99999999999 mass LESS 6.00000000001
+           principal_moments[0] GREATER 0.999999999999 principal_moments[0] LESS 1.000000000001
+           principal_moments[2] GREATER 2.499999999999 principal_moments[2] LESS 2.500000000001)
+  rigid_inertia_rejects(NAME "--compound names an open piece" ARGS ${data}/two_cubes_one_open.obj --compound
+    MESSAGE "piece 2 of 2 .'right'.*open")
+  rigid_inertia_rejects(NAME "--compound refuses --shell" ARGS ${data}/two_cubes_sharing_a_face.obj --compound --shell
+    MESSAGE "excludes")
 endif()

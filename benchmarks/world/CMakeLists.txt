@@ -10,3 +10,8 @@ if(TARGET rigid_scenes AND TARGET rigid::collision)
   rigid_add_benchmark(NAME bench_queries SOURCES bench_queries.cpp
                       LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/1000$")
 endif()
+if(TARGET rigid_scenes AND TARGET rigid::collision AND TARGET rigid::io)
+  rigid_add_benchmark(NAME bench_compound SOURCES bench_compound.cpp
+                      LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/0$")
+  target_compile_definitions(bench_compound PRIVATE RIGID_MESH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/mesh/data")
+endif()

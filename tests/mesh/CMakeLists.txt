@@ -78,6 +78,11 @@ if(TARGET rigid::io AND RIGID_BUILD_EXAMPLES)
            mass GREATER 5.99999999999 mass LESS 6.00000000001
            principal_moments[0] GREATER 0.999999999999 principal_moments[0] LESS 1.000000000001
            principal_moments[2] GREATER 2.499999999999 principal_moments[2] LESS 2.500000000001)
+  # Bullet's V-HACD duck (data/README.md): 5 convex pieces that share no face, so read as one
+  # mesh it has the same volume, 1.2537402086 m^3 (measured by this example without --compound);
+  # the hull of the original mesh, duck_hull.obj, encloses 1.5206.
+  rigid_inertia_test(NAME "--compound reads the V-HACD duck" ARGS ${data}/duck_vhacd.obj --compound
+    CHECKS pieces EQUAL 5 convex_pieces EQUAL 5 volume GREATER 1.2537 volume LESS 1.2538)
   rigid_inertia_rejects(NAME "--compound names an open piece" ARGS ${data}/two_cubes_one_open.obj --compound
     MESSAGE "piece 2 of 2 .'right'.*open")
   rigid_inertia_rejects(NAME "--compound refuses --shell" ARGS ${data}/two_cubes_sharing_a_face.obj --compound --shell

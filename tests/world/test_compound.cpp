@@ -1,10 +1,16 @@
-// Compound bodies in the world: a table of five boxes stands on the ground without drift, and
-// two cubes side by side behave like the 2x1x1 box they make.
+// Compound bodies in the world: a table of five boxes stands on the ground without drift, two
+// cubes side by side behave like the 2x1x1 box they make, and Bullet's V-HACD duck comes to rest
+// like its single hull.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+#include <numbers>
+#include <string>
 
 #include "rigid/collision/compound.hpp"
+#include "rigid/io/obj_reader.hpp"
 #include "rigid/world/collision_world.hpp"
 
 using namespace rigid;
@@ -14,6 +20,15 @@ namespace {
 
 CompoundChild<T> box_at(const Vec3<T>& sides, const Vec3<T>& centre) {
   return CompoundChild<T>{Box<T>(sides), Pose<T>{centre, Mat3<T>::Identity()}, ""};
+}
+
+// Bullet's V-HACD duck (5 hull pieces) and the convex hull of the original duck mesh (data/README.md).
+Compound<T> duck_pieces() {
+  return compound_from_pieces(io::read_obj_pieces<T>(std::string(RIGID_MESH_DATA_DIR) + "/duck_vhacd.obj"));
+}
+Shape<T> duck_hull() {
+  const TriangleMesh<T> m = io::read_obj<T>(std::string(RIGID_MESH_DATA_DIR) + "/duck_hull.obj");
+  return ConvexHull<T>(std::make_shared<const ConvexHullData<T>>(ConvexHullData<T>{m.vertices, m.triangles}));
 }
 
 // A table 1.0 x 0.6 m, 0.76 m tall: a 4 cm top on four 4 x 4 cm legs 0.72 m long, legs 2 cm
@@ -97,4 +112,42 @@ TEST_CASE("a compound body takes its mass from its children and its frame at the
   CHECK(w.mass_properties(id).mass() == Approx(1000.0).epsilon(1e-15));  // 1 m^3 at 1000 kg/m^3
   const auto& s = std::get<Compound<T>>(*w.shape(id));
   CHECK(s.data->children[0].pose.position.norm() == 0);
+}
+
+TEST_CASE("the V-HACD duck comes to rest on the ground like its single hull") {
+  // Both ducks (y up in the file, turned to z up) dropped with the lowest point 5 cm above the
+  // ground, 0.05 rad off upright about x. After 4 s at h = 1/240 both are at rest (below 1e-3 m/s
+  // and 1e-2 rad/s, or asleep; measured 0 for both: asleep) and upright alike, their up axes
+  // within 0.01 rad of each other (measured 9.4e-4 rad), each with its lowest point on the ground
+  // to 1 mm. (Their centres of mass differ, 0.594 against 0.633 m up: the hull encloses 21 %
+  // more volume than the decomposition, over the duck's concave neck and tail.)
+  const Mat3<T> R = so3_exp<T>(Vec3<T>(std::numbers::pi / 2 + 0.05, 0, 0));
+  struct Rest {
+    Pose<T> pose;
+    T speed, spin, lowest;
+  };
+  auto drop = [&](const Shape<T>& shape) {
+    CollisionWorld<T> w;
+    w.add_body(fixed_body(HalfSpace<T>{}));
+    BodyDesc<T> d = dynamic_body(shape, Density<T>{100.0});
+    const Vec3<T> low = R * support(*d.shape, Vec3<T>(-(R.transpose() * Vec3<T>::UnitZ())));
+    const BodyId id = w.add_body(d.at({0, 0, 0.05 - low.z()}).oriented(R));
+    for (int i = 0; i < 4 * 240; ++i) w.step(1.0 / 240);
+    const Pose<T> p = w.pose(id);
+    const T lowest = p.to_world(support(*w.shape(id), Vec3<T>(-(p.rotation.transpose() * Vec3<T>::UnitZ())))).z();
+    return Rest{p, w.velocity(id).norm(), w.angular_velocity(id).norm(), lowest};
+  };
+  const Rest pieces = drop(duck_pieces()), hull = drop(duck_hull());
+  const T up_angle = std::acos(std::clamp(pieces.pose.rotation.col(1).dot(hull.pose.rotation.col(1)), T(-1), T(1)));
+  INFO("pieces: com z " << pieces.pose.position.z() << ", speed " << pieces.speed << ", spin " << pieces.spin
+                        << "; hull: com z " << hull.pose.position.z() << ", speed " << hull.speed << ", spin "
+                        << hull.spin << "; up axes " << up_angle << " rad apart; lowest points " << pieces.lowest
+                        << ", " << hull.lowest << " m");
+  CHECK(pieces.speed < 1e-3);
+  CHECK(pieces.spin < 1e-2);
+  CHECK(hull.speed < 1e-3);
+  CHECK(hull.spin < 1e-2);
+  CHECK(up_angle < 0.01);
+  CHECK(std::abs(pieces.lowest) < 1e-3);
+  CHECK(std::abs(hull.lowest) < 1e-3);
 }

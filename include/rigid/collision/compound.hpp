@@ -20,6 +20,7 @@
 #include "rigid/mesh/numbering.hpp"
 #include "rigid/mesh/operations.hpp"
 #include "rigid/mesh/principal_axes.hpp"
+#include "rigid/mesh/principal_body.hpp"
 #include "rigid/mesh/validation.hpp"
 
 namespace rigid {
@@ -84,12 +85,7 @@ struct PrincipalCompound {
   ShapeMassProperties<T> shape_frame;  ///< the same properties in the shape's axes
 
   /// x = com_shape, R = R_shape_body: the body sits exactly where the given compound was.
-  [[nodiscard]] MatrixState<T> state_at_shape_pose() const {
-    MatrixState<T> s;
-    s.x_world = com_shape;
-    s.orientation = R_shape_body;
-    return s;
-  }
+  [[nodiscard]] MatrixState<T> state_at_shape_pose() const { return detail::state_at_rest(com_shape, R_shape_body); }
 };
 
 /// The compound's exact mass properties at density rho (mass.hpp), diagonalised

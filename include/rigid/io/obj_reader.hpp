@@ -196,6 +196,20 @@ std::vector<MeshPiece<T>> pieces_from_tinyobj(const tinyobj::ObjReader& reader, 
   return config;
 }
 
+// The file parsed twice: triangulated, and as its polygons (for the face numbers).
+inline void parse_file(const std::filesystem::path& path, tinyobj::ObjReader& reader, tinyobj::ObjReader& polygons) {
+  if (!std::filesystem::is_regular_file(path))
+    throw ReadError(rigid::detail::concat("cannot open mesh file '", path.string(), "'"));
+  reader.ParseFromFile(path.string(), obj_config());
+  if (reader.Valid()) polygons.ParseFromFile(path.string(), obj_config(false));
+}
+
+// The same for text in memory (materials are not looked up).
+inline void parse_text(const std::string& text, tinyobj::ObjReader& reader, tinyobj::ObjReader& polygons) {
+  reader.ParseFromString(text, "", obj_config());
+  if (reader.Valid()) polygons.ParseFromString(text, "", obj_config(false));
+}
+
 }  // namespace detail
 
 /// The mesh in an OBJ file, with the file's numbering (faces and 'v' lines from 1); throws
@@ -203,11 +217,8 @@ std::vector<MeshPiece<T>> pieces_from_tinyobj(const tinyobj::ObjReader& reader, 
 template <Scalar T>
 [[nodiscard]] NumberedMesh<T> read_obj_numbered(const std::filesystem::path& path, const ReadOptions<T>& options = {}) {
   require_valid(options);
-  if (!std::filesystem::is_regular_file(path))
-    throw ReadError(rigid::detail::concat("cannot open mesh file '", path.string(), "'"));
   tinyobj::ObjReader reader, polygons;
-  reader.ParseFromFile(path.string(), detail::obj_config());
-  if (reader.Valid()) polygons.ParseFromFile(path.string(), detail::obj_config(false));
+  detail::parse_file(path, reader, polygons);
   return detail::from_tinyobj<T>(reader, polygons, path.string(), options);
 }
 
@@ -221,11 +232,8 @@ template <Scalar T>
 [[nodiscard]] std::vector<MeshPiece<T>> read_obj_pieces(const std::filesystem::path& path,
                                                         const ReadOptions<T>& options = {}) {
   require_valid(options);
-  if (!std::filesystem::is_regular_file(path))
-    throw ReadError(rigid::detail::concat("cannot open mesh file '", path.string(), "'"));
   tinyobj::ObjReader reader, polygons;
-  reader.ParseFromFile(path.string(), detail::obj_config());
-  if (reader.Valid()) polygons.ParseFromFile(path.string(), detail::obj_config(false));
+  detail::parse_file(path, reader, polygons);
   return detail::pieces_from_tinyobj<T>(reader, polygons, path.string(), options);
 }
 
@@ -235,8 +243,7 @@ template <Scalar T>
                                                          std::string_view name = "<memory>") {
   require_valid(options);
   tinyobj::ObjReader reader, polygons;
-  reader.ParseFromString(text, "", detail::obj_config());
-  if (reader.Valid()) polygons.ParseFromString(text, "", detail::obj_config(false));
+  detail::parse_text(text, reader, polygons);
   return detail::pieces_from_tinyobj<T>(reader, polygons, name, options);
 }
 
@@ -253,8 +260,7 @@ template <Scalar T>
                                                  std::string_view name = "<memory>") {
   require_valid(options);
   tinyobj::ObjReader reader, polygons;
-  reader.ParseFromString(text, "", detail::obj_config());
-  if (reader.Valid()) polygons.ParseFromString(text, "", detail::obj_config(false));
+  detail::parse_text(text, reader, polygons);
   return detail::from_tinyobj<T>(reader, polygons, name, options);
 }
 

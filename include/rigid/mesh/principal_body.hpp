@@ -15,6 +15,19 @@
 
 namespace rigid {
 
+namespace detail {
+
+// A body at rest with its centre of mass at x_world and orientation R_wb.
+template <Scalar T>
+[[nodiscard]] MatrixState<T> state_at_rest(const Vec3<T>& x_world, const Mat3<T>& R_wb) {
+  MatrixState<T> s;
+  s.x_world = x_world;
+  s.orientation = R_wb;
+  return s;
+}
+
+}  // namespace detail
+
 /// A mesh body in its principal frame, with the pose that puts it back where the file had it.
 template <Scalar T>
 struct PrincipalBody {
@@ -25,12 +38,7 @@ struct PrincipalBody {
   MeshMassProperties<T> file_frame;    ///< the same properties in the original axes
 
   /// x = com_file, R = R_file_body: the body sits exactly where the original mesh was, at rest.
-  [[nodiscard]] MatrixState<T> state_at_file_pose() const {
-    MatrixState<T> s;
-    s.x_world = com_file;
-    s.orientation = R_file_body;
-    return s;
-  }
+  [[nodiscard]] MatrixState<T> state_at_file_pose() const { return detail::state_at_rest(com_file, R_file_body); }
 };
 
 /// Validates and integrates (mesh_mass_properties), diagonalises (principal_axes) and moves

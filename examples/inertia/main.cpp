@@ -20,6 +20,7 @@
 //
 // --gltf OUT.glb writes the mesh as a glTF 2.0 binary: one fixed node, in the file's axes and
 // units, no animation (there is no time here, so there is no --csv time series either).
+#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -63,6 +64,10 @@ std::string input_triangles(const std::vector<std::size_t>& mesh_triangles, cons
 // --compound: the pieces' sum. Returns the exit code.
 int print_compound(const std::string& file, const rigid::io::ReadOptions<T>& read, T density, bool reject_degenerate,
                    bool json, const std::string& gltf) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".obj")  // STL has no records to tell pieces apart
+    throw rigid::InvalidArgument("--compound needs an OBJ file (its o/g records are the pieces), got '" + file + "'");
   const std::vector<rigid::MeshPiece<T>> pieces = rigid::io::read_obj_pieces<T>(file, read);
   rigid::PieceOptions options;
   options.degenerate = reject_degenerate ? rigid::DegeneratePolicy::reject : rigid::DegeneratePolicy::drop_if_closed;

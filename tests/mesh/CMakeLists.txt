@@ -85,6 +85,8 @@ if(TARGET rigid::io AND RIGID_BUILD_EXAMPLES)
     CHECKS pieces EQUAL 5 convex_pieces EQUAL 5 volume GREATER 1.2537 volume LESS 1.2538)
   rigid_inertia_rejects(NAME "--compound names an open piece" ARGS ${data}/two_cubes_one_open.obj --compound
     MESSAGE "piece 2 of 2 .'right'.*open")
+  rigid_inertia_rejects(NAME "--compound refuses an STL file" ARGS ${data}/cube_inside_out.stl --compound
+    MESSAGE "--compound needs an OBJ file")
   rigid_inertia_rejects(NAME "--compound refuses --shell" ARGS ${data}/two_cubes_sharing_a_face.obj --compound --shell
     MESSAGE "excludes")
 endif()

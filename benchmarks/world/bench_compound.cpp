@@ -3,11 +3,16 @@
 // vertices, duck_hull.obj), 18 of each in two layers of 3 x 3 dropped onto the ground, so they
 // land on the ground and on each other. Sleeping is off, so every step tests every contact.
 //
-//   duck/pieces/S   one step of the decomposed ducks, after S steps at h = 1/240 (0: falling;
-//                   240: landed, in contact with the ground and each other)
+//   duck/pieces/S   one step of the decomposed ducks; timing starts after S untimed steps at
+//                   h = 1/240 (0: at the drop; 240: landed, touching the ground and each other)
+//                   and runs on for as many steps as Google Benchmark takes, so both mostly time
+//                   the landed pile
 //   duck/hull/S     the same with the single hulls
 //
-// The target: pieces at most 2x the hull's ms/step.
+// The target: pieces at most 2x the hull's ms/step. Measured (CPU time, medians of 3
+// and of 5 repetitions, load average 3.5 to 5 on 2 cores): pieces 0.34 to 0.38 ms, hull 0.42 to
+// 0.44 ms per step, about 108 and 570 contacts at the end: against the ground every vertex of a hull below it is a contact, and the single
+// hull has 538 vertices where the five pieces have 208 in all.
 //   bench_compound --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <set>
 #include <string>
 
 #include "rigid/collision/compound.hpp"
@@ -70,6 +71,15 @@ TEST_CASE("a table of five boxes dropped 3 mm stands on the ground without drift
     CHECK(tilt(end.rotation) < 1e-4);
     CHECK(std::abs(tilt(end.rotation) - tilt(settled.rotation)) < 1e-4);
     CHECK(std::abs(end.position.z() - props.centre_of_mass.z()) < 1e-3);
+    // Standing on four legs: each leg's four bottom corners on the ground, keyed by leg and corner,
+    // so no two of the table's contacts share a key (the persistent manifold matches by it).
+    std::set<std::uint32_t> keys;
+    for (const Contact<T>& c : w.contacts()) keys.insert(c.feature);
+    if (!sleeping) {
+      CHECK(w.contacts().size() == 16);
+      CHECK(keys.size() == w.contacts().size());
+      CHECK(keys.count(0) == 0);
+    }
   }
 }
 

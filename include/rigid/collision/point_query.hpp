@@ -19,6 +19,9 @@
 ///               4 pi, 1 inside a closed outward mesh and 0 outside, robust to cracks and
 ///               round-off; Jacobson, Kavan, Sorkine-Hornung 2013). For an open mesh the sign
 ///               is that of a winding number above one half. O(triangles).
+///   Compound    the nearest child's answer (children do not overlap): outside, the distance to
+///               the union; inside a child, the depth below that child's own surface, a face it
+///               shares with another child included
 ///
 /// The normal is where the distance grows fastest: (p - q) / |p - q| outside, its opposite
 /// inside. On the surface itself (distance 0) it is the face's normal; at the very centre of a
@@ -192,6 +195,15 @@ template <Scalar T>
           return {Vec3<T>(p - d * s.normal), s.normal, d};
         } else if constexpr (std::is_same_v<S, ConvexHull<T>>) {
           return hull(*s.data, p);
+        } else if constexpr (std::is_same_v<S, Compound<T>>) {
+          // The nearest child: outside, the distance to the union; inside a child, the depth
+          // below that child's own surface (a face two children share counts as surface).
+          Local<T> best{Vec3<T>::Zero(), Vec3<T>::UnitZ(), std::numeric_limits<T>::infinity()};
+          for (const CompoundChild<T>& c : s.data->children) {
+            const Local<T> r = local(c.shape, c.pose.to_body(p));
+            if (r.distance < best.distance) best = {c.pose.to_world(r.point), Vec3<T>(c.pose.rotation * r.normal), r.distance};
+          }
+          return best;
         } else {
           static_assert(std::is_same_v<S, Mesh<T>>, "closest_point: a shape kind without its closed form");
           return mesh(*s.data, p);

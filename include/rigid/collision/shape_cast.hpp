@@ -12,6 +12,9 @@
 /// narrow phase, whose normal then is the penetration direction (from target to query). A
 /// shape wholly inside a non-convex mesh, which FCL's triangles do not see, is found by the
 /// winding number at its origin (point_query.hpp) and overlaps by minus its gap to the surface.
+/// A compound, as query or target, is its children's: the separation of the nearest pair of
+/// children (with no separating plane: a union of convex pieces is not convex), and the first
+/// of the children's sweeps.
 ///
 /// The sweep: conservative advancement along the translation (Mirtich 1996, as in
 /// time_of_impact.hpp, restricted to a pure translation u, |u| = 1). Separated by d with the
@@ -34,6 +37,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -154,6 +158,28 @@ template <Scalar T>
 template <Scalar T>
 [[nodiscard]] ShapeGap<T> shape_gap(const Collider<T>& query, const Pose<T>& query_pose, const Shape<T>& target,
                                     const Pose<T>& target_pose) {
+  // A compound, as query or target: the nearest pair of children. The union of convex pieces
+  // has no separating plane.
+  if (const auto* c = std::get_if<Compound<T>>(&target)) {
+    ShapeGap<T> best;
+    best.separation = std::numeric_limits<T>::infinity();
+    for (const CompoundChild<T>& child : c->data->children) {
+      const ShapeGap<T> g = shape_gap(query, query_pose, child.shape, child.pose.moved_by(target_pose));
+      if (g.separation < best.separation) best = g;
+    }
+    best.separating_plane = false;
+    return best;
+  }
+  if (query.compound()) {
+    ShapeGap<T> best;
+    best.separation = std::numeric_limits<T>::infinity();
+    for (const auto& child : query.children()) {
+      const ShapeGap<T> g = shape_gap(child.collider, child.pose.moved_by(query_pose), target, target_pose);
+      if (g.separation < best.separation) best = g;
+    }
+    best.separating_plane = false;
+    return best;
+  }
   ShapeGap<T> g;
   if (const auto* h = std::get_if<HalfSpace<T>>(&target)) {
     const WorldPlane<T> plane = world_plane(*h, target_pose);
@@ -228,6 +254,26 @@ template <Scalar T>
                                                             const Vec3<T>& direction, T max_distance,
                                                             const Shape<T>& target, const Pose<T>& target_pose,
                                                             const ShapeCastOptions<T>& options = {}) {
+  // A compound, as target or query: the first of its children's sweeps (each child convex, or
+  // a mesh with its own rule), each cast only as far as the nearest hit so far.
+  if (const auto* c = std::get_if<Compound<T>>(&target)) {
+    std::optional<ShapeCastContact<T>> best;
+    for (const CompoundChild<T>& child : c->data->children) {
+      const auto hit = shape_cast(query, start, direction, best ? best->distance : max_distance, child.shape,
+                                  child.pose.moved_by(target_pose), options);
+      if (hit && (!best || hit->distance < best->distance)) best = hit;
+    }
+    return best;
+  }
+  if (query.compound()) {
+    std::optional<ShapeCastContact<T>> best;
+    for (const auto& child : query.children()) {
+      const auto hit = shape_cast(child.collider, child.pose.moved_by(start), direction,
+                                  best ? best->distance : max_distance, target, target_pose, options);
+      if (hit && (!best || hit->distance < best->distance)) best = hit;
+    }
+    return best;
+  }
   // Not scaled by max_distance: a closest-hit query shortens it, and must stop where a loop
   // over every body would.
   const T tol = detail::cast::tolerance_for(options, start.position.norm() + target_pose.position.norm());

@@ -49,7 +49,7 @@ struct BodyRecord {
   Material<T> material{};         ///< its surface
   bool half_space = false;        ///< an unbounded shape: tested against every box, never in the tree
   T radius = 0;                   ///< a sphere's radius, 0 for other shapes
-  bool mesh = false;              ///< a triangle mesh (possibly non-convex)
+  bool mesh = false;              ///< a triangle mesh (possibly non-convex), or a compound with one
   bool bullet = false;            ///< BodyDesc::bullet: swept every step
   T thickness = 0;                ///< the shape's inner radius (shapes.hpp; 0 for a mesh or no shape)
   T outer_radius = 0;             ///< the shape's bounding radius about the centre of mass (m)

@@ -11,6 +11,7 @@
 #include "rigid/debug/shape_mesh.hpp"
 #include "rigid/io/obj_reader.hpp"
 #include "rigid/mesh/mass_properties.hpp"
+#include "l_prism.hpp"
 #include "test_helpers.hpp"
 
 using namespace rigid;
@@ -84,20 +85,7 @@ TEST_CASE("an L of three cubes matches its single polyhedron and the hand sums")
   CHECK((p.properties.I_body() - hand).cwiseAbs().maxCoeff() <= 1e-14);
 
   // Independently: the L-shaped prism as one closed mesh through the polyhedral integrals.
-  TriangleMesh<T> prism;
-  const std::array<std::array<T, 2>, 6> outline{{{-0.5, -0.5}, {1.5, -0.5}, {1.5, 0.5}, {0.5, 0.5}, {0.5, 1.5}, {-0.5, 1.5}}};
-  for (T z : {-0.5, 0.5})
-    for (const auto& q : outline) prism.vertices.emplace_back(q[0], q[1], z);
-  const std::array<std::array<std::uint32_t, 3>, 4> cap{{{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {3, 4, 5}}};
-  for (const auto& t : cap) {
-    prism.triangles.push_back({t[0], t[2], t[1]});              // bottom, facing -z
-    prism.triangles.push_back({t[0] + 6, t[1] + 6, t[2] + 6});  // top, facing +z
-  }
-  for (std::uint32_t i = 0; i < 6; ++i) {
-    const std::uint32_t j = (i + 1) % 6;
-    prism.triangles.push_back({i, j, j + 6});
-    prism.triangles.push_back({i, j + 6, i + 6});
-  }
+  const TriangleMesh<T> prism = testing::l_prism<T>();
   const MeshMassProperties<T> m = mesh_mass_properties(prism);
   CHECK(m.volume == Approx(3.0).epsilon(1e-14));
   CHECK((m.com - p.centre_of_mass).norm() <= 1e-14);

@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <vector>
 
+#include "l_prism.hpp"
 #include "query_scene.hpp"
 #include "rigid/world/queries.hpp"
 
@@ -446,6 +448,30 @@ TEST_CASE("cast_shape and overlap: a non-convex mesh is met by its surface, not 
   CHECK(overlap(w, Sphere<double>(0.3), at({0, 0, 0})).empty());
   CHECK(overlap(w, Box<double>(0.6, 0.6, 0.6), at({0, 0, 0})).empty());
   CHECK(overlap(w, Box<double>(0.2, 0.2, 0.2), at({0, -2, 0})) == std::vector<BodyId>{torus});
+}
+
+TEST_CASE("cast_shape: a box and a capsule gliding down onto a non-convex mesh meet it at a grazing angle", "[query]") {
+  // The L-shaped prism (l_prism.hpp: top face z = 0.5 over the L, not convex), fixed. A shape
+  // whose lowest point is 5 cm above that face, moving along (cos 3 deg, 0, -sin 3 deg), meets
+  // it after 0.05 / sin 3 deg = 0.9554 m, over the L's arm (its centre then at x = 0.75). Steps
+  // of the mesh's gap alone shrink the gap by only sin 3 deg of itself each (64 of them leave
+  // 3 % of it): each triangle's separating plane lands on the contact instead.
+  W w(no_gravity());
+  const BodyId prism = w.add_body(fixed_body(Mesh<double>(testing::l_prism<double>())));
+  const double angle = 3.0 * std::numbers::pi / 180.0;
+  const V u(std::cos(angle), 0, -std::sin(angle));
+  const double expected = 0.05 / std::sin(angle);
+  for (const Shape<double>& shape : {Shape<double>(Box<double>(0.2, 0.2, 0.2)), Shape<double>(Capsule<double>(0.1, 0.2))}) {
+    const double lowest = std::holds_alternative<Box<double>>(shape) ? 0.1 : 0.2;  // centre to lowest point
+    const auto hit = cast_shape(w, shape, at({-0.2, 0, 0.5 + lowest + 0.05}), u, 5.0);
+    REQUIRE(hit);
+    CHECK(hit->body == prism);
+    CHECK(hit->distance == Approx(expected).margin(1e-6));
+    CHECK(hit->normal_world.z() == Approx(1.0).margin(1e-6));
+    CHECK(hit->point_world.z() == Approx(0.5).margin(1e-6));
+    // 1 cm higher and moving level, it glides over the face and past the L without touching.
+    CHECK_FALSE(cast_shape(w, shape, at({-0.2, 0, 0.5 + lowest + 0.01}), V::UnitX(), 5.0));
+  }
 }
 
 TEST_CASE("cast_shape: the tree's first hit and every hit are brute force's", "[query]") {

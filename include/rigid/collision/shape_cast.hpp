@@ -24,9 +24,11 @@
 /// lower bound of the contact distance, so the sweep never passes through a body; it stops when
 /// the separation is within the tolerance, and reports that distance. A target that is not
 /// convex (a mesh) has no separating plane, so its steps are d (no point moves faster than 1
-/// per metre), except for a query sphere, which is swept over each of the mesh's triangles
-/// (convex each) and meets the first. For a sphere falling onto a plane or a face it lands in
-/// one step; grazing approaches converge in a few. When -u . n <= 0 the query shape moves away from the plane and
+/// per metre), except when the query starts apart from it: then the query shape is swept over
+/// each of the mesh's triangles (convex each: a sphere by the triangle's exact closest point,
+/// any other shape by GJK's distance to the triangle) and meets the first. For a sphere falling
+/// onto a plane or a face it lands in one step; grazing approaches converge in a few. When
+/// -u . n <= 0 the query shape moves away from the plane and
 /// can never reach a convex target: a miss.
 ///
 /// A query shape that starts within the tolerance of the target (touching or overlapping) hits
@@ -42,6 +44,8 @@
 #include <optional>
 #include <utility>
 #include <vector>
+
+#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
 
 #include "rigid/collision/narrow_phase.hpp"
 #include "rigid/collision/point_query.hpp"
@@ -145,6 +149,77 @@ template <Scalar T>
       const T rate = -u.dot(v / len);
       if (!(rate > T(0))) break;  // leaving the triangle's separating plane
       t += (len - r) / rate;
+      if (t > reach) break;
+    }
+  }
+  return best;
+}
+
+// The distance from a convex query shape at tf to the triangle (a, b, c) (world), by GJK
+// (libccd, as everywhere in rigid), with the nearest points on each; false if they intersect.
+template <Scalar T>
+[[nodiscard]] bool triangle_gap(const Collider<T>& query, const fcl::Transform3d& tf, const fcl::Vector3d& a,
+                                const fcl::Vector3d& b, const fcl::Vector3d& c, double& d, fcl::Vector3d& on_query,
+                                fcl::Vector3d& on_triangle) {
+  static const fcl::detail::GJKSolver_libccd<double> solver;
+  const fcl::CollisionGeometryd* g = query.geometry().get();
+  const auto gap = [&](const auto& shape) { return solver.shapeTriangleDistance(shape, tf, a, b, c, &d, &on_query, &on_triangle); };
+  switch (query.kind()) {
+    case ShapeKind::sphere: return gap(*static_cast<const fcl::Sphered*>(g));
+    case ShapeKind::box: return gap(*static_cast<const fcl::Boxd*>(g));
+    case ShapeKind::capsule: return gap(*static_cast<const fcl::Capsuled*>(g));
+    case ShapeKind::cylinder: return gap(*static_cast<const fcl::Cylinderd*>(g));
+    case ShapeKind::convex_hull: return gap(*static_cast<const fcl::Convexd*>(g));
+    case ShapeKind::mesh:
+      if (!query.convex()) throw InvalidArgument("shape cast: a query mesh must be convex");
+      return gap(*static_cast<const fcl::Convexd*>(g));
+    default: throw InvalidArgument("shape cast: the query shape must be bounded and not a compound here");
+  }
+}
+
+// A convex query shape swept from `start` along u over each triangle of a mesh that is not
+// convex (at target_pose), as sphere_on_triangles does for a sphere: conservative advancement
+// with each triangle's separating plane (the pair's nearest points) lands on its first contact
+// at the rate the gap closes, where steps of the mesh's gap alone crawl at a grazing angle; the
+// mesh's contact is the first of theirs. Triangles whose box the swept box misses are skipped.
+// The normal is the last one taken while the gap was clear (GJK's nearest points lose their
+// direction at touching).
+template <Scalar T>
+[[nodiscard]] std::optional<ShapeCastContact<T>> shape_on_triangles(const Collider<T>& query, const Pose<T>& start,
+                                                                    const Vec3<T>& u, T max_distance,
+                                                                    const TriangleMesh<T>& m, const Pose<T>& target_pose,
+                                                                    T tol, int max_iterations) {
+  const Aabb<T> b0 = world_aabb(query.shape(), start, tol);
+  const Aabb<T> b1 = world_aabb(query.shape(), Pose<T>{Vec3<T>(start.position + max_distance * u), start.rotation}, tol);
+  const Vec3<T> lo = b0.lo.cwiseMin(b1.lo), hi = b0.hi.cwiseMax(b1.hi);
+  std::optional<ShapeCastContact<T>> best;
+  T reach = max_distance;
+  for (const auto& tri : m.triangles) {
+    const Vec3<T> a = target_pose.to_world(m.vertices[tri[0]]);
+    const Vec3<T> b = target_pose.to_world(m.vertices[tri[1]]);
+    const Vec3<T> c = target_pose.to_world(m.vertices[tri[2]]);
+    if ((a.cwiseMax(b).cwiseMax(c).array() < lo.array()).any() || (a.cwiseMin(b).cwiseMin(c).array() > hi.array()).any())
+      continue;
+    const fcl::Vector3d fa = to_fcl(a), fb = to_fcl(b), fc = to_fcl(c);
+    const Vec3<T> face = (b - a).cross(c - a);
+    Vec3<T> n = face.norm() > T(0) ? Vec3<T>(face.normalized()) : Vec3<T>::UnitZ();
+    Vec3<T> point = a;
+    T t = 0;
+    for (int it = 0; it < max_iterations; ++it) {
+      double d = 0;
+      fcl::Vector3d on_query, on_triangle;
+      const Pose<T> at{Vec3<T>(start.position + t * u), start.rotation};
+      const bool apart = triangle_gap(query, to_fcl(at), fa, fb, fc, d, on_query, on_triangle);
+      const fcl::Vector3d gap = on_query - on_triangle;
+      if (!apart || !(T(d) > tol) || !(gap.norm() > 0.0)) {
+        if (t < reach) best = ShapeCastContact<T>{t, point, n}, reach = t;
+        break;
+      }
+      n = (gap / gap.norm()).cast<T>();
+      point = on_triangle.cast<T>();
+      const T rate = -u.dot(n);
+      if (!(rate > T(0))) break;  // leaving the triangle's separating plane
+      t += T(d) / rate;
       if (t > reach) break;
     }
   }
@@ -299,14 +374,17 @@ template <Scalar T>
     if (t == T(0) && !g.separating_plane) {
       const auto* sphere = std::get_if<Sphere<T>>(&query.shape());
       const auto* mesh = std::get_if<Mesh<T>>(&target);
+      // Apart at the start from a mesh that is not convex: the sweep is the first of the
+      // triangles' sweeps (each triangle convex).
       if (sphere && mesh) {
-        // Apart at the start: the sweep is the first of the triangles' sweeps, exactly.
         const auto c = detail::cast::sphere_on_triangles(sphere->radius, target_pose.to_body(start.position),
                                                          Vec3<T>(target_pose.rotation.transpose() * direction),
                                                          max_distance, *mesh->data, tol, options.max_iterations);
         if (!c) return std::nullopt;
         return ShapeCastContact<T>{c->distance, target_pose.to_world(c->point_world), target_pose.rotation * c->normal_world};
       }
+      if (mesh) return detail::cast::shape_on_triangles(query, start, direction, max_distance, *mesh->data, target_pose, tol,
+                                                        options.max_iterations);
     }
     const T rate = g.separating_plane ? -direction.dot(g.normal_world) : T(1);
     if (!(rate > T(0))) return std::nullopt;  // leaving the separating plane: never meets it

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 
 #include "rigid/collision/compound.hpp"
 #include "rigid/io/obj_reader.hpp"
 #include "rigid/world/collision_world.hpp"
+#include "l_prism.hpp"
 
 using namespace rigid;
 using T = double;
@@ -160,4 +162,40 @@ TEST_CASE("the V-HACD duck comes to rest on the ground like its single hull") {
   CHECK(up_angle < 0.01);
   CHECK(std::abs(pieces.lowest) < 1e-3);
   CHECK(std::abs(hull.lowest) < 1e-3);
+}
+
+TEST_CASE("a fast compound with a non-convex mesh child meets a thin fixed plate at its exact time") {
+  // The L-shaped prism (l_prism.hpp, lowest face z = -0.5 in its frame) as the one child of a
+  // compound, falling at 50 m/s onto a fixed plate 1 cm thick whose top is 0.5 m below its lowest
+  // face: one step of 1/60 s carries it 0.83 m, past the plate. A mesh child has no separating
+  // distance from FCL's triangles while apart, so its impact is found by sampling, as a mesh
+  // body's: it lands at its exact time and never passes the plate. Resting on it afterwards a
+  // mesh pair has no speculative contact, so between steps it sinks at most g h^2 = 2.7 mm
+  // before its contact lifts it.
+  CollisionWorld<T> w;
+  w.add_body(BodyDesc<T>{.type = BodyType::fixed,
+                         .shape = Shape<T>{Box<T>(4.0, 4.0, 0.01)},
+                         .material = {T(0), T(0)},
+                         .position = Vec3<T>(0, 0, -0.005)});
+  const Compound<T> l = make_compound<T>({CompoundChild<T>{Mesh<T>(testing::l_prism<T>()), Pose<T>{}, "l"}});
+  const BodyId body = w.add_body(BodyDesc<T>{.shape = Shape<T>{l},
+                                             .mass = MassProperties<T>::from_principal(1.0, Vec3<T>(1, 1, 1)),
+                                             .material = {T(0), T(0)},
+                                             .position = Vec3<T>(0, 0, 1.0),
+                                             .velocity = Vec3<T>(0, 0, -50)});
+  std::optional<Impact<T>> impact;
+  T lowest = 1.0;
+  for (int i = 0; i < 6; ++i) {
+    w.step(1.0 / 60);
+    for (const auto& im : w.impacts())
+      if (!impact && im.body == body) impact = im;
+    lowest = std::min(lowest, w.state(body).x_world.z() - 0.5);
+  }
+  REQUIRE(impact);
+  // Falling from 50 m/s through 0.5 m, gravity speeding it: 0.5 = 50 t + g t^2 / 2, so
+  // t = (sqrt(50^2 + 2 g 0.5) - 50) / g = 9.9902 ms; the sampled impact is bisected to 1e-9 of
+  // the step.
+  const T g = 9.81;
+  CHECK(impact->time == Approx((std::sqrt(2500.0 + 2 * g * 0.5) - 50.0) / g).margin(1e-6));
+  CHECK(lowest > -g / 3600.0);
 }

@@ -291,9 +291,9 @@ class FreeFlight {
       const T limit = std::min(horizon, first.time);
       // The detector reports separated surfaces (its margin) exactly for the analytic pairs and
       // by GJK for convex ones; a mesh may be non-convex, and FCL's BVH then reports only
-      // crossing triangles, so a mesh pair is sampled instead (a half-space is analytic).
-      const bool mesh_pair = !o.half_space && (std::holds_alternative<Mesh<T>>(shape) ||
-                                               std::holds_alternative<Mesh<T>>(*o.shape));
+      // crossing triangles, so a mesh pair (a compound with a mesh child too: the records' mesh
+      // flag) is sampled instead (a half-space is analytic).
+      const bool mesh_pair = !o.half_space && (b.mesh || o.mesh);
       const ToiHit hit = mesh_pair ? sample_to_contact(id, other, t, limit, load, mu)
                                    : advance_to_contact(id, other, t, limit, load, mu, rho);
       if (hit.time < first.time) first = hit;

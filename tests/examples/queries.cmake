@@ -12,14 +12,14 @@ set(raycast $<TARGET_FILE:raycast>)
 foreach(shape sphere box)
   rigid_add_example_test(NAME "example: raycast picks a ${shape} on its surface and throws it"
     COMMAND ${raycast} --shape ${shape} --json
-    CHECKS hit EXISTS 0 bodies_on_ray GREATER 0 body EXISTS 0 point_surface_distance LESS 1e-9 point_off_ray LESS 1e-9
+    CHECKS hit IS true bodies_on_ray GREATER 0 body EXISTS 0 point_surface_distance LESS 1e-9 point_off_ray LESS 1e-9
            normal_length GREATER 0.999999999999 normal_length LESS 1.000000000001 normal_dot_ray LESS 0
            distance GREATER 0 distance LESS 4.80 point[2] GREATER 0 normal[0] EXISTS 0
            thrown_along_ray GREATER 0 thrown_speed_end EXISTS 0 state_hash EXISTS 0)
 endforeach()
 rigid_add_example_test(NAME "example: raycast aimed away from the pile hits nothing"
   COMMAND ${raycast} --origin 10,10,5 --target 20,20,6 --settle 10 --json
-  CHECKS hit EXISTS 0 bodies_on_ray EQUAL 0)
+  CHECKS hit IS false bodies_on_ray EQUAL 0)
 rigid_add_example_rejects(NAME "example: raycast rejects a target at the origin"
   COMMAND ${raycast} --origin 1,1,1 --target 1,1,1)
 rigid_add_example_rejects(NAME "example: raycast rejects a negative speed"

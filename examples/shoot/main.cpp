@@ -61,7 +61,8 @@ Outcome run(const Options& opt) {
     settings.exact_toi = false;
   }
   CollisionWorld<double> world(settings);
-  const auto [bullet, plate] = scenes::shoot(world, opt.speed, opt.target_speed, opt.radius, opt.gap, opt.restitution);
+  const auto bodies = scenes::shoot(world, opt.speed, opt.target_speed, opt.radius, opt.gap, opt.restitution);
+  const BodyId bullet = bodies.bullet, plate = bodies.plate;
   const Vec3<double> half_extents(0.005, 0.25, 0.25);
   examples::WorldRecorder recorder(opt.record, world);
   Outcome out;

@@ -32,7 +32,8 @@ struct ShotOutcome {
 // The shoot scene (scenes::shoot: gap 1 m, radius 5 mm), stepped for 6 steps at 1/60 s.
 ShotOutcome shoot(double speed, double target_speed, double restitution, const WorldSettings<double>& settings = {}) {
   CollisionWorld<double> w(settings);
-  const auto [bullet, plate] = scenes::shoot(w, speed, target_speed, 0.005, 1.0, restitution);
+  const auto bodies = scenes::shoot(w, speed, target_speed, 0.005, 1.0, restitution);
+  const BodyId bullet = bodies.bullet, plate = bodies.plate;  // named, not bound: the lambda below captures them
   const double half_thickness = 0.005;
   ShotOutcome out;
   const auto momentum = [&] {

@@ -359,10 +359,12 @@ template <Scalar T>
     at.position = start.position + t * direction;
     const ShapeGap<T> g = shape_gap(query, at, target, target_pose);
     const bool last = it + 1 >= options.max_iterations;
+    // Where GJK's distance is used, a gap this small is within its accuracy: the contact.
+    const T near = T(1e-6) + T(1000) * tol;
     // Out of steps and still clearly apart (steps of the gap alone along a mesh it never
     // meets): a miss, not a contact it has not reached.
-    if (last && g.separation > T(1e-6) + T(1000) * tol) return std::nullopt;
-    if (g.separation <= tol || last) {
+    if (last && g.separation > near) return std::nullopt;
+    const auto contact = [&]() -> ShapeCastContact<T> {
       if (exact || t == T(0)) return ShapeCastContact<T>{t, g.point_world, g.normal_world};
       // GJK's nearest points lose their direction as the gap closes (and at touching have
       // none): the normal and point are taken a little way back, where the gap is clear.
@@ -370,7 +372,8 @@ template <Scalar T>
       at.position = start.position + (t - back) * direction;
       const ShapeGap<T> clear = shape_gap(query, at, target, target_pose);
       return ShapeCastContact<T>{t, clear.point_world, clear.normal_world};
-    }
+    };
+    if (g.separation <= tol || last) return contact();
     if (t == T(0) && !g.separating_plane) {
       const auto* sphere = std::get_if<Sphere<T>>(&query.shape());
       const auto* mesh = std::get_if<Mesh<T>>(&target);
@@ -387,7 +390,12 @@ template <Scalar T>
                                                         options.max_iterations);
     }
     const T rate = g.separating_plane ? -direction.dot(g.normal_world) : T(1);
-    if (!(rate > T(0))) return std::nullopt;  // leaving the separating plane: never meets it
+    if (!(rate > T(0))) {
+      // A normal that turned away within GJK's accuracy of the target is GJK's lost direction
+      // at touching (seen: 1.8e-9 m apart with the normal reversed), not the shape leaving.
+      if (!exact && t > T(0) && g.separation <= near) return contact();
+      return std::nullopt;  // leaving the separating plane: never meets it
+    }
     t += g.separation / rate;
     if (t > max_distance) return std::nullopt;
   }

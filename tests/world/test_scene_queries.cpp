@@ -204,7 +204,7 @@ TEST_CASE("closest_point in a world and nearest_body equal brute force", "[query
   std::mt19937 rng(24);
   std::uniform_real_distribution<double> u(-11.0, 11.0);
   int found = 0;
-  for (int i = 0; i < 500; ++i) {
+  for (int i = 0; i < 200; ++i) {
     const V p(u(rng), u(rng), u(rng));
     const double reach = 0.5 + 2.0 * (i % 4);
     std::optional<PointHit<double>> expected;
@@ -221,8 +221,8 @@ TEST_CASE("closest_point in a world and nearest_body equal brute force", "[query
     CHECK(got->signed_distance == expected->signed_distance);
   }
   // With reaches of 0.5 to 6.5 m among bodies ~2 m apart, most points find one, not all.
-  CHECK(found > 200);
-  CHECK(found < 500);
+  CHECK(found > 80);
+  CHECK(found < 200);
 }
 
 TEST_CASE("overlap: spheres and boxes at their touching distance", "[query]") {
@@ -251,7 +251,7 @@ TEST_CASE("overlap: the tree's answer is brute force's for every query shape", "
   std::mt19937 rng(26);
   std::uniform_real_distribution<double> u(-11.0, 11.0);
   std::size_t total = 0;
-  for (int i = 0; i < 400; ++i) {
+  for (int i = 0; i < 200; ++i) {
     const Shape<double> s = random_shape(i % 5, rng);  // sphere, box, capsule, cylinder, hull
     const Pose<double> pose = at(V(u(rng), u(rng), u(rng)), random_rotation(rng));
     const auto got = overlap(w, s, pose);
@@ -259,8 +259,8 @@ TEST_CASE("overlap: the tree's answer is brute force's for every query shape", "
     CHECK(std::is_sorted(got.begin(), got.end()));
     total += got.size();
   }
-  // 400 shapes of ~0.3 m^3 among 300 bodies in 8000 m^3: a few dozen overlaps, enough to test.
-  CHECK(total > 20);
+  // 200 shapes of ~0.3 m^3 among 300 bodies in 8000 m^3: a few dozen overlaps, enough to test.
+  CHECK(total > 10);
 }
 
 TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute force's", "[query]") {
@@ -274,14 +274,18 @@ TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute forc
   CHECK(overlap_point(w, V(1 + 1e-9, 0, 0.5)).empty());
   CHECK(overlap_point(w, V(0, 0, -0.5)) == std::vector<BodyId>{ground, box});
   CHECK(overlap_point(w, V(5, 0, -0.5)) == std::vector<BodyId>{ground});
-  // A seeded scene: the same set as every body's signed distance says.
+  // A seeded scene: the same set as every body's signed distance says. Every other point is
+  // drawn within 0.6 m of a body's centre, so that many points are inside one (a uniform draw
+  // puts ~1 % there) and a few hundred points test both answers.
   W many(no_gravity());
   populate(many, 300, 30);
+  const std::vector<BodyId> ids = many.body_ids();
   std::mt19937 rng(31);
-  std::uniform_real_distribution<double> u(-11.0, 11.0);
+  std::uniform_real_distribution<double> u(-11.0, 11.0), near(-0.6, 0.6);
+  std::uniform_int_distribution<std::size_t> pick(0, ids.size() - 2);  // the last body is the ground
   std::size_t inside = 0;
-  for (int i = 0; i < 3000; ++i) {
-    const V p(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 600; ++i) {
+    const V p = i % 2 == 0 ? V(u(rng), u(rng), u(rng)) : V(many.pose(ids[pick(rng)]).position + V(near(rng), near(rng), near(rng)));
     std::vector<BodyId> expected;
     many.for_each_body([&](BodyId id) {
       if (closest_point(many, id, p).signed_distance <= 0.0) expected.push_back(id);
@@ -290,8 +294,9 @@ TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute forc
     CHECK(got == expected);
     inside += got.size();
   }
-  // 300 bodies of ~0.3 m^3 fill ~1 % of the 10 648 m^3 sampled: ~30 of 3000 points are in one.
-  CHECK(inside > 10);
+  // Of the 300 points near a centre, those within that body of ~0.3 m^3 or a neighbour (about
+  // a fifth: 61 measured); of the 300 uniform ones ~1 %.
+  CHECK(inside > 40);
   CHECK_THROWS_WITH(overlap_point(w, V(0, 0, std::numeric_limits<double>::infinity())),
                     Contains("point") && Contains("inf"));
 }

@@ -233,22 +233,6 @@ class ContinuousCollision {
     return m.theta == T(0) ? T(0) : m.theta * world_->store.records[m.body].outer_radius;
   }
 
-  // The signed separation of a and b at poses pa, pb: the smallest contact separation the
-  // detector reports within `margin`, or `margin` if none (then they are further apart).
-  T separation(BodyIndex a, const Pose<T>& pa, BodyIndex b, const Pose<T>& pb, T margin, Vec3<T>* normal) {
-    contacts_.clear();
-    world_->detector.append(a, pa, b, pb, contacts_, margin);
-    T d = margin;
-    for (const auto& c : contacts_) {
-      const T sc = c.depth > T(0) ? -c.depth : c.separation;
-      if (sc < d) {
-        d = sc;
-        if (normal) *normal = c.normal_world;
-      }
-    }
-    return d;
-  }
-
   // The first s in [0, 1] at which a and b touch (the file comment), if they do.
   Touch first_touch(const Motion& a, const Motion& b) {
     const T tol = distance_tolerance;
@@ -258,7 +242,7 @@ class ContinuousCollision {
     Touch touch;
     auto d_at = [&](T s) {
       const T margin = std::max(mu * (T(1) - s), T(0)) + T(2) * tol;
-      return separation(a.body, a.at(s), b.body, b.at(s), margin, &touch.normal);
+      return detail::nearest_separation(world_->detector, a.body, a.at(s), b.body, b.at(s), margin, contacts_, &touch.normal);
     };
     const T d0 = d_at(T(0));
     if (d0 <= tol) return {};

@@ -40,6 +40,33 @@ struct ConstantLoad {
     return load;
   }
 };
+
+/// A contact's signed separation: minus its depth when the surfaces overlap, else its gap (m).
+template <Scalar T>
+[[nodiscard]] T signed_separation(const Contact<T>& c) {
+  return c.depth > T(0) ? -c.depth : c.separation;
+}
+
+/// The signed separation of bodies a and b at poses pa, pb from the world's detector with contact
+/// margin `margin`: the smallest contact separation (minus the depth when they overlap), or
+/// `margin` itself when nothing is reported (the surfaces are then further apart than that, a
+/// valid lower bound for conservative advancement). The nearest contact's normal (from b
+/// towards a) goes to *normal if given. `contacts` is scratch; the contacts stay in it.
+template <Scalar T, typename D>
+[[nodiscard]] T nearest_separation(D& detector, BodyIndex a, const Pose<T>& pa, BodyIndex b, const Pose<T>& pb, T margin,
+                                   std::vector<Contact<T>>& contacts, Vec3<T>* normal) {
+  contacts.clear();
+  detector.append(a, pa, b, pb, contacts, margin);
+  T d = margin;
+  for (const auto& c : contacts) {
+    const T sc = signed_separation(c);
+    if (sc < d || (sc == d && normal)) {
+      d = sc;
+      if (normal) *normal = c.normal_world;
+    }
+  }
+  return d;
+}
 }  // namespace detail
 
 namespace stages {
@@ -187,7 +214,6 @@ class FreeFlight {
       if (world_->store.records[i].type == BodyType::fixed) targets_.push_back(i);
   }
 
-  [[nodiscard]] static T separation_of(const Contact<T>& c) { return c.depth > T(0) ? -c.depth : c.separation; }
 
   // Signed separation of body id at state q from the fixed body `other`, from the detector
   // with contact margin `margin`: the smallest contact separation, or `margin` itself when
@@ -196,17 +222,8 @@ class FreeFlight {
   // never reads as touching. The nearest contact's normal goes to *normal. The contacts stay in
   // contacts_.
   T separation_at(BodyIndex id, const State& q, BodyIndex other, T margin, Vec3<T>* normal) {
-    contacts_.clear();
-    world_->detector.append(id, Pose<T>{q.x_world, q.orientation}, other, world_->store.pose(other), contacts_, margin);
-    T d = margin;
-    for (const auto& c : contacts_) {
-      const T sc = separation_of(c);
-      if (sc < d || (sc == d && normal)) {
-        d = sc;
-        if (normal) *normal = c.normal_world;
-      }
-    }
-    return d;
+    return detail::nearest_separation(world_->detector, id, Pose<T>{q.x_world, q.orientation}, other,
+                                      world_->store.pose(other), margin, contacts_, normal);
   }
 
   // The same for the state a step of tau from body id's current one reaches (left in q).
@@ -226,7 +243,7 @@ class FreeFlight {
     const Vec3<T> w = rigid::angular_velocity(b.mass, q);
     for (const auto& c : contacts_) {
       const Vec3<T> r = c.point_world - q.x_world;
-      if (separation_of(c) <= toi_distance_tolerance && c.normal_world.dot(v + w.cross(r)) < -round_off_speed(v, w, r))
+      if (detail::signed_separation(c) <= toi_distance_tolerance && c.normal_world.dot(v + w.cross(r)) < -round_off_speed(v, w, r))
         return true;
     }
     return false;

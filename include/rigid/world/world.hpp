@@ -60,6 +60,7 @@
 #include "rigid/world/joint_store.hpp"
 #include "rigid/world/no_contacts.hpp"
 #include "rigid/world/settings.hpp"
+#include "rigid/world/executor.hpp"
 #include "rigid/world/stages/build_constraints.hpp"
 #include "rigid/world/stages/diagnostics.hpp"
 #include "rigid/world/stages/find_pairs.hpp"
@@ -340,6 +341,23 @@ class World {
   /// to sleep; restarts an awake body's time to sleep.
   void wake(BodyId id) { store_.wake_island(checked(id)); }
 
+  // ---- threads (world/executor.hpp) ---------------------------------------------------
+
+  /// The executor the step's parallel stages run on from the next step on: the application's
+  /// pool (any type of the Executor concept; rigid/parallel/tbb_executor.hpp adapts oneTBB), or
+  /// an ExecutorRef. e must outlive the world's use of it: set another, or the serial one,
+  /// before it goes. The states a step leaves are bit-identical for every executor and
+  /// thread count, the serial one included.
+  template <Executor E>
+  void set_executor(E& e) {
+    if constexpr (std::same_as<E, ExecutorRef>) executor_ = e;
+    else executor_ = ExecutorRef(e);
+  }
+  /// Back to the default: every stage on the calling thread.
+  void use_serial_executor() { executor_ = ExecutorRef{}; }
+  /// The executor the step runs on.
+  [[nodiscard]] const ExecutorRef& executor() const { return executor_; }
+
   // ---- joints (rigid/joints/, stages/solve_joints.hpp) --------------------------------
 
   /// Adds the joint j (BallJoint, HingeJoint, SliderJoint, FixedJoint, DistanceJoint) between
@@ -578,6 +596,7 @@ class World {
   }
 
   WorldSettings<T> settings_;
+  ExecutorRef executor_;  // the serial one unless set_executor()
   I integrator_;
   D detector_;
   T time_ = 0;

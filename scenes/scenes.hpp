@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rigid/collision/convex_hull.hpp"
 #include "rigid/collision/mass.hpp"
 #include "rigid/world/collision_world.hpp"
 
@@ -188,6 +189,57 @@ ShootBodies<W> shoot(W& world, typename W::Scalar speed, typename W::Scalar targ
                                                   .position = Vec3<T>(radius + gap + thickness / 2, T(0), T(0)),
                                                   .velocity = Vec3<T>(-target_speed, T(0), T(0))});
   return {bullet, plate};
+}
+
+// mixed: the scene of the determinism tests and benchmarks, every kind of contact at once.
+// The ground; an n x n x 3 grid (0.3 m apart, lowest centres at z = 0.4, jittered by up to
+// +-2 cm and turned at random) of 1 kg spheres (r 0.1), cubes (0.2), convex hulls (a
+// skewed 8-corner block about 0.2 m) and capsules (r 0.07, 0.15 long), in turn, falling into
+// a pile; a stack of 5 cubes (0.3 m) at x = 2 m; a cube resting on the ground at x = -2 m (it
+// falls asleep) and a sphere above it that lands on it at about t = 1.9 s (and wakes it);
+// a kinematic box sliding at 0.2 m/s along +x through the pile's edge. Friction 0.5,
+// restitution 0.1 (a few bounces). Returns the ids it names.
+template <typename W>
+struct MixedBodies {
+  std::vector<BodyId> pile, stack;
+  BodyId sleeper, waker, pusher;
+};
+template <typename W>
+MixedBodies<W> mixed(W& world, int n) {
+  using T = typename W::Scalar;
+  MixedBodies<W> out;
+  world.reserve(std::size_t(3 * n * n + 9));
+  ground(world, T(0.5), T(0.1));
+  const Material<T> m{T(0.1), T(0.5)};
+  std::uint64_t rng = 20261224;
+  std::vector<Vec3<T>> corners;
+  for (int c = 0; c < 8; ++c)
+    corners.emplace_back(T(0.1) * T(c & 1 ? 1.1 : -0.9), T(0.1) * T(c & 2 ? 1.0 : -0.8) + T(0.02) * T(c & 1),
+                         T(0.1) * T(c & 4 ? 0.9 : -1.0) - T(0.03) * T((c >> 1) & 1));
+  const Shape<T> hull{make_convex_hull(corners)};
+  const T half = T(0.15) * T(n - 1);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Vec3<T> x(T(0.3) * T(i) - half + T(0.02 * unit_noise(rng)), T(0.3) * T(j) - half + T(0.02 * unit_noise(rng)),
+                        T(0.4) + T(0.3) * T(k));
+        const Vec3<T> turn(T(unit_noise(rng)), T(unit_noise(rng)), T(unit_noise(rng)));
+        const Mat3<T> R = so3_exp<T>(turn);
+        const int kind = (i + j + k) % 4;
+        BodyDesc<T> d = kind == 0   ? dynamic_body(Sphere<T>{T(0.1)}, TotalMass<T>{T(1)})
+                        : kind == 1 ? dynamic_body(Box<T>{T(0.2), T(0.2), T(0.2)}, TotalMass<T>{T(1)})
+                        : kind == 2 ? dynamic_body(hull, TotalMass<T>{T(1)})
+                                    : dynamic_body(Capsule<T>{T(0.07), T(0.15)}, TotalMass<T>{T(1)});
+        d.material = m;
+        out.pile.push_back(world.add_body(d.at(x).oriented(R)));
+      }
+  for (int k = 0; k < 5; ++k) out.stack.push_back(cube(world, T(0.3), T(1), Vec3<T>(T(2), T(0), T(0.15) + T(0.3) * T(k)), m));
+  out.sleeper = cube(world, T(0.3), T(2), Vec3<T>(T(-2), T(0), T(0.15)), m);
+  // Free fall from 18 m above the cube's top: t = sqrt(2 * 18 / 9.81) = 1.92 s.
+  out.waker = sphere(world, T(0.1), T(0.5), Vec3<T>(T(-2), T(0), T(0.3) + T(18) + T(0.1)), m);
+  BodyDesc<T> pusher = kinematic_body(Box<T>{T(0.2), T(1), T(0.3)});
+  out.pusher = world.add_body(pusher.at(Vec3<T>(-half - T(0.6), T(0), T(0.15))).moving(Vec3<T>(T(0.2), T(0), T(0))));
+  return out;
 }
 
 template <Scalar T>

@@ -31,3 +31,12 @@ if(TARGET rigid_scenes AND TARGET rigid::collision AND TARGET rigid::io)
   rigid_add_test(NAME world_compound SOURCES test_compound.cpp LIBRARIES rigid_scenes LABELS compound)
   target_compile_definitions(world_compound PRIVATE RIGID_MESH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/mesh/data")
 endif()
+# The step on threads, against the tests' own std::thread pool (tests/support/thread_pool.hpp):
+# label threads, the programs the ThreadSanitizer preset runs.
+if(TARGET rigid_scenes AND TARGET rigid::collision)
+  rigid_add_test(NAME world_threads
+    SOURCES test_threads.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/allocation_counter.cpp
+    LIBRARIES rigid_scenes LABELS threads)
+  find_package(Threads REQUIRED)
+  target_link_libraries(world_threads PRIVATE Threads::Threads)
+endif()

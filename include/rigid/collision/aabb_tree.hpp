@@ -47,6 +47,7 @@
 #include "rigid/collision/filter.hpp"
 #include "rigid/error.hpp"
 #include "rigid/world/broad_phase.hpp"  // Aabb and CandidatePair: the world's own box and pair
+#include "rigid/world/executor.hpp"
 
 namespace rigid {
 
@@ -217,23 +218,28 @@ class AabbTree {
   /// Brings the pair list up to date (see the file) and returns it: every pair of bodies whose
   /// fat boxes overlap (touching counts) and whose filters accept each other, sorted, a < b, no
   /// duplicate. Each body is expected to have one proxy (two proxies of one body never pair).
-  const std::vector<CandidatePair>& update_pairs() {
+  const std::vector<CandidatePair>& update_pairs(const ExecutorRef& ex = {}) {
     if (moved_.empty()) {
       moved_pairs_.clear();
       return pairs_;
     }
     found_.clear();
-    for (const std::uint32_t s : moved_) {
-      const Proxy& p = proxies_[s];
-      if (p.node == null) continue;  // removed: only its old pairs go
-      visit(nodes_[p.node].box, p.filter, [&](std::uint32_t t) {
-        const Proxy& q = proxies_[t];
-        // A pair of two moved proxies is found from both: kept from the smaller slot.
-        if (t == s || (q.moved && t < s) || q.body == p.body) return true;
-        found_.push_back(p.body < q.body ? Link{{p.body, q.body}, s, t} : Link{{q.body, p.body}, t, s});
-        return true;
-      });
-    }
+    // The moved proxies' queries only read the tree: shared out on ex, their links gathered
+    // and then sorted (the order is a total one, so the list is the same for any split).
+    detail::gather(ex, moved_.size(), 64, found_parts_, found_, [&](std::vector<Link>& out, std::size_t first, std::size_t last) {
+      for (std::size_t k = first; k < last; ++k) {
+        const std::uint32_t s = moved_[k];
+        const Proxy& p = proxies_[s];
+        if (p.node == null) continue;  // removed: only its old pairs go
+        visit(nodes_[p.node].box, p.filter, [&](std::uint32_t t) {
+          const Proxy& q = proxies_[t];
+          // A pair of two moved proxies is found from both: kept from the smaller slot.
+          if (t == s || (q.moved && t < s) || q.body == p.body) return true;
+          out.push_back(p.body < q.body ? Link{{p.body, q.body}, s, t} : Link{{q.body, p.body}, t, s});
+          return true;
+        });
+      }
+    });
     std::sort(found_.begin(), found_.end(), [](const Link& x, const Link& y) {
       return x.pair < y.pair || (x.pair == y.pair && (x.slot_a < y.slot_a || (x.slot_a == y.slot_a && x.slot_b < y.slot_b)));
     });
@@ -754,6 +760,7 @@ class AabbTree {
   std::vector<CandidatePair> pairs_, merged_pairs_, moved_pairs_;
   std::vector<std::array<std::uint32_t, 2>> pair_slots_, merged_slots_;
   std::vector<Link> found_;
+  std::vector<std::vector<Link>> found_parts_;  // update_pairs' links, one list a task
 };
 
 }  // namespace rigid

@@ -221,6 +221,10 @@ struct SolverSettings {
   T linear_slop = std::max(T(2e-6), T(256) * std::numeric_limits<T>::epsilon());  ///< m: penetration left in place
   T max_correction = T(0.2);         ///< m per position iteration
   T shock_mass_ratio = T(4);         ///< position shock pass where the upper body is this much heavier
+  /// A world's contact solve of at least this many manifolds (pairs in contact) runs colour by
+  /// colour (stages/solve_schedule.hpp: the order that lets threads share it, the same on any
+  /// number of threads); smaller ones sweep the manifolds in pair order. 0: always coloured.
+  int colouring_min_manifolds = 64;
 };
 
 /// An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone
@@ -244,20 +248,23 @@ class ContactSolver {
   /// impulses are set. Velocities must be those before this step's forces.
   static void prepare(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                       const SolverSettings<T>& s) {
-    for (auto& c : cs) {
-      const SolverBody<T>& A = bodies[c.a];
-      const SolverBody<T>& B = bodies[c.b];
-      const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
-      const Vec3<T> p = T(0.5) * (pa + pb);  // the contact point, midway
-      c.ra = p - A.x;
-      c.rb = p - B.x;
-      tangent_basis(c.n, c.t1, c.t2);
-      c.row_n = make_row(A.dyn, c.ra, B.dyn, c.rb, c.n);
-      c.row_t1 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t1);
-      c.row_t2 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t2);
-      c.bias = T(0);
-    }
+    for (auto& c : cs) prepare_point(c, bodies);
     (void)s;
+  }
+
+  /// prepare for one constraint.
+  static void prepare_point(ContactConstraint<T>& c, const std::vector<SolverBody<T>>& bodies) {
+    const SolverBody<T>& A = bodies[c.a];
+    const SolverBody<T>& B = bodies[c.b];
+    const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
+    const Vec3<T> p = T(0.5) * (pa + pb);  // the contact point, midway
+    c.ra = p - A.x;
+    c.rb = p - B.x;
+    tangent_basis(c.n, c.t1, c.t2);
+    c.row_n = make_row(A.dyn, c.ra, B.dyn, c.rb, c.n);
+    c.row_t1 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t1);
+    c.row_t2 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t2);
+    c.bias = T(0);
   }
 
   /// The collision pass (see the header comment); returns the number of impulses applied.
@@ -265,36 +272,46 @@ class ContactSolver {
                                         const SolverSettings<T>& s) {
     std::size_t applied = 0;
     for (int sweep = 0; sweep < s.collision_sweeps; ++sweep) {
-      bool any = false;
-      for (const auto& c : cs) {
-        ImpulseBody<T>& A = bodies[c.a].dyn;
-        ImpulseBody<T>& B = bodies[c.b].dyn;
-        // A speculative contact (bias < 0: its surfaces are still apart) is left to the contact
-        // solve, which lets it close the gap exactly; the world makes them for plastic pairs only.
-        if (c.bias < T(0)) continue;
-        if (!(row_velocity(c.row_n, A, B) < -s.restitution_threshold)) continue;
-        // A pair neither body of which can respond gets no impulse (j = 0): not counted, and
-        // it must not keep the sweeps going.
-        if (resolve_impact(A, c.ra, B, c.rb, c.n, c.restitution, c.friction) == T(0)) continue;
-        any = true;
-        ++applied;
-      }
-      if (!any) break;
+      std::size_t now = 0;
+      for (const auto& c : cs) now += collide_points(&c, 1, bodies[c.a].dyn, bodies[c.b].dyn, s);
+      applied += now;
+      if (now == 0) break;
+    }
+    return applied;
+  }
+
+  /// One sweep of the collision pass over the points c[0..count) of one pair; returns the
+  /// number of impulses applied.
+  static std::size_t collide_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
+                                    const SolverSettings<T>& s) {
+    std::size_t applied = 0;
+    for (int i = 0; i < count; ++i) {
+      // A speculative contact (bias < 0: its surfaces are still apart) is left to the contact
+      // solve, which lets it close the gap exactly; the world makes them for plastic pairs only.
+      if (c[i].bias < T(0)) continue;
+      if (!(row_velocity(c[i].row_n, A, B) < -s.restitution_threshold)) continue;
+      // A pair neither body of which can respond gets no impulse (j = 0): not counted, and
+      // it must not keep the sweeps going.
+      if (resolve_impact(A, c[i].ra, B, c[i].rb, c[i].n, c[i].restitution, c[i].friction) == T(0)) continue;
+      ++applied;
     }
     return applied;
   }
 
   /// Applies each constraint's accumulated impulses of the last step (the warm start).
   static void warm_start(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies) {
-    for (const auto& c : cs) {
-      ImpulseBody<T>& A = bodies[c.a].dyn;
-      ImpulseBody<T>& B = bodies[c.b].dyn;
-      if (c.impulse_n != T(0)) apply_row(c.row_n, A, B, c.impulse_n);
-      if (c.central || c.point_friction) {
-        if (c.impulse_t1 != T(0)) apply_row(c.row_t1, A, B, c.impulse_t1);
-        if (c.impulse_t2 != T(0)) apply_row(c.row_t2, A, B, c.impulse_t2);
+    for (const auto& c : cs) warm_start_points(&c, 1, bodies[c.a].dyn, bodies[c.b].dyn);
+  }
+
+  /// warm_start for the points c[0..count) of one pair.
+  static void warm_start_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B) {
+    for (int i = 0; i < count; ++i) {
+      if (c[i].impulse_n != T(0)) apply_row(c[i].row_n, A, B, c[i].impulse_n);
+      if (c[i].central || c[i].point_friction) {
+        if (c[i].impulse_t1 != T(0)) apply_row(c[i].row_t1, A, B, c[i].impulse_t1);
+        if (c[i].impulse_t2 != T(0)) apply_row(c[i].row_t2, A, B, c[i].impulse_t2);
       }
-      if (c.central && c.impulse_twist != T(0)) apply_row(c.row_twist, A, B, c.impulse_twist);
+      if (c[i].central && c[i].impulse_twist != T(0)) apply_row(c[i].row_twist, A, B, c[i].impulse_twist);
     }
   }
 
@@ -303,7 +320,12 @@ class ContactSolver {
   /// are set (speculative points do not count in the friction point), before warm_start().
   static void prepare_friction(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                                const std::vector<std::uint32_t>& starts) {
-    for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
+    if (!starts.empty()) prepare_friction(cs, bodies, starts, 0, starts.size() - 1);
+  }
+  /// prepare_friction for the manifolds [m0, m1) of starts (each touches only its own rows).
+  static void prepare_friction(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
+                               const std::vector<std::uint32_t>& starts, std::size_t m0, std::size_t m1) {
+    for (std::size_t m = m0; m < m1; ++m) {
       const std::uint32_t f = starts[m], l = starts[m + 1];
       const auto count = l - f;
       ContactConstraint<T>& c = cs[f];
@@ -505,7 +527,13 @@ class ContactSolver {
   static void prepare_blocks(const std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                              const std::vector<std::uint32_t>& starts, std::vector<Mat4>& blocks) {
     blocks.resize(starts.empty() ? 0 : starts.size() - 1);
-    for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
+    prepare_blocks(cs, bodies, starts, blocks, 0, blocks.size());
+  }
+  /// prepare_blocks for the manifolds [m0, m1) of starts, into blocks already sized.
+  static void prepare_blocks(const std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
+                             const std::vector<std::uint32_t>& starts, std::vector<Mat4>& blocks, std::size_t m0,
+                             std::size_t m1) {
+    for (std::size_t m = m0; m < m1; ++m) {
       const int count = int(starts[m + 1] - starts[m]);
       const auto& c = cs[starts[m]];
       if (count >= 2 && count <= max_block)
@@ -519,24 +547,28 @@ class ContactSolver {
                                int iterations, const std::vector<std::uint32_t>& starts, const std::vector<Mat4>& blocks) {
     for (int it = 0; it < iterations; ++it) {
       for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
-        const std::uint32_t first = starts[m], last = starts[m + 1];
-        const int count = int(last - first);
-        ImpulseBody<T>& A = bodies[cs[first].a].dyn;
-        ImpulseBody<T>& B = bodies[cs[first].b].dyn;
-        T normal_sum = 0;
-        for (std::uint32_t k = first; k < last; ++k) normal_sum += cs[k].impulse_n;
-        solve_manifold_friction(cs[first], A, B, normal_sum, Movable{});
-        if (count >= 2 && count <= max_block && one_target_kind(&cs[first], count) &&
-            block_normal(&cs[first], count, A, B, blocks[m], Movable{},
-                         [&](int i) -> T& { return cs[first + i].impulse_n; }))
-          continue;
-        for (std::uint32_t k = first; k < last; ++k) {
-          ContactConstraint<T>& c = cs[k];
-          const T old = c.impulse_n;
-          c.impulse_n = std::max(old + c.row_n.mass * (c.bias - row_velocity(c.row_n, A, B)), T(0));  // bias = 0: resting
-          apply_row(c.row_n, A, B, c.impulse_n - old);
-        }
+        const std::uint32_t first = starts[m];
+        solve_manifold(&cs[first], int(starts[m + 1] - first), bodies[cs[first].a].dyn, bodies[cs[first].b].dyn,
+                       blocks[m]);
       }
+    }
+  }
+
+  /// One sweep of the contact solve over one manifold, the points c[0..count) of one pair:
+  /// its friction, then its normal rows (as one block, the block inverse of prepare_blocks,
+  /// where the manifold has one and its targets allow).
+  static void solve_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
+                             const Mat4& block) {
+    T normal_sum = 0;
+    for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
+    solve_manifold_friction(c[0], A, B, normal_sum, Movable{});
+    if (count >= 2 && count <= max_block && one_target_kind(c, count) &&
+        block_normal(c, count, A, B, block, Movable{}, [&](int i) -> T& { return c[i].impulse_n; }))
+      return;
+    for (int i = 0; i < count; ++i) {
+      const T old = c[i].impulse_n;
+      c[i].impulse_n = std::max(old + c[i].row_n.mass * (c[i].bias - row_velocity(c[i].row_n, A, B)), T(0));  // bias = 0: resting
+      apply_row(c[i].row_n, A, B, c[i].impulse_n - old);
     }
   }
 
@@ -558,7 +590,9 @@ class ContactSolver {
       const auto& c = cs[starts[m]];
       if (level[c.a] >= 0 && level[c.b] >= 0 && key(m) > 0) order.push_back(m);
     }
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y); });
+    // By level, in manifold order within one (what a stable sort gives, without its buffer).
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y) || (key(x) == key(y) && x < y); });
     blocks.resize(order.size());
     std::size_t first = 0;
     while (first < order.size()) {
@@ -575,28 +609,31 @@ class ContactSolver {
       for (int it = 0; it < iterations; ++it) {
         for (std::size_t k = first; k < last; ++k) {
           const std::uint32_t f = starts[order[k]];
-          const int count = int(starts[order[k] + 1] - f);
           ContactConstraint<T>* c = &cs[f];
-          const Movable mv = movable(*c);
-          ImpulseBody<T>& A = bodies[c->a].dyn;
-          ImpulseBody<T>& B = bodies[c->b].dyn;
-          T normal_sum = 0;
-          for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
-          solve_manifold_friction(c[0], A, B, normal_sum, mv);
-          if (count >= 2 && count <= max_block && one_target_kind(c, count) &&
-              block_normal(c, count, A, B, blocks[k], mv, [&](int i) -> T& { return c[i].impulse_n; }))
-            continue;
-          for (int i = 0; i < count; ++i) {
-            const T mass = row_mass(c[i].row_n, mv);
-            if (!(mass > T(0))) continue;
-            T& acc = c[i].impulse_n;
-            const T old = acc;
-            acc = std::max(old + mass * (c[i].bias - row_velocity(c[i].row_n, A, B)), T(0));
-            push_row(c[i].row_n, A, B, acc - old, mv);
-          }
+          shock_manifold(c, int(starts[order[k] + 1] - f), bodies[c->a].dyn, bodies[c->b].dyn, blocks[k], movable(*c));
         }
       }
       first = last;
+    }
+  }
+
+  /// One sweep of shock propagation over one manifold c[0..count), the bodies mv leaves out
+  /// frozen, with the manifold's block inverse over the bodies that move.
+  static void shock_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
+                             const Mat4& block, Movable mv) {
+    T normal_sum = 0;
+    for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
+    solve_manifold_friction(c[0], A, B, normal_sum, mv);
+    if (count >= 2 && count <= max_block && one_target_kind(c, count) &&
+        block_normal(c, count, A, B, block, mv, [&](int i) -> T& { return c[i].impulse_n; }))
+      return;
+    for (int i = 0; i < count; ++i) {
+      const T mass = row_mass(c[i].row_n, mv);
+      if (!(mass > T(0))) continue;
+      T& acc = c[i].impulse_n;
+      const T old = acc;
+      acc = std::max(old + mass * (c[i].bias - row_velocity(c[i].row_n, A, B)), T(0));
+      push_row(c[i].row_n, A, B, acc - old, mv);
     }
   }
 
@@ -619,15 +656,26 @@ class ContactSolver {
                            const std::vector<std::uint32_t>* starts = nullptr) {
     for (int it = 0; it < s.position_iterations; ++it) {
       bool done = true;
-      for (const auto& c : cs) done = !project_out(c, bodies[c.a], bodies[c.b], s, Movable{}) && done;
+      for (const auto& c : cs) done = !project_points(&c, 1, bodies, s) && done;
       if (done) break;
     }
-    if (level && order && starts && s.position_iterations > 0) {
-      for (const std::uint32_t m : *order) {
-        const std::uint32_t first = (*starts)[m], last = (*starts)[m + 1];
+    if (level && order && starts) shock_positions(cs, bodies, s, *level, *order, *starts);
+    T worst = T(0);
+    for (const auto& c : cs) worst = std::max(worst, penetration_of(&c, 1, bodies));
+    return worst;
+  }
+
+  /// The level-by-level pass of solve_positions over the manifolds of `order` (the file
+  /// comment of solve_positions), after its sweeps.
+  static void shock_positions(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
+                              const SolverSettings<T>& s, const std::vector<int>& level,
+                              const std::vector<std::uint32_t>& order, const std::vector<std::uint32_t>& starts) {
+    if (s.position_iterations > 0) {
+      for (const std::uint32_t m : order) {
+        const std::uint32_t first = starts[m], last = starts[m + 1];
         const ContactConstraint<T>& head = cs[first];
-        const int L = std::max((*level)[head.a], (*level)[head.b]);
-        const Movable mv{(*level)[head.a] >= L, (*level)[head.b] >= L};
+        const int L = std::max(level[head.a], level[head.b]);
+        const Movable mv{level[head.a] >= L, level[head.b] >= L};
         if (mv.a == mv.b) continue;  // same level: no body below the other
         const T inv_upper = bodies[mv.a ? head.a : head.b].dyn.inv_mass;
         const T inv_lower = bodies[mv.a ? head.b : head.a].dyn.inv_mass;
@@ -640,11 +688,24 @@ class ContactSolver {
         }
       }
     }
+  }
+
+  /// One sweep of the position projection over the points c[0..count) of one pair; true if
+  /// any point was corrected. Moves only the bodies that can move (reads the others' poses).
+  static bool project_points(const ContactConstraint<T>* c, int count, std::vector<SolverBody<T>>& bodies,
+                             const SolverSettings<T>& s) {
+    bool corrected = false;
+    for (int i = 0; i < count; ++i) corrected = project_out(c[i], bodies[c[i].a], bodies[c[i].b], s, Movable{}) || corrected;
+    return corrected;
+  }
+
+  /// The penetration left at the points c[0..count) (m; the largest, >= 0).
+  static T penetration_of(const ContactConstraint<T>* c, int count, const std::vector<SolverBody<T>>& bodies) {
     T worst = T(0);
-    for (const auto& c : cs) {
-      const SolverBody<T>& A = bodies[c.a];
-      const SolverBody<T>& B = bodies[c.b];
-      worst = std::max(worst, -c.n.dot(c.surface_a(A.x, A.R) - c.surface_b(B.x, B.R)));
+    for (int i = 0; i < count; ++i) {
+      const SolverBody<T>& A = bodies[c[i].a];
+      const SolverBody<T>& B = bodies[c[i].b];
+      worst = std::max(worst, -c[i].n.dot(c[i].surface_a(A.x, A.R) - c[i].surface_b(B.x, B.R)));
     }
     return worst;
   }

@@ -23,6 +23,7 @@
 #include <mutex>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace rigid {
 
@@ -148,6 +149,29 @@ void for_each_numbered_range(const ExecutorRef& ex, std::size_t n, std::size_t g
   for_each_range(ex, ranges, 1, [&](std::size_t first, std::size_t last) {
     for (std::size_t k = first; k < last; ++k) f(k, n * k / ranges, n * (k + 1) / ranges);
   });
+}
+
+/// Appends to `out` what f(part, begin, end) appends to `part` for consecutive ranges
+/// covering [0, n), the ranges' parts in range order: the same items in the same order as
+/// one call f(out, 0, n), which is what runs when ex is serial or n is one grain. `parts`
+/// (one buffer a range) is kept by the caller, so that once grown a step does not allocate.
+template <typename Item, typename F>
+void gather(const ExecutorRef& ex, std::size_t n, std::size_t grain, std::vector<std::vector<Item>>& parts,
+            std::vector<Item>& out, F&& f) {
+  const std::size_t ranges = range_count(ex, n, grain);
+  if (ranges <= 1) {
+    if (n > 0) f(out, std::size_t(0), n);
+    return;
+  }
+  if (parts.size() < ranges) parts.resize(ranges);
+  for_each_numbered_range(ex, n, grain, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    parts[k].clear();
+    f(parts[k], begin, end);
+  });
+  std::size_t total = out.size();
+  for (std::size_t k = 0; k < ranges; ++k) total += parts[k].size();
+  out.reserve(total);
+  for (std::size_t k = 0; k < ranges; ++k) out.insert(out.end(), parts[k].begin(), parts[k].end());
 }
 
 }  // namespace detail

@@ -20,6 +20,9 @@ template <Scalar T>
 class FclDetector {
  public:
   static constexpr bool enabled = true;  ///< true: the world runs detection
+  /// true: append() may run for several pairs at once (the colliders are read-only, the narrow
+  /// phase's scratch is per thread)
+  static constexpr bool concurrent = true;
   /// The narrow phase's default ContactOptions.
   FclDetector() = default;
   /// The narrow phase with these options (the world sets margin and manifold reach per pair).

@@ -11,7 +11,10 @@
 ///                        std::vector<Contact<T>>& out);      // the pair's contacts, n from b to a
 ///
 /// and, where enabled, the same append with the pair's contact margin and manifold reach (m)
-/// after `out` (FclDetector).
+/// after `out` (FclDetector). A detector whose append() may run for several pairs at once
+/// (on the world's executor, world/executor.hpp) says so with
+///
+///     static constexpr bool concurrent = true;               // absent or false: one pair at a time
 
 #include <cstddef>
 #include <vector>

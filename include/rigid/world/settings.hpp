@@ -173,6 +173,7 @@ void require_valid(const WorldSettings<T>& s) {
   count(v.position_iterations, "position_iterations");
   count(v.collision_sweeps, "collision_sweeps");
   count(v.shock_iterations, "shock_iterations");
+  count(v.colouring_min_manifolds, "colouring_min_manifolds");
   count(s.max_impacts_per_step, "max_impacts_per_step");
   count(s.joint_projection_iterations, "joint_projection_iterations");
   if (s.cylinder_rim_points < 3 || s.cylinder_rim_points > 32)

@@ -536,11 +536,11 @@ class World {
   // Stages 1-9 of the file comment. A throw leaves step() to restore the states.
   void advance(T h) {
     const stages::Margins<T> margins{settings_, store_, h};
-    const stages::StepContext<T> step{store_, settings_, h};
+    const stages::StepContext<T> step{store_, settings_, h, executor_};
     impacts_scratch_.clear();
     [[maybe_unused]] const std::size_t swept = D::enabled ? sweep_.classify(store_, settings_, h) : 0;
     if constexpr (D::enabled) {
-      stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_);
+      stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_, executor_, contact_parts_);
       if (joints_.joints().ignores_any())
         found_.erase(std::remove_if(found_.begin(), found_.end(),
                                     [&](const Contact<T>& c) { return joints_.joints().ignores(c.body_a, c.body_b); }),
@@ -558,7 +558,8 @@ class World {
     for_each_batch([&](auto& batch) { batch.finish_velocity(step, solver_bodies_); });
     const T t0 = time_;
     flight_.begin({store_, settings_, integrator_, detector_, pairs_.boxes(), impacts_scratch_});
-    stages::integrate_positions(store_, solver_bodies_.bodies(), h, [&](BodyIndex i) { flight_.fly(i, t0, h); });
+    stages::integrate_positions(
+        store_, solver_bodies_.bodies(), h, [&](BodyIndex i) { flight_.fly(i, t0, h); }, executor_);
     const T penetration_after = solve_.solve_position(step, solver_bodies_);
     joints_.solve_position(step, solver_bodies_);
     solver_bodies_.commit(store_);
@@ -604,6 +605,7 @@ class World {
   std::vector<std::pair<BodyIndex, BodyState>> backup_;  // step 0's copy of the moving bodies
   stages::PairFinder<T> pairs_;
   std::vector<Contact<T>> contacts_, found_;       // last step's, this step's
+  stages::ContactParts<T> contact_parts_;          // the narrow phase's lists, one a task
   std::vector<BodyIndex> woken_;                     // the bodies stage 1 woke
   stages::SolverBodies<T> solver_bodies_;
   stages::ContactSolve<T> solve_;                    // the contact batch, with its warm-start cache

@@ -24,6 +24,7 @@
 #include <concepts>
 
 #include "rigid/world/body_store.hpp"
+#include "rigid/world/executor.hpp"
 #include "rigid/world/settings.hpp"
 #include "rigid/world/stages/solver_bodies.hpp"
 
@@ -35,6 +36,7 @@ struct StepContext {
   BodyStore<T>& store;                ///< the bodies' records and states
   const WorldSettings<T>& settings;   ///< the world's settings
   T h;                                ///< the step (s)
+  const ExecutorRef& executor;        ///< what the phases may share their work out on (world/executor.hpp)
 };
 
 /// A batch of constraints of one kind (the file comment has the phases and their order).

@@ -28,6 +28,7 @@
 #include "rigid/collision/aabb_tree.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/broad_phase.hpp"
+#include "rigid/world/executor.hpp"
 #include "rigid/world/stages/margins.hpp"
 
 namespace rigid::stages {
@@ -61,7 +62,10 @@ class PairFinder {
   }
 
   /// The pairs of the file comment (measure_only: every pair that can touch, sleeping included).
-  const std::vector<CandidatePair>& find(BodyStore<T>& store, const Margins<T>& margins, bool measure_only) {
+  /// The boxes, the tree's pair queries and the filtering of its pairs are shared out on ex
+  /// (the tree's re-insertions stay on the calling thread); the pairs are the same for any.
+  const std::vector<CandidatePair>& find(BodyStore<T>& store, const Margins<T>& margins, bool measure_only,
+                                         const ExecutorRef& ex = {}) {
     // The bodies whose boxes are refitted: moving ones (kinematic ones every step, so that a
     // kinematic body stopped by hand gets its box of rest).
     moving_.clear();
@@ -72,10 +76,16 @@ class PairFinder {
       std::merge(store.awake().begin(), store.awake().end(), store.kinematic().begin(), store.kinematic().end(),
                  std::back_inserter(moving_));
     }
+    detail::for_each_range(ex, moving_.size(), 256, [&](std::size_t first, std::size_t last) {
+      for (std::size_t k = first; k < last; ++k) {
+        const BodyIndex i = moving_[k];
+        const BodyRecord<T>& b = store.records[i];
+        if (b.shape && !b.half_space) boxes_[i] = world_aabb(*b.shape, store.pose(i), margins.box(i));
+      }
+    });
     for (const BodyIndex i : moving_) {
       const BodyRecord<T>& b = store.records[i];
       if (!b.shape || b.half_space) continue;
-      boxes_[i] = world_aabb(*b.shape, store.pose(i), margins.box(i));
       tree_.move(b.proxy, boxes_[i], Vec3<T>(margins.h * b.mass.inverse_mass() * store.states[i].p_world));
     }
     auto keep = [&](BodyIndex p, BodyIndex q) {
@@ -102,8 +112,11 @@ class PairFinder {
             b.filter);
       }
     } else {
-      for (const CandidatePair& pr : tree_.update_pairs())
-        if (overlap(boxes_[pr.a], boxes_[pr.b]) && keep(pr.a, pr.b)) pairs_.push_back(pr);
+      const std::vector<CandidatePair>& fat = tree_.update_pairs(ex);
+      detail::gather(ex, fat.size(), 1024, parts_, pairs_, [&](std::vector<CandidatePair>& out, std::size_t first, std::size_t last) {
+        for (std::size_t k = first; k < last; ++k)
+          if (overlap(boxes_[fat[k].a], boxes_[fat[k].b]) && keep(fat[k].a, fat[k].b)) out.push_back(fat[k]);
+      });
       from_sorted_list = pairs_.size();
     }
     for (const BodyIndex hs : store.half_spaces()) {
@@ -208,6 +221,7 @@ class PairFinder {
   std::vector<Aabb<T>> boxes_;
   std::vector<BodyIndex> moving_;
   std::vector<CandidatePair> pairs_, more_, merged_;
+  std::vector<std::vector<CandidatePair>> parts_;  // the filtered pairs, one list a task
   std::vector<std::uint32_t> batch_;  // by body: the find_woken() call that woke it (0: none)
   std::uint32_t batches_ = 0;
 };

@@ -3,7 +3,8 @@
 /// Stage 1b of the step, the narrow phase: the contacts of the broad phase's pairs at the
 /// positions x_n, and the sleeping islands those contacts wake, with their own contacts.
 ///
-/// In:  the pairs (stages/find_pairs.hpp), the bodies' poses, the step's margins, the detector.
+/// In:  the pairs (stages/find_pairs.hpp), the bodies' poses, the step's margins, the detector,
+///      the executor the pairs are shared out on (a detector that declares itself concurrent).
 /// Out: the contacts, sorted by pair (normal from b towards a); the islands woken, awake.
 
 #include <algorithm>
@@ -12,19 +13,39 @@
 #include "rigid/collision/contact.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/broad_phase.hpp"
+#include "rigid/world/executor.hpp"
 #include "rigid/world/stages/find_pairs.hpp"
 #include "rigid/world/stages/margins.hpp"
 
 namespace rigid::stages {
 
-/// Appends the detector's contacts of every pair to `found`. A plastic pair also reports the
-/// far points of its touching features within the speculative distance.
+/// True for a detector whose append() may run for different pairs at once (it declares
+/// `static constexpr bool concurrent = true`); the narrow phase of any other runs serially.
+template <typename D>
+inline constexpr bool concurrent_detector = requires { requires D::concurrent; };
+
+/// Buffers the narrow phase keeps between steps: one contact list a task.
+template <Scalar T>
+using ContactParts = std::vector<std::vector<Contact<T>>>;
+
+/// Appends the detector's contacts of every pair to `found`, in pair order. A plastic pair
+/// also reports the far points of its touching features within the speculative distance. A
+/// concurrent detector's pairs are shared out on ex in ranges, each range's contacts gathered
+/// in range order: the same list as one pass.
 template <Scalar T, typename D>
 void detect_contacts(D& detector, const BodyStore<T>& store, const std::vector<CandidatePair>& pairs,
-                     const Margins<T>& margins, std::vector<Contact<T>>& found) {
-  for (const auto& pr : pairs)
-    detector.append(pr.a, store.pose(pr.a), pr.b, store.pose(pr.b), found, margins.pair(pr.a, pr.b),
-                    margins.speculative(pr.a, pr.b) ? margins.settings.speculative_distance : T(0));
+                     const Margins<T>& margins, std::vector<Contact<T>>& found, const ExecutorRef& ex = {},
+                     ContactParts<T>* parts = nullptr) {
+  const auto detect = [&](std::vector<Contact<T>>& out, std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const CandidatePair& pr = pairs[k];
+      detector.append(pr.a, store.pose(pr.a), pr.b, store.pose(pr.b), out, margins.pair(pr.a, pr.b),
+                      margins.speculative(pr.a, pr.b) ? margins.settings.speculative_distance : T(0));
+    }
+  };
+  // A pair of spheres costs ~50 ns, a box pair some microseconds: 64 pairs a task at least.
+  if (concurrent_detector<D> && parts != nullptr) detail::gather(ex, pairs.size(), 64, *parts, found, detect);
+  else detect(found, 0, pairs.size());
 }
 
 /// Wakes the island of every sleeping dynamic body that a contact joins to an awake dynamic
@@ -52,9 +73,10 @@ void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found, std
 /// island is solved with its supports from its first awake step. `found` is sorted by pair.
 template <Scalar T, typename D>
 void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const Margins<T>& margins,
-                   std::vector<Contact<T>>& found, std::vector<BodyIndex>& woken) {
+                   std::vector<Contact<T>>& found, std::vector<BodyIndex>& woken, const ExecutorRef& ex,
+                   ContactParts<T>& parts) {
   found.clear();
-  detect_contacts(detector, store, pairs.find(store, margins, false), margins, found);
+  detect_contacts(detector, store, pairs.find(store, margins, false, ex), margins, found, ex, &parts);
   woken.clear();
   wake_touched(store, found, 0, woken);
   // Woken islands touch fixed bodies and themselves, rarely another island: until none wakes.
@@ -64,7 +86,7 @@ void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const
     const std::size_t first = found.size();
     const std::vector<CandidatePair>& more = pairs.find_woken(store, woken, done);
     done = woken.size();
-    detect_contacts(detector, store, more, margins, found);
+    detect_contacts(detector, store, more, margins, found, ex, &parts);
     wake_touched(store, found, first, woken);
     std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(first), found.end(),
                        [](const Contact<T>& x, const Contact<T>& y) {

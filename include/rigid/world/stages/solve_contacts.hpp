@@ -15,9 +15,17 @@
 ///                      only: no energy added)
 ///   store()            the constraints become the cache the next step warm-starts from
 ///
+/// Every pass goes manifold by manifold in the order of stages/solve_schedule.hpp: a large
+/// solve colour by colour, each colour's manifolds shared out on the step's executor (each
+/// manifold writes only its own rows and its own moving bodies: an immovable body it touches
+/// is read through a copy), a small one in pair order on the calling thread. Which of the two
+/// depends on the contacts alone, so the result is the same on any number of threads.
+///
 /// In:  the contacts, the bodies' records and states. Out: the solver bodies' velocities and
 ///      poses, the constraints' impulses; every body a kept constraint touches gets in_contact.
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +35,7 @@
 #include "rigid/world/stages/build_constraints.hpp"
 #include "rigid/world/stages/constraint_batch.hpp"
 #include "rigid/world/stages/contact_levels.hpp"
+#include "rigid/world/stages/solve_schedule.hpp"
 #include "rigid/world/stages/solver_bodies.hpp"
 #include "rigid/world/stages/speculative.hpp"
 
@@ -53,9 +62,13 @@ class ContactSolve {
     const WorldSettings<T>& settings = step.settings;
     std::vector<ContactConstraint<T>>& constraints = cache_.constraints();
     std::vector<SolverBody<T>>& bodies = solver.bodies();
+    executor_ = &step.executor;
+    bodies_ = &bodies;
     if (level_.size() < store.size()) level_.resize(store.size(), -1);
     for (const auto& c : constraints) solver.reach(store, c.a), solver.reach(store, c.b);
-    ContactSolver<T>::prepare(constraints, bodies, settings.solver);
+    detail::for_each_range(*executor_, constraints.size(), point_grain, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) ContactSolver<T>::prepare_point(constraints[k], bodies);
+    });
     // Contacts between two bodies that cannot respond (a body still asleep against the
     // ground) are kept for the diagnostics but not solved.
     std::size_t kept = 0;
@@ -72,23 +85,67 @@ class ContactSolve {
     }
     constraints.resize(kept);
     ContactSolver<T>::find_manifolds(constraints, manifold_starts_);
-    ContactSolver<T>::prepare_friction(constraints, bodies, manifold_starts_);
+    const std::size_t manifolds = manifold_starts_.size() - 1;
+    coloured_ = manifolds >= std::size_t(settings.solver.colouring_min_manifolds);
+    schedule_.begin(bodies.size());
+    if (coloured_) {
+      all_.resize(manifolds);
+      for (std::uint32_t m = 0; m < manifolds; ++m) all_[m] = m;
+      schedule_.append_coloured(
+          all_.data(), manifolds, [&](std::uint32_t m) { return constraints[manifold_starts_[m]].a; },
+          [&](std::uint32_t m) { return constraints[manifold_starts_[m]].b; },
+          [&](BodyIndex i) { return bodies[i].dyn.inv_mass > T(0); });
+    }
+    detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
+      ContactSolver<T>::prepare_friction(constraints, bodies, manifold_starts_, b, e);
+    });
     cache_.anchor_friction(bodies, manifold_starts_, settings, step.h);
-    ContactSolver<T>::resolve_collisions(constraints, bodies, settings.solver);
-    ContactSolver<T>::prepare_blocks(constraints, bodies, manifold_starts_, block_inverses_);
+    solver_settings_ = &settings.solver;
+    if (settings.solver.collision_sweeps > 0) {
+      if (!coloured_) {
+        ContactSolver<T>::resolve_collisions(constraints, bodies, settings.solver);
+      } else {
+        for (int sweep = 0; sweep < settings.solver.collision_sweeps; ++sweep) {
+          std::atomic<bool> any{false};  // an OR: the same whichever task sets it
+          for_each_manifold([&](ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, std::uint32_t) {
+            if (ContactSolver<T>::collide_points(c, count, A, B, settings.solver) > 0) any.store(true, std::memory_order_relaxed);
+          });
+          if (!any.load()) break;
+        }
+      }
+    }
+    block_inverses_.resize(manifolds);
+    detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
+      ContactSolver<T>::prepare_blocks(constraints, bodies, manifold_starts_, block_inverses_, b, e);
+    });
     warm_starting_ = settings.warm_starting;
     shock_iterations_ = settings.solver.shock_iterations;
   }
 
   /// Last step's impulses (or none, with warm starting off).
   void warm_start(SolverBodies<T>& solver) {
-    if (warm_starting_) ContactSolver<T>::warm_start(cache_.constraints(), solver.bodies());
-    else for (auto& c : cache_.constraints()) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
+    bodies_ = &solver.bodies();
+    if (!warm_starting_) {
+      for (auto& c : cache_.constraints()) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
+    } else if (!coloured_) {
+      ContactSolver<T>::warm_start(cache_.constraints(), solver.bodies());
+    } else {
+      for_each_manifold([&](ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, std::uint32_t) {
+        ContactSolver<T>::warm_start_points(c, count, A, B);
+      });
+    }
   }
 
   /// One sweep of the contact solve.
   void solve_velocity(SolverBodies<T>& solver) {
-    ContactSolver<T>::solve_velocities(cache_.constraints(), solver.bodies(), 1, manifold_starts_, block_inverses_);
+    bodies_ = &solver.bodies();
+    if (!coloured_) {
+      ContactSolver<T>::solve_velocities(cache_.constraints(), solver.bodies(), 1, manifold_starts_, block_inverses_);
+      return;
+    }
+    for_each_manifold([&](ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, std::uint32_t m) {
+      ContactSolver<T>::solve_manifold(c, count, A, B, block_inverses_[m]);
+    });
   }
 
   /// Shock propagation, if on.
@@ -97,24 +154,121 @@ class ContactSolve {
     shock_ = shock_iterations_ > 0 && !constraints.empty();
     if (!shock_) return;
     contact_levels(constraints, solver.bodies(), level_scratch_, level_);
-    ContactSolver<T>::shock_propagation(constraints, solver.bodies(), level_, shock_iterations_, manifold_starts_,
-                                        order_scratch_, shock_blocks_);
+    if (!coloured_) {
+      ContactSolver<T>::shock_propagation(constraints, solver.bodies(), level_, shock_iterations_, manifold_starts_,
+                                          order_scratch_, shock_blocks_);
+      return;
+    }
+    shock_coloured(constraints, solver.bodies());
   }
 
   /// The position projection; returns the deepest penetration left at the constraints (m).
   /// With shock propagation on, the positions get its level-by-level pass too (the levels and
   /// the sorted manifolds are those finish_velocity() left).
   T solve_position(const StepContext<T>& step, SolverBodies<T>& solver) {
-    return ContactSolver<T>::solve_positions(cache_.constraints(), solver.bodies(), step.settings.solver,
-                                             shock_ ? &level_ : nullptr, shock_ ? &order_scratch_ : nullptr,
-                                             shock_ ? &manifold_starts_ : nullptr);
+    const std::vector<ContactConstraint<T>>& constraints = cache_.constraints();
+    const SolverSettings<T>& s = step.settings.solver;
+    if (!coloured_)
+      return ContactSolver<T>::solve_positions(constraints, solver.bodies(), s, shock_ ? &level_ : nullptr,
+                                               shock_ ? &order_scratch_ : nullptr, shock_ ? &manifold_starts_ : nullptr);
+    // The projection moves only bodies that can move and reads the others: no copies needed.
+    std::vector<SolverBody<T>>& bodies = solver.bodies();
+    for (int it = 0; it < s.position_iterations; ++it) {
+      std::atomic<bool> corrected{false};  // an OR: the same whichever task sets it
+      schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
+        const std::uint32_t m = schedule_.order()[k], f = manifold_starts_[m];
+        if (ContactSolver<T>::project_points(&constraints[f], int(manifold_starts_[m + 1] - f), bodies, s))
+          corrected.store(true, std::memory_order_relaxed);
+      });
+      if (!corrected.load()) break;
+    }
+    if (shock_) ContactSolver<T>::shock_positions(constraints, bodies, s, level_, order_scratch_, manifold_starts_);
+    T worst = T(0);
+    for (const auto& c : constraints) worst = std::max(worst, ContactSolver<T>::penetration_of(&c, 1, bodies));
+    return worst;
   }
 
   /// This step's constraints become the warm-start cache.
   void store(const StepContext<T>&, SolverBodies<T>&) { cache_.commit(); }
 
  private:
+  // Items a task of the executor takes at least: contact points (prepare) and manifolds.
+  static constexpr std::size_t point_grain = 128, manifold_grain = 32;
+
+  // f(c, count, A, B, m) for every manifold m (its points c[0..count), its bodies' velocities)
+  // in the schedule's order, a colour's manifolds as tasks: a body that cannot move is passed
+  // as a copy, so that tasks sharing it (the ground under a pile) never write one memory.
+  template <typename F>
+  void for_each_manifold(F&& f) {
+    std::vector<ContactConstraint<T>>& cs = cache_.constraints();
+    std::vector<SolverBody<T>>& bodies = *bodies_;
+    schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
+      const std::uint32_t m = schedule_.order()[k], first = manifold_starts_[m];
+      ContactConstraint<T>* c = &cs[first];
+      ImpulseBody<T>& a = bodies[c->a].dyn;
+      ImpulseBody<T>& b = bodies[c->b].dyn;
+      ImpulseBody<T> frozen_a, frozen_b;
+      f(c, int(manifold_starts_[m + 1] - first), a.inv_mass > T(0) ? a : (frozen_a = a),
+        b.inv_mass > T(0) ? b : (frozen_b = b), m);
+    });
+  }
+
+  // Shock propagation colour by colour within each level (the levels in order, as
+  // ContactSolver::shock_propagation; a level writes only its own bodies, so the colours are
+  // over those and the lower bodies it reads are shared freely).
+  void shock_coloured(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies) {
+    const auto key = [&](std::uint32_t m) { return std::max(level_[cs[manifold_starts_[m]].a], level_[cs[manifold_starts_[m]].b]); };
+    by_level_.clear();
+    for (std::uint32_t m = 0; m + 1 < manifold_starts_.size(); ++m) {
+      const auto& c = cs[manifold_starts_[m]];
+      if (level_[c.a] >= 0 && level_[c.b] >= 0 && key(m) > 0) by_level_.push_back(m);
+    }
+    // By level, in manifold order within one (what a stable sort gives, without its buffer).
+    std::sort(by_level_.begin(), by_level_.end(),
+              [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y) || (key(x) == key(y) && x < y); });
+    shock_schedule_.begin(bodies.size());
+    level_groups_.assign(1, 0);
+    for (std::size_t first = 0; first < by_level_.size();) {
+      const int L = key(by_level_[first]);
+      std::size_t last = first;
+      while (last < by_level_.size() && key(by_level_[last]) == L) ++last;
+      shock_schedule_.append_coloured(
+          by_level_.data() + first, last - first, [&](std::uint32_t m) { return cs[manifold_starts_[m]].a; },
+          [&](std::uint32_t m) { return cs[manifold_starts_[m]].b; }, [&](BodyIndex i) { return level_[i] >= L; });
+      level_groups_.push_back(static_cast<std::uint32_t>(shock_schedule_.groups()));
+      first = last;
+    }
+    order_scratch_ = shock_schedule_.order();  // the order solve_position's shock pass follows
+    shock_blocks_.resize(order_scratch_.size());
+    using Movable = typename ContactSolver<T>::Movable;
+    const auto movable = [&](const ContactConstraint<T>& c, int L) { return Movable{level_[c.a] >= L, level_[c.b] >= L}; };
+    for (std::size_t level = 0; level + 1 < level_groups_.size(); ++level) {
+      const std::size_t g0 = level_groups_[level], g1 = level_groups_[level + 1];
+      const int L = key(order_scratch_[shock_schedule_.first(g0)]);
+      shock_schedule_.for_each(*executor_, g0, g1, manifold_grain, [&](std::size_t k) {
+        const std::uint32_t f = manifold_starts_[order_scratch_[k]];
+        const int count = int(manifold_starts_[order_scratch_[k] + 1] - f);
+        if (count >= 2 && count <= ContactSolver<T>::max_block)
+          shock_blocks_[k] = ContactSolver<T>::block_inverse(&cs[f], count, bodies[cs[f].a].dyn, bodies[cs[f].b].dyn,
+                                                             movable(cs[f], L));
+      });
+      for (int it = 0; it < shock_iterations_; ++it)
+        shock_schedule_.for_each(*executor_, g0, g1, manifold_grain, [&](std::size_t k) {
+          const std::uint32_t f = manifold_starts_[order_scratch_[k]];
+          ContactConstraint<T>* c = &cs[f];
+          ContactSolver<T>::shock_manifold(c, int(manifold_starts_[order_scratch_[k] + 1] - f), bodies[c->a].dyn,
+                                           bodies[c->b].dyn, shock_blocks_[k], movable(*c, L));
+        });
+    }
+  }
+
   ContactCache<T> cache_;
+  SolveSchedule schedule_, shock_schedule_;
+  std::vector<std::uint32_t> all_, by_level_, level_groups_;
+  const ExecutorRef* executor_ = nullptr;
+  std::vector<SolverBody<T>>* bodies_ = nullptr;
+  const SolverSettings<T>* solver_settings_ = nullptr;
+  bool coloured_ = false;
   std::vector<std::uint32_t> manifold_starts_, order_scratch_;
   std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;
   std::vector<int> level_;

@@ -12,15 +12,22 @@ else()
   target_link_libraries(rigid_examples_recording PUBLIC rigid::core)
 endif()
 
-# rigid_add_example(NAME <name> LIBRARIES <targets...>): the program <name> from main.cpp in
-# the calling folder, with examples/ on its include path (for examples/common/), the recording
-# options (--gltf, --fps) and the project's warning flags.
+# rigid_add_example(NAME <name> LIBRARIES <targets...> [PARALLEL]): the program <name> from
+# main.cpp in the calling folder, with examples/ on its include path (for examples/common/), the
+# recording options (--gltf, --fps) and the project's warning flags. PARALLEL (a program with
+# --threads): links rigid::parallel (rigid::TbbExecutor) and defines RIGID_EXAMPLES_HAVE_TBB=1
+# when oneTBB was found, so that without it the program can refuse --threads above 1 and still
+# run on one.
 function(rigid_add_example)
-  cmake_parse_arguments(ARG "" "NAME" "LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "PARALLEL" "NAME" "LIBRARIES" ${ARGN})
   add_executable(${ARG_NAME} main.cpp)
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} rigid_examples_recording CLI11::CLI11
                         nlohmann_json::nlohmann_json rigid_warnings)
+  if(ARG_PARALLEL AND TARGET rigid::parallel)
+    target_link_libraries(${ARG_NAME} PRIVATE rigid::parallel)
+    target_compile_definitions(${ARG_NAME} PRIVATE RIGID_EXAMPLES_HAVE_TBB=1)
+  endif()
 endfunction()
 
 # Each example program lives in its own folder with its own build rules.

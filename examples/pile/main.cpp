@@ -2,12 +2,15 @@
 // median wall time per step (over all steps, and over the last tenth: the settled pile) and the
 // state at the end: the geometric penetration (a detection pass over every pair at the final
 // positions), the fastest body, the bodies still moving (> 1 cm/s) and asleep, and the
-// contacts. --sleep off keeps every body awake (every step an awake step). --gltf / --csv record the run (common/world_recorder.hpp) outside
+// contacts. --sleep off keeps every body awake (every step an awake step). --threads N runs the
+// step on a rigid::TbbExecutor of N threads (the state, hence state_hash, is the same for any N). --gltf / --csv record the run (common/world_recorder.hpp) outside
 // the timed steps; wall_seconds leaves their time out.
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,9 @@
 
 #include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+#include "rigid/parallel/tbb_executor.hpp"
+#endif
 
 int main(int argc, char** argv) {
   using namespace rigid;
@@ -26,6 +32,7 @@ int main(int argc, char** argv) {
   long long steps = 1200;
   bool json = false;
   std::string sleep = "on";
+  int threads = 1;
   examples::RecordingOptions record;
   app.add_option("--shape", shape, "sphere|box")->required()->check(CLI::IsMember({"sphere", "box"}));
   app.add_option("--grid", grid, "bodies per side (default 10: 1000 bodies)")->check(CLI::Range(1, 100));
@@ -34,12 +41,27 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print one JSON object");
   app.add_option("--sleep", sleep, "on|off: whether resting bodies may sleep (default on)")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--threads", threads, "threads of the step (default 1; above 1 needs oneTBB)")->check(CLI::Range(1, 256));
   examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
+#ifndef RIGID_EXAMPLES_HAVE_TBB
+  if (threads > 1) {
+    std::cerr << "pile: --threads " << threads << " needs oneTBB, and this pile was built without it (no rigid::parallel; "
+                 "Debian: libtbb-dev); only --threads 1 runs\n";
+    return 1;
+  }
+#endif
   try {
     WorldSettings<double> settings;
     settings.sleeping = sleep == "on";
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+    std::optional<TbbExecutor> pool;  // made before the world, so it outlives every step
+    if (threads > 1) pool.emplace(static_cast<std::size_t>(threads));
+#endif
     CollisionWorld<double> world(settings);
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+    if (pool) world.set_executor(*pool);
+#endif
     const auto ids = scenes::pile(world, shape == "box" ? scenes::PileShape::box : scenes::PileShape::sphere, grid);
     examples::WorldRecorder recorder(record, world);
     std::vector<double> ms;
@@ -79,6 +101,7 @@ int main(int argc, char** argv) {
     j["contacts_end"] = end.contacts;
     j["wall_seconds"] = wall;
     j["bodies"] = ids.size();
+    j["threads"] = threads;
     if (json) std::cout << j.dump() << "\n";
     else std::cout << j.dump(2) << "\n";
   } catch (const std::exception& e) {

@@ -1,11 +1,16 @@
 // stack: n cubes stacked on the ground, exactly touching, at rest (scenes::stack). Prints
 // whether the stack stood, the top box's drift (final minus initial), the deepest penetration
 // seen and the median wall time per step. Sleeping is off, so the drift is the solver's.
-// --gltf / --csv record the run (common/world_recorder.hpp) outside the timed steps.
+// --gltf / --csv record the run (common/world_recorder.hpp) outside the timed steps. --threads N
+// runs the step on a rigid::TbbExecutor of N threads (the state, hence state_hash, is the same
+// for any N).
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstddef>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -13,11 +18,14 @@
 
 #include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+#include "rigid/parallel/tbb_executor.hpp"
+#endif
 
 int main(int argc, char** argv) {
   using namespace rigid;
   CLI::App app{"stack: a stack of cubes standing on the ground"};
-  int boxes = 0;
+  int boxes = 0, threads = 1;
   double size = 1.0, dt = 1.0 / 60.0, time = 10.0;
   bool json = false;
   examples::RecordingOptions record;
@@ -26,12 +34,27 @@ int main(int argc, char** argv) {
   app.add_option("--dt", dt, "time step (s, default 1/60)")->check(CLI::PositiveNumber);
   app.add_option("--time", time, "simulated time (s, default 10)")->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "print one JSON object");
+  app.add_option("--threads", threads, "threads of the step (default 1; above 1 needs oneTBB)")->check(CLI::Range(1, 256));
   examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
+#ifndef RIGID_EXAMPLES_HAVE_TBB
+  if (threads > 1) {
+    std::cerr << "stack: --threads " << threads << " needs oneTBB, and this stack was built without it (no rigid::parallel; "
+                 "Debian: libtbb-dev); only --threads 1 runs\n";
+    return 1;
+  }
+#endif
   try {
     WorldSettings<double> settings;
     settings.sleeping = false;
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+    std::optional<TbbExecutor> pool;  // made before the world, so it outlives every step
+    if (threads > 1) pool.emplace(static_cast<std::size_t>(threads));
+#endif
     CollisionWorld<double> world(settings);
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+    if (pool) world.set_executor(*pool);
+#endif
     const auto ids = scenes::stack(world, boxes, size);
     std::vector<Vec3<double>> x0;
     for (const BodyId id : ids) x0.push_back(world.state(id).x_world);
@@ -59,6 +82,7 @@ int main(int argc, char** argv) {
     j["top_drift_z"] = d.z();
     j["max_penetration"] = max_pen;
     j["ms_per_step"] = ms.empty() ? 0.0 : ms[ms.size() / 2];
+    j["threads"] = threads;
     if (json) std::cout << j.dump() << "\n";
     else std::cout << (stood ? "stood" : "fell") << ": top drift " << d.transpose() << " m, max penetration " << max_pen << " m\n";
   } catch (const std::exception& e) {

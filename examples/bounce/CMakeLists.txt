@@ -1,4 +1,4 @@
 if(NOT TARGET rigid_scenes OR NOT TARGET rigid::collision)
   return()
 endif()
-rigid_add_example(NAME bounce LIBRARIES rigid_scenes)
+rigid_add_example(NAME bounce LIBRARIES rigid_scenes PARALLEL)

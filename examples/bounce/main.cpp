@@ -9,11 +9,15 @@
 // Impact times: with --toi exact the world's exact impact times; with --toi none the start of
 // the step whose contact turned the ball around (the contact is detected at step starts).
 // --gltf / --csv record the run (common/world_recorder.hpp); wall_seconds leaves their time out.
+// --threads N runs the step on a rigid::TbbExecutor of N threads (the state, hence state_hash,
+// is the same for any N).
 
 #include <chrono>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +27,9 @@
 #include "common/integrator_names.hpp"
 #include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+#include "rigid/parallel/tbb_executor.hpp"
+#endif
 
 namespace {
 
@@ -33,6 +40,7 @@ struct Options {
   double dt = 1.0 / 240.0, time = 5.0;
   std::string toi = "exact", integrator = "rk4";
   bool json = false;
+  int threads = 1;
   examples::RecordingOptions record;
 };
 
@@ -47,7 +55,14 @@ template <typename I>
 Outcome run(const Options& opt, I integrator) {
   WorldSettings<double> settings;
   settings.exact_toi = opt.toi == "exact";
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+  std::optional<TbbExecutor> pool;  // made before the world, so it outlives every step
+  if (opt.threads > 1) pool.emplace(static_cast<std::size_t>(opt.threads));
+#endif
   World<double, I, FclDetector<double>> world(settings, integrator);
+#ifdef RIGID_EXAMPLES_HAVE_TBB
+  if (pool) world.set_executor(*pool);
+#endif
   const BodyId ball = scenes::bounce(world, opt.radius, opt.height, opt.restitution);
   const double g = -settings.gravity.z();
   examples::WorldRecorder recorder(opt.record, world);
@@ -102,8 +117,16 @@ int main(int argc, char** argv) {
   const auto names = examples::integrator_names();
   app.add_option("--integrator", opt.integrator, "free-flight integrator (default rk4)")->check(CLI::IsMember(names));
   app.add_flag("--json", opt.json, "print one JSON object");
+  app.add_option("--threads", opt.threads, "threads of the step (default 1; above 1 needs oneTBB)")->check(CLI::Range(1, 256));
   examples::add_recording_options(app, opt.record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
+#ifndef RIGID_EXAMPLES_HAVE_TBB
+  if (opt.threads > 1) {
+    std::cerr << "bounce: --threads " << opt.threads << " needs oneTBB, and this bounce was built without it (no rigid::parallel; "
+                 "Debian: libtbb-dev); only --threads 1 runs\n";
+    return 1;
+  }
+#endif
   try {
     Outcome out;
     examples::with_integrator(opt.integrator, [&](auto integrator) { out = run(opt, integrator); });
@@ -116,6 +139,7 @@ int main(int argc, char** argv) {
     j["toi"] = opt.toi;
     j["integrator"] = opt.integrator;
     j["state_hash"] = hex16(out.state_hash);
+    j["threads"] = opt.threads;
     std::vector<double> expected;
     for (std::size_t k = 1; k <= out.apex_heights.size(); ++k) expected.push_back(std::pow(opt.restitution, 2.0 * double(k)) * opt.height);
     j["expected_apex_heights"] = expected;

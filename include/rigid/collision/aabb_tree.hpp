@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <type_traits>
 #include <utility>
@@ -223,10 +224,13 @@ class AabbTree {
       moved_pairs_.clear();
       return pairs_;
     }
-    found_.clear();
-    // The moved proxies' queries only read the tree: shared out on ex, their links gathered
-    // and then sorted (the order is a total one, so the list is the same for any split).
-    detail::gather(ex, moved_.size(), 64, found_parts_, found_, [&](std::vector<Link>& out, std::size_t first, std::size_t last) {
+    // The moved proxies' queries only read the tree: shared out on ex, each range's links
+    // sorted in its task, then merged range by range (the order is a total one, so the list
+    // is the same for any split of the work).
+    const auto less = [](const Link& x, const Link& y) {
+      return x.pair < y.pair || (x.pair == y.pair && (x.slot_a < y.slot_a || (x.slot_a == y.slot_a && x.slot_b < y.slot_b)));
+    };
+    const auto query = [&](std::vector<Link>& out, std::size_t first, std::size_t last) {
       for (std::size_t k = first; k < last; ++k) {
         const std::uint32_t s = moved_[k];
         const Proxy& p = proxies_[s];
@@ -239,10 +243,35 @@ class AabbTree {
           return true;
         });
       }
-    });
-    std::sort(found_.begin(), found_.end(), [](const Link& x, const Link& y) {
-      return x.pair < y.pair || (x.pair == y.pair && (x.slot_a < y.slot_a || (x.slot_a == y.slot_a && x.slot_b < y.slot_b)));
-    });
+      std::sort(out.begin(), out.end(), less);
+    };
+    constexpr std::size_t grain = 64;
+    const std::size_t ranges = detail::range_count(ex, moved_.size(), grain);
+    found_.clear();
+    if (ranges <= 1) {
+      query(found_, 0, moved_.size());
+    } else {
+      if (found_parts_.size() < ranges) found_parts_.resize(ranges), merge_parts_.resize(ranges);
+      detail::for_each_numbered_range(ex, moved_.size(), grain, [&](std::size_t k, std::size_t first, std::size_t last) {
+        found_parts_[k].clear();
+        query(found_parts_[k], first, last);
+      });
+      // Merged in rounds, the merges of a round side by side: part i takes part i + width.
+      for (std::size_t width = 1; width < ranges; width *= 2) {
+        const std::size_t merges = (ranges + 2 * width - 1) / (2 * width);
+        detail::for_each_range(ex, merges, 1, [&](std::size_t first, std::size_t last) {
+          for (std::size_t m = first; m < last; ++m) {
+            const std::size_t i = 2 * width * m, j = i + width;
+            if (j >= ranges) continue;
+            merge_parts_[i].clear();
+            std::merge(found_parts_[i].begin(), found_parts_[i].end(), found_parts_[j].begin(), found_parts_[j].end(),
+                       std::back_inserter(merge_parts_[i]), less);
+            found_parts_[i].swap(merge_parts_[i]);
+          }
+        });
+      }
+      found_.swap(found_parts_[0]);
+    }
     // Merge: the old pairs without a moved proxy, and the new ones, both sorted.
     merged_pairs_.clear();
     merged_slots_.clear();
@@ -760,7 +789,7 @@ class AabbTree {
   std::vector<CandidatePair> pairs_, merged_pairs_, moved_pairs_;
   std::vector<std::array<std::uint32_t, 2>> pair_slots_, merged_slots_;
   std::vector<Link> found_;
-  std::vector<std::vector<Link>> found_parts_;  // update_pairs' links, one list a task
+  std::vector<std::vector<Link>> found_parts_, merge_parts_;  // update_pairs' links, one list a task
 };
 
 }  // namespace rigid

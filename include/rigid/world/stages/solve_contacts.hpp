@@ -66,16 +66,21 @@ class ContactSolve {
     bodies_ = &bodies;
     if (level_.size() < store.size()) level_.resize(store.size(), -1);
     for (const auto& c : constraints) solver.reach(store, c.a), solver.reach(store, c.b);
-    detail::for_each_range(*executor_, constraints.size(), point_grain, [&](std::size_t b, std::size_t e) {
-      for (std::size_t k = b; k < e; ++k) ContactSolver<T>::prepare_point(constraints[k], bodies);
-    });
     // Contacts between two bodies that cannot respond (a body still asleep against the
     // ground) are kept for the diagnostics but not solved.
+    keep_.resize(constraints.size());
+    detail::for_each_range(*executor_, constraints.size(), point_grain, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) {
+        auto& c = constraints[k];
+        ContactSolver<T>::prepare_point(c, bodies);
+        keep_[k] = (bodies[c.a].dyn.inv_mass > T(0) || bodies[c.b].dyn.inv_mass > T(0)) &&
+                   speculative_target(c, bodies, store, settings, step.h);
+      }
+    });
     std::size_t kept = 0;
     for (std::size_t i = 0; i < constraints.size(); ++i) {
       auto& c = constraints[i];
-      if (!(bodies[c.a].dyn.inv_mass > T(0) || bodies[c.b].dyn.inv_mass > T(0))) continue;
-      if (!speculative_target(c, bodies, store, settings, step.h)) continue;
+      if (!keep_[i]) continue;
       if (kept != i) constraints[kept] = c;
       ++kept;
       auto& ra = store.records[c.a];
@@ -223,9 +228,18 @@ class ContactSolve {
       const auto& c = cs[manifold_starts_[m]];
       if (level_[c.a] >= 0 && level_[c.b] >= 0 && key(m) > 0) by_level_.push_back(m);
     }
-    // By level, in manifold order within one (what a stable sort gives, without its buffer).
-    std::sort(by_level_.begin(), by_level_.end(),
-              [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y) || (key(x) == key(y) && x < y); });
+    // By level, in manifold order within one (the order of ContactSolver::shock_propagation):
+    // a counting sort, levels being small numbers.
+    level_count_.clear();
+    for (const std::uint32_t m : by_level_) {
+      const auto L = static_cast<std::size_t>(key(m));
+      if (level_count_.size() <= L + 1) level_count_.resize(L + 2, 0);
+      ++level_count_[L + 1];
+    }
+    for (std::size_t L = 1; L < level_count_.size(); ++L) level_count_[L] += level_count_[L - 1];
+    sorted_.resize(by_level_.size());
+    for (const std::uint32_t m : by_level_) sorted_[level_count_[static_cast<std::size_t>(key(m))]++] = m;
+    by_level_.swap(sorted_);
     shock_schedule_.begin(bodies.size());
     level_groups_.assign(1, 0);
     for (std::size_t first = 0; first < by_level_.size();) {
@@ -264,7 +278,8 @@ class ContactSolve {
 
   ContactCache<T> cache_;
   SolveSchedule schedule_, shock_schedule_;
-  std::vector<std::uint32_t> all_, by_level_, level_groups_;
+  std::vector<std::uint32_t> all_, by_level_, sorted_, level_groups_, level_count_;
+  std::vector<char> keep_;  // by constraint: solved this step (prepare)
   const ExecutorRef* executor_ = nullptr;
   std::vector<SolverBody<T>>* bodies_ = nullptr;
   const SolverSettings<T>* solver_settings_ = nullptr;

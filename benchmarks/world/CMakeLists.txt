@@ -15,3 +15,7 @@ if(TARGET rigid_scenes AND TARGET rigid::collision AND TARGET rigid::io)
                       LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/0$")
   target_compile_definitions(bench_compound PRIVATE RIGID_MESH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/mesh/data")
 endif()
+if(TARGET rigid_scenes AND TARGET rigid::collision AND TARGET rigid::parallel)
+  rigid_add_benchmark(NAME bench_threads SOURCES bench_threads.cpp
+                      LIBRARIES rigid_scenes rigid::parallel benchmark::benchmark_main SMOKE_FILTER "/4/[12](/|$)|/bounce/2(/|$)")
+endif()

@@ -17,10 +17,13 @@
 /// sum or concatenation over tasks is done afterwards in item order.
 
 #include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <concepts>
 #include <cstddef>
 #include <exception>
 #include <mutex>
+#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -172,6 +175,61 @@ void gather(const ExecutorRef& ex, std::size_t n, std::size_t grain, std::vector
   for (std::size_t k = 0; k < ranges; ++k) total += parts[k].size();
   out.reserve(total);
   for (std::size_t k = 0; k < ranges; ++k) out.insert(out.end(), parts[k].begin(), parts[k].end());
+}
+
+/// The most stages run_stages takes in one call.
+inline constexpr std::size_t max_stages = 4096;
+
+/// Runs stages 0, 1, ..., stages - 1 in order, stage s as blocks(s) blocks work(s, b) that may
+/// run concurrently, every block of a stage finished before any of the next begins: one call
+/// of ex.run() for all of them (Box2D v3's solver stages), where a task a stage would cost a
+/// wake-up of the pool's threads per colour and iteration. Every task claims blocks of the
+/// current stage (an atomic counter) and the one that finishes a stage's last block opens the
+/// next; a task with nothing left to claim waits for the stage to close. A task that starts
+/// late joins at the stage open then, and one task alone runs everything, so an executor that
+/// runs its tasks one after the other (or fewer at once than asked) still finishes: nothing
+/// waits for a task that has not started. Which thread runs a block never changes what it
+/// computes: the blocks of a stage must be independent. work must not throw.
+template <typename Blocks, typename Work>
+void run_stages(const ExecutorRef& ex, std::size_t stages, Blocks&& blocks, Work&& work) {
+  if (stages == 0) return;
+  std::size_t total = 0;
+  for (std::size_t s = 0; s < stages; ++s) total += blocks(s);
+  if (ex.serial() || total <= 1) {
+    for (std::size_t s = 0; s < stages; ++s)
+      for (std::size_t b = 0, n = blocks(s); b < n; ++b) work(s, b);
+    return;
+  }
+  // The claim word: the open stage in the high 32 bits, its next unclaimed block in the low.
+  std::atomic<std::uint64_t> claim{0};
+  std::atomic<std::size_t> finished{0};  // blocks of the open stage finished
+  const auto first_from = [&](std::size_t s) {
+    while (s < stages && blocks(s) == 0) ++s;
+    return s;
+  };
+  claim.store(std::uint64_t(first_from(0)) << 32, std::memory_order_release);
+  auto task = [&](std::size_t) {
+    std::uint32_t spins = 0;
+    for (;;) {
+      std::uint64_t word = claim.load(std::memory_order_acquire);
+      const std::size_t s = std::size_t(word >> 32);
+      if (s >= stages) return;
+      const std::size_t n = blocks(s), b = std::size_t(word & 0xffffffffu);
+      if (b < n) {
+        if (!claim.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel)) continue;
+        work(s, b);
+        if (finished.fetch_add(1, std::memory_order_acq_rel) + 1 == n) {
+          finished.store(0, std::memory_order_relaxed);
+          claim.store(std::uint64_t(first_from(s + 1)) << 32, std::memory_order_release);
+        }
+        spins = 0;
+        continue;
+      }
+      // Every block of stage s is claimed: wait for their owners to finish them.
+      if (++spins > 64) std::this_thread::yield();
+    }
+  };
+  ex.run(std::min(ex.concurrency(), total), TaskRef(task));
 }
 
 }  // namespace detail

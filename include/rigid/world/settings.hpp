@@ -14,6 +14,7 @@
 #include "rigid/error.hpp"
 #include "rigid/math/types.hpp"
 #include "rigid/response/contact_solver.hpp"
+#include "rigid/world/stage_times.hpp"
 
 namespace rigid {
 
@@ -99,6 +100,9 @@ struct WorldSettings {
   T continuous_fraction = T(0.5);  ///< of a body's thickness (shapes.hpp inner_radius) it may move in a step unswept
   /// Sleeping (Box2D: b2_linearSleepTolerance, b2_angularSleepTolerance, b2_timeToSleep).
   bool sleeping = true;  ///< bodies slower than the speeds below for time_to_sleep fall asleep until woken
+  /// Keep each stage's wall time of the last step in StepDiagnostics::stage_seconds (a profile
+  /// of the step at some 40 ns a stage; off: nothing is timed).
+  bool time_stages = false;
   T sleep_linear_speed = T(0.01);   ///< m/s
   T sleep_angular_speed = T(0.035);  ///< rad/s (2 degrees/s)
   T time_to_sleep = T(0.5);         ///< s
@@ -141,6 +145,7 @@ struct StepDiagnostics {
   std::size_t joints = 0;           ///< joints solved in the step (those with an awake body)
   T max_joint_error{};              ///< largest violation of a joint's position constraint after the step (m)
   T max_joint_angle_error{};        ///< largest violation of a joint's angle constraint after the step (rad)
+  StageTimes stage_seconds{};       ///< wall time of each stage (world/stage_times.hpp; zero unless time_stages)
   /// kinetic_energy + potential_energy (J).
   [[nodiscard]] T total_energy() const { return kinetic_energy + potential_energy; }
 };

@@ -34,6 +34,10 @@
 /// The velocity-first order (3 before 5) is what makes resting contact exact: gravity's kick is
 /// cancelled by the contact impulse before it can move the body into the ground (GBF 2003 §3).
 ///
+/// Stages 1-6 share their work out on the world's executor (set_executor, world/executor.hpp);
+/// the state a step leaves is bit-identical for every executor and thread count
+/// (docs/conventions.md, "Threads"). WorldSettings::time_stages keeps each stage's wall time.
+///
 /// Bodies are referred to by ids (world/body_id.hpp) that know when they are stale: a removed
 /// body's id is refused, even once its slot holds a new body.
 
@@ -538,9 +542,12 @@ class World {
     const stages::Margins<T> margins{settings_, store_, h};
     const stages::StepContext<T> step{store_, settings_, h, executor_};
     impacts_scratch_.clear();
+    StageTimes times;
+    detail::StageClock clock(settings_.time_stages);
     [[maybe_unused]] const std::size_t swept = D::enabled ? sweep_.classify(store_, settings_, h) : 0;
     if constexpr (D::enabled) {
-      stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_, executor_, contact_parts_);
+      stages::find_contacts(detector_, store_, pairs_, margins, found_, woken_, executor_, contact_parts_,
+                            [&] { clock.lap(times.pairs); });
       if (joints_.joints().ignores_any())
         found_.erase(std::remove_if(found_.begin(), found_.end(),
                                     [&](const Contact<T>& c) { return joints_.joints().ignores(c.body_a, c.body_b); }),
@@ -548,27 +555,34 @@ class World {
     } else {
       found_.clear();
     }
-    solve_.cache().build(found_, store_, settings_);
-    solver_bodies_.begin(store_);
+    clock.lap(times.contacts);
+    solve_.cache().build(found_, store_, settings_, executor_);
+    solver_bodies_.begin(store_, executor_);
     for_each_batch([&](auto& batch) { batch.prepare(step, solver_bodies_); });
-    solver_bodies_.kick(store_, settings_, h);
+    clock.lap(times.constraints);
+    solver_bodies_.kick(store_, settings_, h, executor_);
     for_each_batch([&](auto& batch) { batch.warm_start(solver_bodies_); });
     for (int it = 0; it < settings_.solver.velocity_iterations; ++it)
       for_each_batch([&](auto& batch) { batch.solve_velocity(solver_bodies_); });
+    clock.lap(times.velocities);
     for_each_batch([&](auto& batch) { batch.finish_velocity(step, solver_bodies_); });
+    clock.lap(times.shock);
     const T t0 = time_;
     flight_.begin({store_, settings_, integrator_, detector_, pairs_.boxes(), impacts_scratch_});
     stages::integrate_positions(
         store_, solver_bodies_.bodies(), h, [&](BodyIndex i) { flight_.fly(i, t0, h); }, executor_);
+    clock.lap(times.integrate);
     const T penetration_after = solve_.solve_position(step, solver_bodies_);
     joints_.solve_position(step, solver_bodies_);
-    solver_bodies_.commit(store_);
+    solver_bodies_.commit(store_, executor_);
+    clock.lap(times.positions);
     if constexpr (D::enabled) {
       if (swept > 0)
         sweep_.run({store_, settings_, integrator_, detector_, pairs_.tree(), backup_, impacts_scratch_},
                    solve_.cache().constraints(), t0, h,
                    [&](BodyIndex a, BodyIndex b) { return joints_.joints().ignores_any() && joints_.joints().ignores(a, b); });
     }
+    clock.lap(times.continuous);
     for (const auto& set : {&store_.awake(), &store_.kinematic()})
       for (const BodyIndex i : *set)
         if (!store_.states[i].all_finite())
@@ -582,11 +596,15 @@ class World {
     // The queries between steps see the bodies where they are now (also those about to sleep).
     for (const auto& set : {&store_.awake(), &store_.kinematic()})
       for (const BodyIndex i : *set) pairs_.cover(store_, i, D::enabled);
+    clock.lap(times.finish);
     if (settings_.sleeping) sleep_.update(store_, solve_.cache().cache(), joints_.links(), settings_, h);
+    clock.lap(times.sleep);
     diagnostics_ = diagnose_(store_, contacts_, solve_.cache().cache(), impacts_, settings_, time_, penetration_after);
     diagnostics_.joints = joints_.active_count();
     diagnostics_.max_joint_error = joints_.max_error();
     diagnostics_.max_joint_angle_error = joints_.max_angle_error();
+    clock.lap(times.diagnostics);
+    diagnostics_.stage_seconds = times;
   }
 
   // f(batch) for every constraint batch, in the order the step solves them.

@@ -24,6 +24,7 @@
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/response/material.hpp"
 #include "rigid/world/body_store.hpp"
+#include "rigid/world/executor.hpp"
 #include "rigid/world/settings.hpp"
 
 namespace rigid::stages {
@@ -40,12 +41,39 @@ class ContactCache {
 
   /// This step's constraints from the contacts `found` (sorted by pair), each anchored on its
   /// bodies and inheriting the impulses of its match in last step's constraints.
-  void build(const std::vector<Contact<T>>& found, const BodyStore<T>& store, const WorldSettings<T>& settings) {
+  /// The pairs are shared out on ex in ranges of whole pairs (a pair's points share its cached
+  /// points): the constraints are the same for any split.
+  void build(const std::vector<Contact<T>>& found, const BodyStore<T>& store, const WorldSettings<T>& settings,
+             const ExecutorRef& ex = {}) {
     constraints_.clear();
-    std::size_t old = 0;
+    constraints_.resize(found.size());
     used_.assign(cache_.size(), 0);
-    for (const Contact<T>& k : found) {
-      ContactConstraint<T>& c = constraints_.emplace_back();  // in place: the row is large
+    const auto same_pair = [&](std::size_t i, std::size_t j) {
+      return found[i].body_a == found[j].body_a && found[i].body_b == found[j].body_b;
+    };
+    detail::for_each_range(ex, found.size(), 256, [&](std::size_t first, std::size_t last) {
+      // The range takes the pairs that start in it, whole.
+      while (first > 0 && first < found.size() && same_pair(first, first - 1)) ++first;
+      while (last < found.size() && same_pair(last, last - 1)) ++last;
+      if (first >= last) return;
+      // cache_ is sorted by pair: the first cached point of the range's first pair.
+      std::size_t old = std::size_t(
+          std::lower_bound(cache_.begin(), cache_.end(), found[first],
+                           [](const ContactConstraint<T>& c, const Contact<T>& k) {
+                             return c.a < k.body_a || (c.a == k.body_a && c.b < k.body_b);
+                           }) -
+          cache_.begin());
+      for (std::size_t i = first; i < last; ++i) build_point(found, i, old, store, settings);
+    });
+  }
+
+ private:
+  // Constraint i from contact i; `old` walks the cache along with the contacts.
+  void build_point(const std::vector<Contact<T>>& found, std::size_t i, std::size_t& old, const BodyStore<T>& store,
+                   const WorldSettings<T>& settings) {
+    {
+      const Contact<T>& k = found[i];
+      ContactConstraint<T>& c = constraints_[i];
       c.a = k.body_a;
       c.b = k.body_b;
       c.n = k.normal_world;
@@ -82,8 +110,7 @@ class ContactCache {
         // constraint comes first in its run (prepare_friction), and the narrow phase need not
         // list the points in last step's order. The first constraint of the run inherits the
         // pair's whole friction impulse, the others none.
-        const bool first_of_pair = constraints_.size() == 1 || constraints_[constraints_.size() - 2].a != c.a ||
-                                   constraints_[constraints_.size() - 2].b != c.b;
+        const bool first_of_pair = i == 0 || found[i - 1].body_a != c.a || found[i - 1].body_b != c.b;
         if (first_of_pair && c.friction > T(0)) {
           T normal_sum = 0;
           for (std::size_t j = old; j < cache_.size() && cache_[j].a == c.a && cache_[j].b == c.b; ++j) {
@@ -108,6 +135,7 @@ class ContactCache {
     }
   }
 
+ public:
   /// The friction rows' targets from the static friction anchors (WorldSettings::
   /// friction_anchor_distance), on the constraint that carries each pair's friction (`starts`:
   /// the manifolds' first constraints); a pair without a live anchor gets one at its friction

@@ -71,12 +71,15 @@ void wake_touched(BodyStore<T>& store, const std::vector<Contact<T>>& found, std
 /// Stage 1 as a whole: the pairs, their contacts, and the islands those contacts wake, whose
 /// own contacts (with each other, with fixed bodies) are found in the same step, so a woken
 /// island is solved with its supports from its first awake step. `found` is sorted by pair.
-template <Scalar T, typename D>
+/// pairs_found() is called once the broad phase is done (the step's stage clock).
+template <Scalar T, typename D, typename PairsFound>
 void find_contacts(D& detector, BodyStore<T>& store, PairFinder<T>& pairs, const Margins<T>& margins,
                    std::vector<Contact<T>>& found, std::vector<BodyIndex>& woken, const ExecutorRef& ex,
-                   ContactParts<T>& parts) {
+                   ContactParts<T>& parts, PairsFound&& pairs_found) {
   found.clear();
-  detect_contacts(detector, store, pairs.find(store, margins, false, ex), margins, found, ex, &parts);
+  const std::vector<CandidatePair>& candidates = pairs.find(store, margins, false, ex);
+  pairs_found();
+  detect_contacts(detector, store, candidates, margins, found, ex, &parts);
   woken.clear();
   wake_touched(store, found, 0, woken);
   // Woken islands touch fixed bodies and themselves, rarely another island: until none wakes.

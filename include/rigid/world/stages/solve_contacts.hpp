@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "rigid/response/contact_solver.hpp"
@@ -64,6 +65,7 @@ class ContactSolve {
     std::vector<SolverBody<T>>& bodies = solver.bodies();
     executor_ = &step.executor;
     bodies_ = &bodies;
+    levels_known_ = false;
     if (level_.size() < store.size()) level_.resize(store.size(), -1);
     for (const auto& c : constraints) solver.reach(store, c.a), solver.reach(store, c.b);
     // Contacts between two bodies that cannot respond (a body still asleep against the
@@ -94,12 +96,25 @@ class ContactSolve {
     coloured_ = manifolds >= std::size_t(settings.solver.colouring_min_manifolds);
     schedule_.begin(bodies.size());
     if (coloured_) {
+      // Level by level from the ground up (the contact levels of shock propagation), each
+      // level's manifolds coloured: the sweep is bottom-up Gauss-Seidel, the order in which a
+      // support reaches what rests on it, with the colours of one level solved at once. A
+      // cluster touching nothing immovable (level -1) comes last.
+      contact_levels(constraints, bodies, level_scratch_, level_);
+      levels_known_ = true;
       all_.resize(manifolds);
       for (std::uint32_t m = 0; m < manifolds; ++m) all_[m] = m;
-      schedule_.append_coloured(
-          all_.data(), manifolds, [&](std::uint32_t m) { return constraints[manifold_starts_[m]].a; },
-          [&](std::uint32_t m) { return constraints[manifold_starts_[m]].b; },
-          [&](BodyIndex i) { return bodies[i].dyn.inv_mass > T(0); });
+      sort_by_level(constraints, all_, [](int key) { return key < 0 ? std::numeric_limits<int>::max() : key; });
+      for (std::size_t first = 0; first < all_.size();) {
+        const int L = key_of(constraints, all_[first]);
+        std::size_t last = first;
+        while (last < all_.size() && key_of(constraints, all_[last]) == L) ++last;
+        schedule_.append_coloured(
+            all_.data() + first, last - first, [&](std::uint32_t m) { return constraints[manifold_starts_[m]].a; },
+            [&](std::uint32_t m) { return constraints[manifold_starts_[m]].b; },
+            [&](BodyIndex i) { return bodies[i].dyn.inv_mass > T(0); });
+        first = last;
+      }
     }
     detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
       ContactSolver<T>::prepare_friction(constraints, bodies, manifold_starts_, b, e);
@@ -158,7 +173,7 @@ class ContactSolve {
     std::vector<ContactConstraint<T>>& constraints = cache_.constraints();
     shock_ = shock_iterations_ > 0 && !constraints.empty();
     if (!shock_) return;
-    contact_levels(constraints, solver.bodies(), level_scratch_, level_);
+    if (!levels_known_) contact_levels(constraints, solver.bodies(), level_scratch_, level_);
     if (!coloured_) {
       ContactSolver<T>::shock_propagation(constraints, solver.bodies(), level_, shock_iterations_, manifold_starts_,
                                           order_scratch_, shock_blocks_);
@@ -228,18 +243,8 @@ class ContactSolve {
       const auto& c = cs[manifold_starts_[m]];
       if (level_[c.a] >= 0 && level_[c.b] >= 0 && key(m) > 0) by_level_.push_back(m);
     }
-    // By level, in manifold order within one (the order of ContactSolver::shock_propagation):
-    // a counting sort, levels being small numbers.
-    level_count_.clear();
-    for (const std::uint32_t m : by_level_) {
-      const auto L = static_cast<std::size_t>(key(m));
-      if (level_count_.size() <= L + 1) level_count_.resize(L + 2, 0);
-      ++level_count_[L + 1];
-    }
-    for (std::size_t L = 1; L < level_count_.size(); ++L) level_count_[L] += level_count_[L - 1];
-    sorted_.resize(by_level_.size());
-    for (const std::uint32_t m : by_level_) sorted_[level_count_[static_cast<std::size_t>(key(m))]++] = m;
-    by_level_.swap(sorted_);
+    // By level, in manifold order within one (the order of ContactSolver::shock_propagation).
+    sort_by_level(cs, by_level_, [](int key) { return key; });
     shock_schedule_.begin(bodies.size());
     level_groups_.assign(1, 0);
     for (std::size_t first = 0; first < by_level_.size();) {
@@ -256,34 +261,77 @@ class ContactSolve {
     shock_blocks_.resize(order_scratch_.size());
     using Movable = typename ContactSolver<T>::Movable;
     const auto movable = [&](const ContactConstraint<T>& c, int L) { return Movable{level_[c.a] >= L, level_[c.b] >= L}; };
+    // One stage list for the whole pass (detail::run_stages): level by level, its colours'
+    // block inverses, then shock_iterations sweeps over its colours.
+    shock_stages_.clear();
     for (std::size_t level = 0; level + 1 < level_groups_.size(); ++level) {
-      const std::size_t g0 = level_groups_[level], g1 = level_groups_[level + 1];
+      const auto g0 = level_groups_[level], g1 = level_groups_[level + 1];
       const int L = key(order_scratch_[shock_schedule_.first(g0)]);
-      shock_schedule_.for_each(*executor_, g0, g1, manifold_grain, [&](std::size_t k) {
-        const std::uint32_t f = manifold_starts_[order_scratch_[k]];
-        const int count = int(manifold_starts_[order_scratch_[k] + 1] - f);
-        if (count >= 2 && count <= ContactSolver<T>::max_block)
-          shock_blocks_[k] = ContactSolver<T>::block_inverse(&cs[f], count, bodies[cs[f].a].dyn, bodies[cs[f].b].dyn,
-                                                             movable(cs[f], L));
-      });
+      for (auto g = g0; g < g1; ++g) shock_stages_.push_back({g, L, false});
       for (int it = 0; it < shock_iterations_; ++it)
-        shock_schedule_.for_each(*executor_, g0, g1, manifold_grain, [&](std::size_t k) {
-          const std::uint32_t f = manifold_starts_[order_scratch_[k]];
-          ContactConstraint<T>* c = &cs[f];
-          ContactSolver<T>::shock_manifold(c, int(manifold_starts_[order_scratch_[k] + 1] - f), bodies[c->a].dyn,
-                                           bodies[c->b].dyn, shock_blocks_[k], movable(*c, L));
-        });
+        for (auto g = g0; g < g1; ++g) shock_stages_.push_back({g, L, true});
     }
+    detail::run_stages(
+        *executor_, shock_stages_.size(),
+        [&](std::size_t s) { return shock_schedule_.blocks(shock_stages_[s].group, manifold_grain); },
+        [&](std::size_t s, std::size_t b) {
+          const ShockStage& stage = shock_stages_[s];
+          shock_schedule_.run_block(stage.group, b, manifold_grain, [&](std::size_t k) {
+            const std::uint32_t f = manifold_starts_[order_scratch_[k]];
+            const int count = int(manifold_starts_[order_scratch_[k] + 1] - f);
+            ContactConstraint<T>* c = &cs[f];
+            if (stage.solve)
+              ContactSolver<T>::shock_manifold(c, count, bodies[c->a].dyn, bodies[c->b].dyn, shock_blocks_[k],
+                                               movable(*c, stage.level));
+            else if (count >= 2 && count <= ContactSolver<T>::max_block)
+              shock_blocks_[k] = ContactSolver<T>::block_inverse(c, count, bodies[c->a].dyn, bodies[c->b].dyn,
+                                                                 movable(*c, stage.level));
+          });
+        });
   }
+
+  // The level of manifold m: its higher body's (contact_levels).
+  int key_of(const std::vector<ContactConstraint<T>>& cs, std::uint32_t m) const {
+    const auto& c = cs[manifold_starts_[m]];
+    return std::max(level_[c.a], level_[c.b]);
+  }
+
+  // Sorts the manifolds ms by rank(key_of(m)) (ranks >= 0), in their given order within a rank:
+  // a counting sort, levels being small numbers (what a stable sort gives, with no buffer of
+  // its own once the counts have grown).
+  template <typename Rank>
+  void sort_by_level(const std::vector<ContactConstraint<T>>& cs, std::vector<std::uint32_t>& ms, Rank&& rank) {
+    // Ranks are levels (< the body count) or one past the deepest for the unleveled.
+    int deepest = 0;
+    for (const std::uint32_t m : ms) deepest = std::max(deepest, key_of(cs, m));
+    const auto slot = [&](std::uint32_t m) {
+      const int r = rank(key_of(cs, m));
+      return static_cast<std::size_t>(r > deepest ? deepest + 1 : r);
+    };
+    level_count_.assign(static_cast<std::size_t>(deepest) + 3, 0);
+    for (const std::uint32_t m : ms) ++level_count_[slot(m) + 1];
+    for (std::size_t L = 1; L < level_count_.size(); ++L) level_count_[L] += level_count_[L - 1];
+    sorted_.resize(ms.size());
+    for (const std::uint32_t m : ms) sorted_[level_count_[slot(m)]++] = m;
+    ms.swap(sorted_);
+  }
+
+  // A stage of shock_coloured: a colour of one level, its block inverses or one sweep.
+  struct ShockStage {
+    std::uint32_t group;
+    int level;
+    bool solve;
+  };
 
   ContactCache<T> cache_;
   SolveSchedule schedule_, shock_schedule_;
   std::vector<std::uint32_t> all_, by_level_, sorted_, level_groups_, level_count_;
   std::vector<char> keep_;  // by constraint: solved this step (prepare)
+  std::vector<ShockStage> shock_stages_;
   const ExecutorRef* executor_ = nullptr;
   std::vector<SolverBody<T>>* bodies_ = nullptr;
   const SolverSettings<T>* solver_settings_ = nullptr;
-  bool coloured_ = false;
+  bool coloured_ = false, levels_known_ = false;
   std::vector<std::uint32_t> manifold_starts_, order_scratch_;
   std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;
   std::vector<int> level_;

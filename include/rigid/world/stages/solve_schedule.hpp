@@ -20,6 +20,7 @@
 /// In:  the constraints, their manifolds (runs of one pair), which bodies move.
 /// Out: order (manifold numbers, group by group) and the groups' bounds.
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <vector>
@@ -100,24 +101,33 @@ class SolveSchedule {
   [[nodiscard]] bool independent(std::size_t g) const { return independent_[g] != 0; }
 
   /// f(k) for every position k in order() of groups [g0, g1) (manifold order()[k]), group
-  /// after group: a colour's as tasks of ex, in ranges of `grain`; the others in order on the
-  /// calling thread.
+  /// after group: a colour's in blocks of `grain` shared out on ex, the other groups in order
+  /// as one block; one call of ex.run() for all (detail::run_stages).
   template <typename F>
   void for_each(const ExecutorRef& ex, std::size_t g0, std::size_t g1, std::size_t grain, F&& f) const {
-    for (std::size_t g = g0; g < g1; ++g) {
-      const std::size_t k0 = groups_[g], n = groups_[g + 1] - groups_[g];
-      if (independent(g))
-        detail::for_each_range(ex, n, grain, [&](std::size_t b, std::size_t e) {
-          for (std::size_t k = k0 + b; k < k0 + e; ++k) f(k);
-        });
-      else
-        for (std::size_t k = k0; k < k0 + n; ++k) f(k);
-    }
+    detail::run_stages(
+        ex, g1 - g0, [&](std::size_t s) { return blocks(g0 + s, grain); },
+        [&](std::size_t s, std::size_t b) { run_block(g0 + s, b, grain, f); });
   }
   /// f(k) for every position in order(), group after group (for_each over all groups).
   template <typename F>
   void for_each(const ExecutorRef& ex, std::size_t grain, F&& f) const {
     for_each(ex, 0, groups(), grain, f);
+  }
+
+  /// The blocks group g is run in, `grain` manifolds each (one for a group in order).
+  [[nodiscard]] std::size_t blocks(std::size_t g, std::size_t grain) const {
+    const std::size_t n = groups_[g + 1] - groups_[g];
+    if (n == 0) return 0;
+    return independent(g) ? (n + grain - 1) / grain : 1;
+  }
+  /// f(k) for the positions of block b of group g (blocks()).
+  template <typename F>
+  void run_block(std::size_t g, std::size_t b, std::size_t grain, F&& f) const {
+    const std::size_t first = groups_[g], last = groups_[g + 1];
+    const std::size_t begin = independent(g) ? first + b * grain : first;
+    const std::size_t end = independent(g) ? std::min(last, begin + grain) : last;
+    for (std::size_t k = begin; k < end; ++k) f(k);
   }
 
  private:

@@ -23,6 +23,7 @@
 #include "rigid/math/so3.hpp"
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/world/body_store.hpp"
+#include "rigid/world/executor.hpp"
 #include "rigid/world/settings.hpp"
 
 namespace rigid::stages {
@@ -38,37 +39,37 @@ class SolverBodies {
   }
 
   /// Every awake body, in_contact cleared (the file comment).
-  void begin(BodyStore<T>& store) {
+  void begin(BodyStore<T>& store, const ExecutorRef& ex = {}) {
     if (bodies_.size() < store.size()) bodies_.resize(store.size()), kick_.resize(store.size(), T(1));
-    for (const BodyIndex i : store.awake()) store.records[i].in_contact = false, bodies_[i] = make(store, i), kick_[i] = T(1);
+    for_each_awake(store, ex, [&](BodyIndex i) { store.records[i].in_contact = false, bodies_[i] = make(store, i), kick_[i] = T(1); });
   }
   /// Body i, which a constraint touches, if it is not awake (the file comment).
   void reach(const BodyStore<T>& store, BodyIndex i) {
     if (store.records[i].type != BodyType::dynamic || store.records[i].sleeping) bodies_[i] = make(store, i);
   }
   /// The velocity update of the awake bodies in contact (the file comment).
-  void kick(const BodyStore<T>& store, const WorldSettings<T>& settings, T h) {
-    for (const BodyIndex i : store.awake()) {
+  void kick(const BodyStore<T>& store, const WorldSettings<T>& settings, T h, const ExecutorRef& ex = {}) {
+    for_each_awake(store, ex, [&](BodyIndex i) {
       const BodyRecord<T>& b = store.records[i];
-      if (!b.in_contact) continue;
+      if (!b.in_contact) return;
       SolverBody<T>& sb = bodies_[i];
       const T hs = kick_[i] * h;
       sb.dyn.v += hs * (settings.gravity + b.mass.inverse_mass() * b.force);
       if (b.torque != Vec3<T>::Zero()) sb.dyn.w += hs * (sb.dyn.inv_inertia * b.torque);
-    }
+    });
   }
   /// Body i (awake) gets the share s of the velocity update in kick() this step.
   void set_kick(BodyIndex i, T s) { kick_[i] = s; }
   /// The corrected poses of the awake bodies in contact into their states (the file comment).
-  void commit(BodyStore<T>& store) const {
-    for (const BodyIndex i : store.awake()) {
-      if (!store.records[i].in_contact) continue;
+  void commit(BodyStore<T>& store, const ExecutorRef& ex = {}) const {
+    for_each_awake(store, ex, [&](BodyIndex i) {
+      if (!store.records[i].in_contact) return;
       auto& s = store.states[i];
       s.L_world += bodies_[i].L_correction;
       s.x_world = bodies_[i].x;
       s.orientation = bodies_[i].R;
       orthonormalize(s.orientation);
-    }
+    });
   }
 
   /// Every body as the solver sees it, by slot (the file comment).
@@ -77,6 +78,15 @@ class SolverBodies {
   [[nodiscard]] const std::vector<SolverBody<T>>& bodies() const { return bodies_; }
 
  private:
+  // f(i) for every awake body, in ranges on ex (each call touches body i alone).
+  template <typename F>
+  static void for_each_awake(const BodyStore<T>& store, const ExecutorRef& ex, F&& f) {
+    const std::vector<BodyIndex>& awake = store.awake();
+    detail::for_each_range(ex, awake.size(), 512, [&](std::size_t first, std::size_t last) {
+      for (std::size_t k = first; k < last; ++k) f(awake[k]);
+    });
+  }
+
   // Body i as the solver sees it: a sleeping, fixed or kinematic body cannot respond (zero
   // inverse mass and inertia); a sleeping one is at rest.
   [[nodiscard]] static SolverBody<T> make(const BodyStore<T>& store, std::size_t i) {

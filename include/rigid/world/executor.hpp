@@ -110,8 +110,9 @@ void for_each_range(const ExecutorRef& ex, std::size_t n, std::size_t grain, F&&
     return;
   }
   // A few ranges a thread, so that a thread held up by another program still has work taken
-  // from it; never more ranges than grains.
-  const std::size_t ranges = std::min((n + grain - 1) / grain, 4 * ex.concurrency());
+  // from it; never more ranges than whole grains (n / grain, not rounded up: ceil(n / grain)
+  // ranges of n / ranges items would be shorter than a grain, 7 items of grain 3 as 2, 2, 3).
+  const std::size_t ranges = std::min(n / grain, 4 * ex.concurrency());
   std::mutex failure_mutex;
   std::size_t failed_at = n;
   std::exception_ptr failure;
@@ -133,7 +134,7 @@ void for_each_range(const ExecutorRef& ex, std::size_t n, std::size_t grain, F&&
 [[nodiscard]] inline std::size_t range_count(const ExecutorRef& ex, std::size_t n, std::size_t grain) {
   grain = std::max<std::size_t>(grain, 1);
   if (ex.serial() || n <= grain) return n > 0 ? 1 : 0;
-  return std::min((n + grain - 1) / grain, 4 * ex.concurrency());
+  return std::min(n / grain, 4 * ex.concurrency());  // for_each_range's split
 }
 
 /// As for_each_range, f(range, begin, end) with the range's number in [0, range_count()).

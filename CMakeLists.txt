@@ -8,6 +8,7 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" RIGID_IS_TOP_
 option(RIGID_BUILD_TESTS "Build the Catch2 test suite" ${RIGID_IS_TOP_LEVEL})
 option(RIGID_BUILD_EXAMPLES "Build the example programs" ${RIGID_IS_TOP_LEVEL})
 option(RIGID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${RIGID_IS_TOP_LEVEL})
+option(RIGID_BUILD_README_TESTS "Build README.md's C++ blocks as test programs (with the tests)" ON)
 option(RIGID_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in rigid's own programs" OFF)
 option(RIGID_INSTALL "Generate the install and export rules" ON)
 

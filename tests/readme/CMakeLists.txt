@@ -1,5 +1,10 @@
 # README.md's C++ blocks, compiled and run, so that the README cannot go stale: each block is a
 # program (extract_blocks.cmake states the convention), rebuilt when README.md changes.
+# RIGID_BUILD_README_TESTS=OFF leaves them out (the debug-sanitize preset: what they run is
+# library code the unit tests already run under the sanitizers).
+if(NOT RIGID_BUILD_README_TESTS)
+  return()
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/extract_blocks.cmake)
 set(readme ${PROJECT_SOURCE_DIR}/README.md)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${readme})
@@ -19,6 +24,9 @@ foreach(block IN LISTS RIGID_README_BLOCKS)
   endif()
   add_executable(readme_block_${n} ${blocks_dir}/block_${n}.cpp)
   target_link_libraries(readme_block_${n} PRIVATE rigid::${needs} rigid_warnings)
+  # The blocks run tiny scenes: -O1 compiles them in a fraction of -O3's time (after the
+  # configuration's flags, so it wins), and they still run in milliseconds.
+  target_compile_options(readme_block_${n} PRIVATE $<$<CONFIG:Release>:-O1>)
   add_test(NAME "${test}" COMMAND readme_block_${n})
   set_tests_properties("${test}" PROPERTIES LABELS readme)
 endforeach()

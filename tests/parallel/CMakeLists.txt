@@ -4,9 +4,12 @@
 # debug-tsan preset runs this label under ThreadSanitizer.
 find_package(Threads REQUIRED)
 rigid_add_test(NAME parallel_executors SOURCES test_executors.cpp LIBRARIES rigid::core Threads::Threads LABELS threads)
-# parallel_tbb is not in the debug-tsan preset's targets: libtbb is not built with
-# ThreadSanitizer, so the hand-offs inside its scheduler are invisible to it and the writes of
-# a task on a TBB worker look unordered with their reads after run() returns (false races).
-if(TARGET rigid::parallel)
+# parallel_tbb is not built under ThreadSanitizer (so not in the debug-tsan preset's targets
+# either): libtbb itself is not instrumented, so the hand-offs inside its scheduler are
+# invisible to TSan, which then reports oneTBB's own task objects as races (tried: 8 runs of
+# 30 stopped on a "race" in oneapi/tbb/partitioner.h between a task's construction on the
+# caller's thread and its execution on a worker). The world's threads are checked under TSan
+# on the std::thread pool instead.
+if(TARGET rigid::parallel AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")
   rigid_add_test(NAME parallel_tbb SOURCES test_tbb.cpp LIBRARIES rigid::parallel LABELS threads)
 endif()

@@ -106,7 +106,7 @@ TEST_CASE("A pool of 2 runs two tasks at the same time", "[executor][pool]") {
   rigid::testing::check_two_tasks_run_at_once(ref);
 }
 
-TEST_CASE("for_each_range covers [0, n) once in ranges of at least grain items on any thread count",
+TEST_CASE("for_each_range covers every item once in ranges of at least grain items on any thread count",
           "[executor][ranges]") {
   rigid::testing::check_ranges_cover(ExecutorRef{});
   for (const std::size_t threads : {1, 2, 3, 4, 8}) {

@@ -29,7 +29,7 @@ TEST_CASE("TbbExecutor's default has at least one thread and runs every task onc
   rigid::testing::check_every_task_runs_once(pool);
 }
 
-TEST_CASE("for_each_range on TbbExecutor covers [0, n) once and rethrows the lowest failure", "[executor][tbb]") {
+TEST_CASE("for_each_range on TbbExecutor covers every item once and rethrows the lowest failure", "[executor][tbb]") {
   for (const std::size_t threads : {1, 2, 4}) {
     TbbExecutor pool(threads);
     rigid::testing::check_ranges_cover(ExecutorRef(pool));

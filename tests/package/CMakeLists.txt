@@ -42,23 +42,41 @@ foreach(component IN LISTS components)
   rigid_consumer_test("add_subdirectory(rigid), rigid::${component}" add_subdirectory -DCOMPONENTS=${component})
 endforeach()
 if(full_matrix)
+  # The World programs are the slow compiles (~25 s each at -O3): rigid::rigid's
+  # (<rigid/rigid.hpp>) once from the prefix and once by hand below, parallel's (a World on
+  # TbbExecutor) only in its own pair above. The tests of every component together find and
+  # check rigid::parallel (and link it through rigid::rigid) without building its program again.
+  set(skip_parallel "")
+  if("parallel" IN_LIST components)
+    set(skip_parallel -DEXTRA_ARGS=-DSKIP_PROGRAMS=parallel)
+  endif()
   rigid_consumer_test("find_package(rigid COMPONENTS ${all_components}) and rigid::rigid from the prefix" find_package
-                      -DCOMPONENTS=${all_components} -DALL=ON)
-  # The World program (rigid::rigid, <rigid/rigid.hpp>) is the one slow compile (~30 s): once
-  # from the prefix, once by hand below; the subproject builds the component programs only.
-  rigid_consumer_test("add_subdirectory(rigid), every component" add_subdirectory -DCOMPONENTS=${all_components})
-  rigid_consumer_test("find_package(rigid) with no components" find_package)
+                      -DCOMPONENTS=${all_components} -DALL=ON ${skip_parallel})
+  rigid_consumer_test("add_subdirectory(rigid), every component" add_subdirectory -DCOMPONENTS=${all_components}
+                      ${skip_parallel})
+  rigid_consumer_test("find_package(rigid) with no components" find_package ${skip_parallel})
 endif()
 
-# What a consumer is told. parallel is known but not built yet; a made-up name is unknown; a
-# dependency hidden from the consumer (CMAKE_DISABLE_FIND_PACKAGE_<dep>) is missing there.
-rigid_consumer_test("find_package(rigid COMPONENTS parallel) says it is not built yet" find_package
-                    -DCOMPONENTS=parallel "-DEXPECT_FAILURE=component parallel is not built yet.*libtbb-dev")
+# What a consumer is told. A made-up name is unknown; a dependency hidden from the consumer
+# (CMAKE_DISABLE_FIND_PACKAGE_<dep>) is missing there; a component this build lacks (parallel
+# without oneTBB) is missing from the installation.
 rigid_consumer_test("find_package(rigid COMPONENTS nonsense) names the known components" find_package
                     -DCOMPONENTS=nonsense "-DEXPECT_FAILURE=there is no component nonsense \\(rigid's components: core, collision, io, parallel\\)")
+if("parallel" IN_LIST RIGID_BUILT_COMPONENTS)
+  rigid_consumer_test("find_package(rigid COMPONENTS parallel) without TBB names libtbb-dev" find_package
+                      -DCOMPONENTS=parallel -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_TBB=ON
+                      "-DEXPECT_FAILURE=component parallel needs TBB, which was not found: install the Debian package libtbb-dev")
+  set(hide_tbb "-DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_TBB=ON,-DEXPECT_MISSING=parallel")
+else()
+  rigid_consumer_test("find_package(rigid COMPONENTS parallel) from a build without oneTBB names libtbb-dev" find_package
+                      -DCOMPONENTS=parallel "-DEXPECT_FAILURE=built without its parallel component: it needs Intel oneTBB \\(Debian: libtbb-dev\\)")
+  set(hide_tbb "-DEXTRA_ARGS=-DEXPECT_MISSING=parallel")
+endif()
 if(full_matrix)
+  # Configures and builds the core program only: parallel is hidden (or not built) and must
+  # come back not found without failing the search.
   rigid_consumer_test("find_package(rigid OPTIONAL_COMPONENTS parallel) still finds core" find_package
-                      -DCOMPONENTS=core -DOPTIONAL_COMPONENTS=parallel)
+                      -DCOMPONENTS=core -DOPTIONAL_COMPONENTS=parallel ${hide_tbb})
 endif()
 if("collision" IN_LIST RIGID_BUILT_COMPONENTS)
   rigid_consumer_test("find_package(rigid COMPONENTS collision) without FCL names libfcl-dev" find_package

@@ -1,7 +1,9 @@
 # A tiny project that uses rigid the way a user would, one program a component:
 #   -DRIGID_SOURCE_DIR=<rigid>              add_subdirectory(rigid) instead of find_package
-#   -DCOMPONENTS=core,collision,io,...      find_package(rigid CONFIG REQUIRED COMPONENTS ...)
+#   -DCOMPONENTS=core,collision,io,parallel find_package(rigid CONFIG REQUIRED COMPONENTS ...)
 #   -DOPTIONAL_COMPONENTS=...               ... OPTIONAL_COMPONENTS ... (lists comma-separated)
+#   -DEXPECT_MISSING=c                      an optional component that must not be found
+#   -DSKIP_PROGRAMS=c                       no program for c (it must still be found)
 #   -DALL=ON                                also a program on rigid::rigid and <rigid/rigid.hpp>
 # Every program built prints "<name>: ok"; run_consumer.cmake runs them all.
 cmake_minimum_required(VERSION 3.25)
@@ -30,15 +32,29 @@ else()
   foreach(component IN LISTS OPTIONAL_COMPONENTS)
     message(STATUS "consumer: optional component ${component}: rigid_${component}_FOUND = ${rigid_${component}_FOUND}")
   endforeach()
+  # -DEXPECT_MISSING=a,b: optional components the test hid the dependencies of, which must
+  # come back not found (and without a target) while the search itself succeeds.
+  string(REPLACE "," ";" EXPECT_MISSING "${EXPECT_MISSING}")
+  foreach(component IN LISTS EXPECT_MISSING)
+    if(rigid_${component}_FOUND OR TARGET rigid::${component})
+      message(FATAL_ERROR "component ${component} was found, though its dependencies were hidden")
+    endif()
+  endforeach()
 endif()
 
 set(sources_core main.cpp)
 set(sources_collision collision.cpp)
 set(sources_io io.cpp)
+set(sources_parallel parallel.cpp)
 set(built "")
 set(programs ${COMPONENTS} ${OPTIONAL_COMPONENTS})
 if(NOT programs)
-  set(programs core collision io)  # no components named: a program for every target found
+  set(programs core collision io parallel)  # no components named: a program for every target found
+endif()
+# -DSKIP_PROGRAMS=a,b: components found and checked, but whose programs another test builds.
+string(REPLACE "," ";" SKIP_PROGRAMS "${SKIP_PROGRAMS}")
+if(SKIP_PROGRAMS)
+  list(REMOVE_ITEM programs ${SKIP_PROGRAMS})
 endif()
 foreach(component IN LISTS programs)
   if(TARGET rigid::${component} AND DEFINED sources_${component})

@@ -147,3 +147,14 @@ TEST_CASE("for_each_numbered_range numbers the ranges from 0 as range_count coun
     CHECK(wrong == 0);
   }
 }
+
+TEST_CASE("TaskRef refers to a const callable as to a mutable one", "[executor]") {
+  // A const lambda is invocable, so the constructor accepts it: it must also compile and run.
+  std::vector<std::size_t> seen;
+  const auto record = [&seen](std::size_t k) { seen.push_back(k); };
+  SerialExecutor::run(3, record);
+  auto counted = [&seen](std::size_t k) { seen.push_back(10 + k); };
+  const TaskRef ref(counted);
+  ref(1);
+  CHECK(seen == std::vector<std::size_t>{0, 1, 2, 11});
+}

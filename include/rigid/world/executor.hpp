@@ -34,7 +34,8 @@ class TaskRef {
   template <typename F>
     requires(!std::same_as<std::remove_cvref_t<F>, TaskRef> && std::invocable<F&, std::size_t>)
   TaskRef(F& f) noexcept  // NOLINT(google-explicit-constructor): passed where a task is wanted
-      : object_(static_cast<void*>(std::addressof(f))), call_([](void* o, std::size_t k) { (*static_cast<F*>(o))(k); }) {}
+      // F may be const (a const lambda): the pointer is stored without const and cast back to F*.
+      : object_(const_cast<void*>(static_cast<const void*>(std::addressof(f)))), call_([](void* o, std::size_t k) { (*static_cast<F*>(o))(k); }) {}
   /// Runs task k.
   void operator()(std::size_t k) const { call_(object_, k); }
 

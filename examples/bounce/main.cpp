@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,11 +24,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/integrator_names.hpp"
+#include "common/step_threads.hpp"
 #include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
-#ifdef RIGID_EXAMPLES_HAVE_TBB
-#include "rigid/parallel/tbb_executor.hpp"
-#endif
 
 namespace {
 
@@ -55,14 +52,9 @@ template <typename I>
 Outcome run(const Options& opt, I integrator) {
   WorldSettings<double> settings;
   settings.exact_toi = opt.toi == "exact";
-#ifdef RIGID_EXAMPLES_HAVE_TBB
-  std::optional<TbbExecutor> pool;  // made before the world, so it outlives every step
-  if (opt.threads > 1) pool.emplace(static_cast<std::size_t>(opt.threads));
-#endif
+  examples::StepThreads pool(opt.threads);  // made before the world, so it outlives every step
   World<double, I, FclDetector<double>> world(settings, integrator);
-#ifdef RIGID_EXAMPLES_HAVE_TBB
-  if (pool) world.set_executor(*pool);
-#endif
+  pool.use(world);
   const BodyId ball = scenes::bounce(world, opt.radius, opt.height, opt.restitution);
   const double g = -settings.gravity.z();
   examples::WorldRecorder recorder(opt.record, world);
@@ -117,16 +109,10 @@ int main(int argc, char** argv) {
   const auto names = examples::integrator_names();
   app.add_option("--integrator", opt.integrator, "free-flight integrator (default rk4)")->check(CLI::IsMember(names));
   app.add_flag("--json", opt.json, "print one JSON object");
-  app.add_option("--threads", opt.threads, "threads of the step (default 1; above 1 needs oneTBB)")->check(CLI::Range(1, 256));
+  examples::add_threads_option(app, opt.threads);
   examples::add_recording_options(app, opt.record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
-#ifndef RIGID_EXAMPLES_HAVE_TBB
-  if (opt.threads > 1) {
-    std::cerr << "bounce: --threads " << opt.threads << " needs oneTBB, and this bounce was built without it (no rigid::parallel; "
-                 "Debian: libtbb-dev); only --threads 1 runs\n";
-    return 1;
-  }
-#endif
+  if (!examples::threads_available("bounce", opt.threads)) return 1;
   try {
     Outcome out;
     examples::with_integrator(opt.integrator, [&](auto integrator) { out = run(opt, integrator); });

@@ -10,17 +10,14 @@
 #include <cmath>
 #include <cstddef>
 #include <iostream>
-#include <optional>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/step_threads.hpp"
 #include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"
-#ifdef RIGID_EXAMPLES_HAVE_TBB
-#include "rigid/parallel/tbb_executor.hpp"
-#endif
 
 int main(int argc, char** argv) {
   using namespace rigid;
@@ -34,27 +31,16 @@ int main(int argc, char** argv) {
   app.add_option("--dt", dt, "time step (s, default 1/60)")->check(CLI::PositiveNumber);
   app.add_option("--time", time, "simulated time (s, default 10)")->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "print one JSON object");
-  app.add_option("--threads", threads, "threads of the step (default 1; above 1 needs oneTBB)")->check(CLI::Range(1, 256));
+  examples::add_threads_option(app, threads);
   examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
-#ifndef RIGID_EXAMPLES_HAVE_TBB
-  if (threads > 1) {
-    std::cerr << "stack: --threads " << threads << " needs oneTBB, and this stack was built without it (no rigid::parallel; "
-                 "Debian: libtbb-dev); only --threads 1 runs\n";
-    return 1;
-  }
-#endif
+  if (!examples::threads_available("stack", threads)) return 1;
   try {
     WorldSettings<double> settings;
     settings.sleeping = false;
-#ifdef RIGID_EXAMPLES_HAVE_TBB
-    std::optional<TbbExecutor> pool;  // made before the world, so it outlives every step
-    if (threads > 1) pool.emplace(static_cast<std::size_t>(threads));
-#endif
+    examples::StepThreads pool(threads);  // made before the world, so it outlives every step
     CollisionWorld<double> world(settings);
-#ifdef RIGID_EXAMPLES_HAVE_TBB
-    if (pool) world.set_executor(*pool);
-#endif
+    pool.use(world);
     const auto ids = scenes::stack(world, boxes, size);
     std::vector<Vec3<double>> x0;
     for (const BodyId id : ids) x0.push_back(world.state(id).x_world);

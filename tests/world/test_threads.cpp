@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "run_size.hpp"
 #include "rigid/world/state_hash.hpp"
 #include "rigid/world/stages/solve_schedule.hpp"
 #include "scenes/scenes.hpp"
@@ -60,7 +61,10 @@ TEST_CASE("a mixed scene's state hash is the same on 1, 2, 3, 4 and 8 threads an
   CHECK(serial.sleeper_slept);
   CHECK(serial.sleeper_woke);
   CHECK(serial.most_contacts > 128);
-  for (const std::size_t threads : {1, 2, 3, 4, 8}) {
+  // Under the sanitizers (some 10-30x slower) the counts that differ most: 2 and 3.
+  const std::vector<std::size_t> counts =
+      testing::full_size ? std::vector<std::size_t>{1, 2, 3, 4, 8} : std::vector<std::size_t>{2, 3};
+  for (const std::size_t threads : counts) {
     CAPTURE(threads);
     CHECK(hex16(run_mixed(threads, steps).hash) == hex16(serial.hash));
   }
@@ -70,7 +74,7 @@ TEST_CASE("the schedule in pair order and the coloured one are each the same on 
   // Coloured from the first manifold, and never coloured: both orders are fixed by the
   // contacts alone. The two differ from each other (a different sweep order), which shows the
   // setting reaches the solver.
-  const int steps = 120;
+  const int steps = testing::scaled(120, 40);
   const std::uint64_t always = run_mixed(0, steps, 0).hash, never = run_mixed(0, steps, 1 << 30).hash;
   CHECK(always != never);
   for (const std::size_t threads : {2, 3}) {
@@ -88,10 +92,10 @@ TEST_CASE("piles of spheres and of boxes give one hash on 1, 2 and 4 threads, aw
         WorldSettings<double> settings;
         settings.sleeping = sleeping;
         CollisionWorld<double> world(settings);
-        scenes::pile(world, shape, 5);
+        scenes::pile(world, shape, testing::scaled(5, 4));  // 125 bodies, 64 under the sanitizers
         testing::ThreadPool pool(threads);
         world.set_executor(pool);
-        for (int i = 0; i < 240; ++i) world.step(1.0 / 240.0);
+        for (int i = 0; i < testing::scaled(240, 120); ++i) world.step(1.0 / 240.0);
         hashes.push_back(hex16(state_hash(world)));
       }
       CAPTURE(shape == scenes::PileShape::sphere, sleeping);
@@ -171,7 +175,7 @@ TEST_CASE("a step on two threads makes no heap allocation once its buffers have 
   WorldSettings<double> settings;
   settings.sleeping = false;  // every step the same work
   CollisionWorld<double> world(settings);
-  scenes::pile(world, scenes::PileShape::box, 5);
+  scenes::pile(world, scenes::PileShape::box, testing::scaled(5, 4));  // above 64 manifolds: coloured
   testing::ThreadPool pool(2);
   world.set_executor(pool);
   // Landed and settled: the contact set, and so every buffer's size, has stopped growing.

@@ -30,8 +30,10 @@ struct MixedRun {
 };
 
 // The mixed scene (scenes::mixed, 4 x 4 x 3 pile) for `steps` steps of 1/120 s on `threads`
-// threads (0: no executor set at all), with the solver coloured from `colour_from` manifolds.
-MixedRun run_mixed(std::size_t threads, int steps, int colour_from = SolverSettings<double>{}.colouring_min_manifolds) {
+// threads (0: no executor set at all), with the solver coloured from `colour_from` manifolds
+// (0 by default: the scene is smaller than the default's threshold, and the colours are what
+// threads share).
+MixedRun run_mixed(std::size_t threads, int steps, int colour_from = 0) {
   WorldSettings<double> settings;
   settings.solver.colouring_min_manifolds = colour_from;
   CollisionWorld<double> world(settings);
@@ -56,8 +58,8 @@ TEST_CASE("a mixed scene's state hash is the same on 1, 2, 3, 4 and 8 threads an
   // lone cube falls asleep and the sphere dropped on it wakes it at t = 1.9 s.
   const int steps = 300;
   const MixedRun serial = run_mixed(0, steps);
-  // The run covers what it claims to: sleeping and waking, and enough contacts that the solve
-  // is coloured (more than the default's 64 manifolds: points outnumber manifolds).
+  // The run covers what it claims to: sleeping and waking, and enough contacts (points) that
+  // the colours hold several blocks of manifolds.
   CHECK(serial.sleeper_slept);
   CHECK(serial.sleeper_woke);
   CHECK(serial.most_contacts > 128);
@@ -85,12 +87,15 @@ TEST_CASE("the schedule in pair order and the coloured one are each the same on 
 }
 
 TEST_CASE("piles of spheres and of boxes give one hash on 1, 2 and 4 threads, awake and sleeping", "[world][threads]") {
+  // Coloured (colouring_min_manifolds 0) and with the default (these piles are below it: pair order).
   for (const auto shape : {scenes::PileShape::sphere, scenes::PileShape::box}) {
-    for (const bool sleeping : {true, false}) {
+    for (const int colour_from : {0, SolverSettings<double>{}.colouring_min_manifolds}) {
+      const bool sleeping = colour_from == 0;
       std::vector<std::string> hashes;
       for (const std::size_t threads : {1, 2, 4}) {
         WorldSettings<double> settings;
         settings.sleeping = sleeping;
+        settings.solver.colouring_min_manifolds = colour_from;
         CollisionWorld<double> world(settings);
         scenes::pile(world, shape, testing::scaled(5, 4));  // 125 bodies, 64 under the sanitizers
         testing::ThreadPool pool(threads);
@@ -98,7 +103,7 @@ TEST_CASE("piles of spheres and of boxes give one hash on 1, 2 and 4 threads, aw
         for (int i = 0; i < testing::scaled(240, 120); ++i) world.step(1.0 / 240.0);
         hashes.push_back(hex16(state_hash(world)));
       }
-      CAPTURE(shape == scenes::PileShape::sphere, sleeping);
+      CAPTURE(shape == scenes::PileShape::sphere, colour_from);
       CHECK(hashes[1] == hashes[0]);
       CHECK(hashes[2] == hashes[0]);
     }
@@ -173,9 +178,10 @@ TEST_CASE("gathered ranges are the serial list, item for item, on any pool", "[w
 
 TEST_CASE("a step on two threads makes no heap allocation once its buffers have grown", "[world][threads]") {
   WorldSettings<double> settings;
-  settings.sleeping = false;  // every step the same work
+  settings.sleeping = false;              // every step the same work
+  settings.solver.colouring_min_manifolds = 0;  // the coloured solve's buffers too
   CollisionWorld<double> world(settings);
-  scenes::pile(world, scenes::PileShape::box, testing::scaled(5, 4));  // above 64 manifolds: coloured
+  scenes::pile(world, scenes::PileShape::box, testing::scaled(5, 4));
   testing::ThreadPool pool(2);
   world.set_executor(pool);
   // Landed and settled: the contact set, and so every buffer's size, has stopped growing.

@@ -221,10 +221,13 @@ struct SolverSettings {
   T linear_slop = std::max(T(2e-6), T(256) * std::numeric_limits<T>::epsilon());  ///< m: penetration left in place
   T max_correction = T(0.2);         ///< m per position iteration
   T shock_mass_ratio = T(4);         ///< position shock pass where the upper body is this much heavier
-  /// A world's contact solve of at least this many manifolds (pairs in contact) runs colour by
-  /// colour (stages/solve_schedule.hpp: the order that lets threads share it, the same on any
-  /// number of threads); smaller ones sweep the manifolds in pair order. 0: always coloured.
-  int colouring_min_manifolds = 64;
+  /// A world's contact solve of at least this many manifolds (pairs in contact) runs level by
+  /// level in graph colours (stages/solve_schedule.hpp: the order that lets threads share it,
+  /// the same on any number of threads); smaller ones sweep the manifolds in pair order. Below
+  /// about a thousand a colour holds too few manifolds to share out, and the colour order costs
+  /// one thread some 20 % over pair order (memory order: a colour's manifolds share no body), so
+  /// the default colours only solves large enough to gain from threads. 0: always coloured.
+  int colouring_min_manifolds = 1024;
 };
 
 /// An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone

@@ -5,6 +5,8 @@
 //
 //   threads/pile_sphere/<grid>/<threads>   scenes::pile, landed window (steps 241-360, dt 1/240)
 //   threads/pile_box/<grid>/<threads>      the same with cubes, sleeping off (every body awake)
+//   threads/pile_{sphere,box}_coloured/... the same with the contact solve in graph colours
+//                                          (SolverSettings::colouring_min_manifolds = 1 024)
 //   threads/stack/10/<threads>             scenes::stack, dt 1/60, sleeping off: small scenes
 //   threads/bounce/<threads>               scenes::bounce, dt 1/240: one body, nothing to share
 //
@@ -54,15 +56,16 @@ void run(benchmark::State& state, W& w, double dt, int settle, std::size_t threa
   state.counters["ms_rest"] = ms * (sum.continuous + sum.finish + sum.sleep + sum.diagnostics);
 }
 
-WorldSettings<double> timed(bool sleeping) {
+WorldSettings<double> timed(bool sleeping, bool coloured = false) {
   WorldSettings<double> s;
   s.sleeping = sleeping;
   s.time_stages = true;
+  if (coloured) s.solver.colouring_min_manifolds = 1024;
   return s;
 }
 
-void pile(benchmark::State& state, scenes::PileShape shape, bool sleeping) {
-  W w(timed(sleeping));
+void pile(benchmark::State& state, scenes::PileShape shape, bool sleeping, bool coloured) {
+  W w(timed(sleeping, coloured));
   scenes::pile(w, shape, int(state.range(0)));
   run(state, w, 1.0 / 240.0, 240, std::size_t(state.range(1)));
 }
@@ -84,10 +87,13 @@ const bool registered = [] {
   const auto ms = benchmark::kMillisecond;
   for (const int grid : {4, 10, 14, 22})
     for (const int threads : {1, 2, 4}) {
-      RegisterBenchmark("threads/pile_sphere", pile, scenes::PileShape::sphere, true)
-          ->Args({grid, threads})->Iterations(120)->UseRealTime()->Unit(ms);
-      RegisterBenchmark("threads/pile_box", pile, scenes::PileShape::box, false)
-          ->Args({grid, threads})->Iterations(120)->UseRealTime()->Unit(ms);
+      for (const bool coloured : {false, true}) {
+        const std::string tail = coloured ? "_coloured" : "";
+        RegisterBenchmark(("threads/pile_sphere" + tail).c_str(), pile, scenes::PileShape::sphere, true, coloured)
+            ->Args({grid, threads})->Iterations(120)->UseRealTime()->Unit(ms);
+        RegisterBenchmark(("threads/pile_box" + tail).c_str(), pile, scenes::PileShape::box, false, coloured)
+            ->Args({grid, threads})->Iterations(120)->UseRealTime()->Unit(ms);
+      }
     }
   for (const int threads : {1, 2, 4}) {
     RegisterBenchmark("threads/stack", stack)->Args({10, threads})->Iterations(600)->UseRealTime()->Unit(ms);

@@ -39,12 +39,17 @@ int main(int argc, char** argv) {
   app.add_option("--sleep", sleep, "on|off: whether resting bodies may sleep (default on)")
       ->check(CLI::IsMember({"on", "off"}));
   examples::add_threads_option(app, threads);
+  int colouring = SolverSettings<double>{}.colouring_min_manifolds;
+  app.add_option("--colouring-min-manifolds", colouring,
+                 "solve contacts in graph colours from this many manifolds (default: never; 0: always)")
+      ->check(CLI::NonNegativeNumber);
   examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
   if (!examples::threads_available("pile", threads)) return 1;
   try {
     WorldSettings<double> settings;
     settings.sleeping = sleep == "on";
+    settings.solver.colouring_min_manifolds = colouring;
     examples::StepThreads pool(threads);  // made before the world, so it outlives every step
     CollisionWorld<double> world(settings);
     pool.use(world);
@@ -88,6 +93,7 @@ int main(int argc, char** argv) {
     j["wall_seconds"] = wall;
     j["bodies"] = ids.size();
     j["threads"] = threads;
+    j["colouring_min_manifolds"] = colouring;
     if (json) std::cout << j.dump() << "\n";
     else std::cout << j.dump(2) << "\n";
   } catch (const std::exception& e) {

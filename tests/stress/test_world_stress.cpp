@@ -86,7 +86,7 @@ TEST_CASE("a stack of 20 unit cubes stands 30 s at h = 1/60", "[stress][stack]")
 // creep), and static friction anchors pull back the residual slip of iterated friction. The
 // worst drift is the cold start's first 0.2 s (the solver's 10 iterations do not converge a
 // 10-layer cold start); after that the boxes return to within 42 um of where they started.
-// Its ~110 manifolds are solved in pair order (below SolverSettings::colouring_min_manifolds):
+// Its ~110 manifolds are solved in pair order (SolverSettings::colouring_min_manifolds is off):
 // 0.49 mm worst. Coloured level by level (stages/solve_schedule.hpp, colouring_min_manifolds 0)
 // it is 0.85 mm, in colours without levels 1.38 mm: the cold start is sensitive to the order.
 TEST_CASE("a 10-layer pyramid of 55 unit cubes stands 30 s at h = 1/60", "[stress][pyramid]") {

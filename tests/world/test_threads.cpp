@@ -87,7 +87,7 @@ TEST_CASE("the schedule in pair order and the coloured one are each the same on 
 }
 
 TEST_CASE("piles of spheres and of boxes give one hash on 1, 2 and 4 threads, awake and sleeping", "[world][threads]") {
-  // Coloured (colouring_min_manifolds 0) and with the default (these piles are below it: pair order).
+  // Coloured (colouring_min_manifolds 0) and with the default (pair order).
   for (const auto shape : {scenes::PileShape::sphere, scenes::PileShape::box}) {
     for (const int colour_from : {0, SolverSettings<double>{}.colouring_min_manifolds}) {
       const bool sleeping = colour_from == 0;

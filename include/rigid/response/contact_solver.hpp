@@ -223,11 +223,12 @@ struct SolverSettings {
   T shock_mass_ratio = T(4);         ///< position shock pass where the upper body is this much heavier
   /// A world's contact solve of at least this many manifolds (pairs in contact) runs level by
   /// level in graph colours (stages/solve_schedule.hpp: the order that lets threads share it,
-  /// the same on any number of threads); smaller ones sweep the manifolds in pair order. Below
-  /// about a thousand a colour holds too few manifolds to share out, and the colour order costs
-  /// one thread some 20 % over pair order (memory order: a colour's manifolds share no body), so
-  /// the default colours only solves large enough to gain from threads. 0: always coloured.
-  int colouring_min_manifolds = 1024;
+  /// the same on any number of threads); smaller ones sweep the manifolds in pair order, on the
+  /// calling thread. Off by default (never): the colour order's sweeps jump through memory, and
+  /// on one thread a 10 648-sphere pile's velocity iterations took twice as long as in pair
+  /// order, more than two threads win back (benchmarks/RESULTS.md, "The step on threads").
+  /// 1 024 shares the solve of large scenes out; 0 colours every solve.
+  int colouring_min_manifolds = std::numeric_limits<int>::max();
 };
 
 /// An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone

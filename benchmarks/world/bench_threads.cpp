@@ -34,11 +34,7 @@ void run(benchmark::State& state, W& w, double dt, int settle, std::size_t threa
   std::size_t steps = 0;
   for (auto _ : state) {
     w.step(dt);
-    const StageTimes& t = w.diagnostics().stage_seconds;
-    sum.pairs += t.pairs, sum.contacts += t.contacts, sum.constraints += t.constraints;
-    sum.velocities += t.velocities, sum.shock += t.shock, sum.integrate += t.integrate;
-    sum.positions += t.positions, sum.continuous += t.continuous, sum.finish += t.finish;
-    sum.sleep += t.sleep, sum.diagnostics += t.diagnostics;
+    sum += w.diagnostics().stage_seconds;
     ++steps;
   }
   w.use_serial_executor();

@@ -19,6 +19,11 @@ from collections import defaultdict
 STAGES = ["pairs", "contacts", "constraints", "velocities", "shock", "integrate", "positions", "rest"]
 
 
+def parallel_fraction(t1, t2):
+    """p of a stage from its 1- and 2-thread times: t2 = t1 ((1 - p) + p / 2)."""
+    return min(1.0, max(0.0, 2 * (1 - t2 / t1))) if t1 > 0 else 0.0
+
+
 def main(path):
     runs = json.load(open(path))["benchmarks"]
     scenes = defaultdict(dict)
@@ -38,15 +43,15 @@ def main(path):
         print("| stage | ms, 1 thread | ms, 2 threads | parallel fraction p |")
         print("|---|---|---|---|")
         expected = defaultdict(float)
+        total1 = serial = 0.0
         for s in STAGES:
             t1, t2 = one.get("ms_" + s, 0.0), two.get("ms_" + s, 0.0)
-            p = min(1.0, max(0.0, 2 * (1 - t2 / t1))) if t1 > 0 else 0.0
+            p = parallel_fraction(t1, t2)
             print(f"| {s} | {t1:.3f} | {t2:.3f} | {p:.2f} |")
+            total1 += t1
+            serial += t1 * (1 - p)
             for n in (2, 4, 8, 16):
                 expected[n] += t1 * ((1 - p) + p / n)
-        total1 = sum(one.get("ms_" + s, 0.0) for s in STAGES)
-        serial = sum(one.get("ms_" + s, 0.0) * (1 - min(1.0, max(0.0, 2 * (1 - two.get("ms_" + s, 0.0) / one["ms_" + s]))))
-                     for s in STAGES if one.get("ms_" + s, 0.0) > 0)
         print(f"\nserial fraction of the step: {serial / total1:.2f}; expected ms/step (speedup over 1 thread):")
         print("| threads | 2 | 4 | 8 | 16 |")
         print("|---|---|---|---|---|")

@@ -107,17 +107,15 @@ namespace detail {
 /// depend on which range holds it. A throw from f is rethrown after all tasks have returned:
 /// that of the range with the lowest start, which is the lowest item that failed (each range
 /// stops at its first failure, and no range before it failed).
+[[nodiscard]] inline std::size_t range_count(const ExecutorRef& ex, std::size_t n, std::size_t grain);
+
 template <typename F>
 void for_each_range(const ExecutorRef& ex, std::size_t n, std::size_t grain, F&& f) {
-  grain = std::max<std::size_t>(grain, 1);
-  if (ex.serial() || n <= grain) {
+  const std::size_t ranges = range_count(ex, n, grain);
+  if (ranges <= 1) {
     if (n > 0) f(std::size_t(0), n);
     return;
   }
-  // A few ranges a thread, so that a thread held up by another program still has work taken
-  // from it; never more ranges than whole grains (n / grain, not rounded up: ceil(n / grain)
-  // ranges of n / ranges items would be shorter than a grain, 7 items of grain 3 as 2, 2, 3).
-  const std::size_t ranges = std::min(n / grain, 4 * ex.concurrency());
   std::mutex failure_mutex;
   std::size_t failed_at = n;
   std::exception_ptr failure;
@@ -134,12 +132,16 @@ void for_each_range(const ExecutorRef& ex, std::size_t n, std::size_t grain, F&&
   if (failure) std::rethrow_exception(failure);
 }
 
-/// The number of ranges for_each_range splits n items of `grain` into on ex, for callers that
-/// keep one output buffer a range (then merged in range order).
+/// The number of ranges for_each_range splits n items of `grain` into on ex (one, inline, when
+/// ex is serial or n is at most a grain), for callers that keep one output buffer a range
+/// (then merged in range order). A few ranges a thread, so that a thread held up by another
+/// program still has work taken from it; never more ranges than whole grains (n / grain, not
+/// rounded up: ceil(n / grain) ranges of n / ranges items would be shorter than a grain, 7
+/// items of grain 3 as 2, 2, 3).
 [[nodiscard]] inline std::size_t range_count(const ExecutorRef& ex, std::size_t n, std::size_t grain) {
   grain = std::max<std::size_t>(grain, 1);
   if (ex.serial() || n <= grain) return n > 0 ? 1 : 0;
-  return std::min(n / grain, 4 * ex.concurrency());  // for_each_range's split
+  return std::min(n / grain, 4 * ex.concurrency());
 }
 
 /// As for_each_range, f(range, begin, end) with the range's number in [0, range_count()).

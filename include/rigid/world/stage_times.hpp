@@ -22,6 +22,13 @@ struct StageTimes {
   double finish = 0;       ///< 7: checks, the warm-start cache, the boxes the queries see
   double sleep = 0;        ///< 8: sleeping
   double diagnostics = 0;  ///< 9: the step's figures
+  /// Adds each stage's time of `o` (a sum over steps).
+  StageTimes& operator+=(const StageTimes& o) {
+    pairs += o.pairs, contacts += o.contacts, constraints += o.constraints, velocities += o.velocities;
+    shock += o.shock, integrate += o.integrate, positions += o.positions, continuous += o.continuous;
+    finish += o.finish, sleep += o.sleep, diagnostics += o.diagnostics;
+    return *this;
+  }
   /// Their sum (s).
   [[nodiscard]] double total() const {
     return pairs + contacts + constraints + velocities + shock + integrate + positions + continuous + finish + sleep +

@@ -105,22 +105,13 @@ class ContactSolve {
       all_.resize(manifolds);
       for (std::uint32_t m = 0; m < manifolds; ++m) all_[m] = m;
       sort_by_level(constraints, all_, [](int key) { return key < 0 ? std::numeric_limits<int>::max() : key; });
-      for (std::size_t first = 0; first < all_.size();) {
-        const int L = key_of(constraints, all_[first]);
-        std::size_t last = first;
-        while (last < all_.size() && key_of(constraints, all_[last]) == L) ++last;
-        schedule_.append_coloured(
-            all_.data() + first, last - first, [&](std::uint32_t m) { return constraints[manifold_starts_[m]].a; },
-            [&](std::uint32_t m) { return constraints[manifold_starts_[m]].b; },
-            [&](BodyIndex i) { return bodies[i].dyn.inv_mass > T(0); });
-        first = last;
-      }
+      colour_levels(constraints, all_, schedule_, [&](BodyIndex i, int) { return bodies[i].dyn.inv_mass > T(0); },
+                    [](int) {});
     }
     detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
       ContactSolver<T>::prepare_friction(constraints, bodies, manifold_starts_, b, e);
     });
     cache_.anchor_friction(bodies, manifold_starts_, settings, step.h);
-    solver_settings_ = &settings.solver;
     if (settings.solver.collision_sweeps > 0) {
       if (!coloured_) {
         ContactSolver<T>::resolve_collisions(constraints, bodies, settings.solver);
@@ -237,26 +228,18 @@ class ContactSolve {
   // ContactSolver::shock_propagation; a level writes only its own bodies, so the colours are
   // over those and the lower bodies it reads are shared freely).
   void shock_coloured(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies) {
-    const auto key = [&](std::uint32_t m) { return std::max(level_[cs[manifold_starts_[m]].a], level_[cs[manifold_starts_[m]].b]); };
     by_level_.clear();
     for (std::uint32_t m = 0; m + 1 < manifold_starts_.size(); ++m) {
       const auto& c = cs[manifold_starts_[m]];
-      if (level_[c.a] >= 0 && level_[c.b] >= 0 && key(m) > 0) by_level_.push_back(m);
+      if (level_[c.a] >= 0 && level_[c.b] >= 0 && key_of(cs, m) > 0) by_level_.push_back(m);
     }
     // By level, in manifold order within one (the order of ContactSolver::shock_propagation).
     sort_by_level(cs, by_level_, [](int key) { return key; });
     shock_schedule_.begin(bodies.size());
     level_groups_.assign(1, 0);
-    for (std::size_t first = 0; first < by_level_.size();) {
-      const int L = key(by_level_[first]);
-      std::size_t last = first;
-      while (last < by_level_.size() && key(by_level_[last]) == L) ++last;
-      shock_schedule_.append_coloured(
-          by_level_.data() + first, last - first, [&](std::uint32_t m) { return cs[manifold_starts_[m]].a; },
-          [&](std::uint32_t m) { return cs[manifold_starts_[m]].b; }, [&](BodyIndex i) { return level_[i] >= L; });
-      level_groups_.push_back(static_cast<std::uint32_t>(shock_schedule_.groups()));
-      first = last;
-    }
+    // Level L moves only its own bodies (level >= L); the lower ones it reads are shared freely.
+    colour_levels(cs, by_level_, shock_schedule_, [&](BodyIndex i, int L) { return level_[i] >= L; },
+                  [&](int) { level_groups_.push_back(static_cast<std::uint32_t>(shock_schedule_.groups())); });
     order_scratch_ = shock_schedule_.order();  // the order solve_position's shock pass follows
     shock_blocks_.resize(order_scratch_.size());
     using Movable = typename ContactSolver<T>::Movable;
@@ -266,7 +249,7 @@ class ContactSolve {
     shock_stages_.clear();
     for (std::size_t level = 0; level + 1 < level_groups_.size(); ++level) {
       const auto g0 = level_groups_[level], g1 = level_groups_[level + 1];
-      const int L = key(order_scratch_[shock_schedule_.first(g0)]);
+      const int L = key_of(cs, order_scratch_[shock_schedule_.first(g0)]);
       for (auto g = g0; g < g1; ++g) shock_stages_.push_back({g, L, false});
       for (int it = 0; it < shock_iterations_; ++it)
         for (auto g = g0; g < g1; ++g) shock_stages_.push_back({g, L, true});
@@ -294,6 +277,23 @@ class ContactSolve {
   int key_of(const std::vector<ContactConstraint<T>>& cs, std::uint32_t m) const {
     const auto& c = cs[manifold_starts_[m]];
     return std::max(level_[c.a], level_[c.b]);
+  }
+
+  // Appends the manifolds ms (sorted by level) to `schedule` a level at a time, each level's
+  // coloured over the bodies moves(i, L) says its solve moves; level_done(L) after each.
+  template <typename Moves, typename LevelDone>
+  void colour_levels(const std::vector<ContactConstraint<T>>& cs, const std::vector<std::uint32_t>& ms,
+                     SolveSchedule& schedule, Moves&& moves, LevelDone&& level_done) {
+    for (std::size_t first = 0; first < ms.size();) {
+      const int L = key_of(cs, ms[first]);
+      std::size_t last = first;
+      while (last < ms.size() && key_of(cs, ms[last]) == L) ++last;
+      schedule.append_coloured(
+          ms.data() + first, last - first, [&](std::uint32_t m) { return cs[manifold_starts_[m]].a; },
+          [&](std::uint32_t m) { return cs[manifold_starts_[m]].b; }, [&](BodyIndex i) { return moves(i, L); });
+      level_done(L);
+      first = last;
+    }
   }
 
   // Sorts the manifolds ms by rank(key_of(m)) (ranks >= 0), in their given order within a rank:
@@ -330,7 +330,6 @@ class ContactSolve {
   std::vector<ShockStage> shock_stages_;
   const ExecutorRef* executor_ = nullptr;
   std::vector<SolverBody<T>>* bodies_ = nullptr;
-  const SolverSettings<T>* solver_settings_ = nullptr;
   bool coloured_ = false, levels_known_ = false;
   std::vector<std::uint32_t> manifold_starts_, order_scratch_;
   std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;

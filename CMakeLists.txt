@@ -122,6 +122,9 @@ if((RIGID_BUILD_TESTS OR RIGID_BUILD_EXAMPLES OR RIGID_BUILD_BENCHMARKS) AND EXI
   add_subdirectory(scenes)
 endif()
 
+if(RIGID_BUILD_TESTS OR RIGID_BUILD_EXAMPLES)
+  include(cmake/world_instances.cmake)
+endif()
 if(RIGID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

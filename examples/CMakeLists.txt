@@ -12,6 +12,15 @@ else()
   target_link_libraries(rigid_examples_recording PUBLIC rigid::core)
 endif()
 
+# The Worlds of common/worlds.hpp, instantiated once for every example.
+rigid_add_world_instances(rigid_examples_worlds_core HEADER common/worlds.hpp LINK rigid::core WORLDS double)
+target_include_directories(rigid_examples_worlds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET rigid::collision)
+  rigid_add_world_instances(rigid_examples_worlds_collision HEADER common/worlds.hpp LINK rigid::collision WORLDS
+                            "double, rigid::ExactFreeKick, rigid::FclDetector<double>")
+  target_include_directories(rigid_examples_worlds_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
 # rigid_add_example(NAME <name> LIBRARIES <targets...> [PARALLEL]): the program <name> from
 # main.cpp in the calling folder, with examples/ on its include path (for examples/common/), the
 # recording options (--gltf, --fps) and the project's warning flags. PARALLEL (a program with
@@ -24,6 +33,7 @@ function(rigid_add_example)
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} rigid_examples_recording CLI11::CLI11
                         nlohmann_json::nlohmann_json rigid_warnings)
+  rigid_link_world_instances(${ARG_NAME} rigid_examples_worlds_core rigid_examples_worlds_collision ${ARG_LIBRARIES})
   if(ARG_PARALLEL AND TARGET rigid::parallel)
     target_link_libraries(${ARG_NAME} PRIVATE rigid::parallel)
     target_compile_definitions(${ARG_NAME} PRIVATE RIGID_EXAMPLES_HAVE_TBB=1)

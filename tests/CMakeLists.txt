@@ -6,6 +6,17 @@ add_library(rigid_catch_main STATIC catch_main.cpp)
 target_link_libraries(rigid_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(rigid_catch_main PUBLIC cxx_std_20)
 
+# The Worlds of support/worlds.hpp, instantiated once for every test program.
+rigid_add_world_instances(rigid_test_worlds_core HEADER worlds.hpp LINK rigid::core WORLDS float double "long double")
+target_include_directories(rigid_test_worlds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+if(TARGET rigid::collision)
+  rigid_add_world_instances(rigid_test_worlds_collision HEADER worlds.hpp LINK rigid::collision WORLDS
+    "float, rigid::ExactFreeKick, rigid::FclDetector<float>"
+    "double, rigid::ExactFreeKick, rigid::FclDetector<double>"
+    "long double, rigid::ExactFreeKick, rigid::FclDetector<long double>")
+  target_include_directories(rigid_test_worlds_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+endif()
+
 # rigid_add_test(NAME <name> SOURCES <files...> LIBRARIES <targets...> [LABELS <labels...>])
 # One test program; every TEST_CASE in it becomes its own ctest test.
 function(rigid_add_test)
@@ -13,6 +24,7 @@ function(rigid_add_test)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE rigid_catch_main rigid_warnings ${ARG_LIBRARIES})
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
+  rigid_link_world_instances(${ARG_NAME} rigid_test_worlds_core rigid_test_worlds_collision ${ARG_LIBRARIES})
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)

@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/worlds.hpp"  // first: the examples' shared World instances
 #include "common/integrator_names.hpp"
 #include "common/step_threads.hpp"
 #include "common/world_recorder.hpp"

@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/worlds.hpp"  // first: the examples' shared World instances
 #include "common/world_recorder.hpp"
 #include "rigid/math/elliptic.hpp"
 #include "rigid/world/state_hash.hpp"

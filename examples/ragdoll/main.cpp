@@ -31,6 +31,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/worlds.hpp"  // first: the examples' shared World instances
 #include "common/world_recorder.hpp"
 #include "rigid/world/collision_world.hpp"
 #include "rigid/world/state_hash.hpp"

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/worlds.hpp"  // first: the examples' shared World instances
 #include "common/world_recorder.hpp"
 #include "rigid/world/queries.hpp"
 #include "scenes/scenes.hpp"

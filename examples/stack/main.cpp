@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/worlds.hpp"  // first: the examples' shared World instances
 #include "common/step_threads.hpp"
 #include "common/world_recorder.hpp"
 #include "scenes/scenes.hpp"

@@ -14,6 +14,7 @@
 
 #include <tiny_gltf.h>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/debug/draw_world.hpp"
 #include "rigid/debug/shape_mesh.hpp"
 #include "rigid/io/gltf_writer.hpp"

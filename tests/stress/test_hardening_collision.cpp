@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/collision/convex_hull.hpp"
 #include "rigid/collision/time_of_impact.hpp"
 #include "rigid/io/mesh_reader.hpp"

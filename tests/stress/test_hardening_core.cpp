@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/core.hpp"
 #include "rigid/integrate/all.hpp"
 #include "rigid/mesh/all.hpp"

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "scenes/scenes.hpp"
 #include "stress_support.hpp"
 

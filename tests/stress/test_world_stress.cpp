@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/collision/time_of_impact.hpp"
 #include "scenes/scenes.hpp"
 #include "stress_support.hpp"

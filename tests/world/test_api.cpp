@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/collision/convex_hull.hpp"
 #include "rigid/integrate/all.hpp"
 #include "scenes/scenes.hpp"

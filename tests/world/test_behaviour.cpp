@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "scenes/scenes.hpp"
 
 using namespace rigid;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "scenes/scenes.hpp"
 
 using namespace rigid;

@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/collision/compound.hpp"
 #include "rigid/io/obj_reader.hpp"
 #include "rigid/world/collision_world.hpp"

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/integrate/all.hpp"
 #include "rigid/world/all.hpp"
 

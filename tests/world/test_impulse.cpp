@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/integrate/runge_kutta.hpp"
 #include "rigid/response/impulse.hpp"
 #include "rigid/response/material.hpp"

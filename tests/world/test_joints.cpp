@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/math/elliptic.hpp"
 #include "rigid/world/collision_world.hpp"
 #include "rigid/world/world.hpp"

@@ -11,8 +11,10 @@
 #include <random>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/world/queries.hpp"
 #include "query_scene.hpp"
+#include "run_size.hpp"
 #include "scenes/scenes.hpp"
 
 using namespace rigid;
@@ -92,16 +94,18 @@ void check_closest(const W& w, const Ray& r, const RayQuery& options = {}) {
 TEST_CASE("cast_ray: the closest hit is brute force's over 300 bodies of every shape", "[world][query]") {
   W w(no_gravity());
   populate(w, 300, 1);
+  // A quarter of the rays under the sanitizers (testing::scaled), the same criterion per ray.
+  const int rays = testing::scaled(2000, 500);
   int hits = 0;
-  for (const Ray& r : random_rays(2000, 2)) {
+  for (const Ray& r : random_rays(rays, 2)) {
     check_closest(w, r);
     hits += cast_ray(w, r.origin, r.direction, r.max_distance).has_value();
   }
   // The rays are aimed into a cube of 8000 m^3 holding ~300 bodies of ~0.3 m^3: most meet one
   // within 5..35 m, some pass through gaps or stop short; the figure guards against a scene
   // where nothing is hit (which would test nothing).
-  CHECK(hits > 600);
-  CHECK(hits < 2000);
+  CHECK(hits > 3 * rays / 10);
+  CHECK(hits < rays);
 }
 
 TEST_CASE("cast_ray_all: every hit, nearest first, exactly brute force's", "[world][query]") {

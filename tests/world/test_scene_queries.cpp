@@ -13,8 +13,10 @@
 #include <random>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "l_prism.hpp"
 #include "query_scene.hpp"
+#include "run_size.hpp"
 #include "rigid/world/queries.hpp"
 
 using namespace rigid;
@@ -204,7 +206,8 @@ TEST_CASE("closest_point in a world and nearest_body equal brute force", "[query
   std::mt19937 rng(24);
   std::uniform_real_distribution<double> u(-11.0, 11.0);
   int found = 0;
-  for (int i = 0; i < 200; ++i) {
+  const int points = testing::scaled(200, 60);  // fewer under the sanitizers
+  for (int i = 0; i < points; ++i) {
     const V p(u(rng), u(rng), u(rng));
     const double reach = 0.5 + 2.0 * (i % 4);
     std::optional<PointHit<double>> expected;
@@ -221,8 +224,8 @@ TEST_CASE("closest_point in a world and nearest_body equal brute force", "[query
     CHECK(got->signed_distance == expected->signed_distance);
   }
   // With reaches of 0.5 to 6.5 m among bodies ~2 m apart, most points find one, not all.
-  CHECK(found > 80);
-  CHECK(found < 200);
+  CHECK(found > 2 * points / 5);
+  CHECK(found < points);
 }
 
 TEST_CASE("overlap: spheres and boxes at their touching distance", "[query]") {
@@ -251,7 +254,8 @@ TEST_CASE("overlap: the tree's answer is brute force's for every query shape", "
   std::mt19937 rng(26);
   std::uniform_real_distribution<double> u(-11.0, 11.0);
   std::size_t total = 0;
-  for (int i = 0; i < 200; ++i) {
+  const int shapes = testing::scaled(200, 60);  // fewer under the sanitizers, as below
+  for (int i = 0; i < shapes; ++i) {
     const Shape<double> s = random_shape(i % 5, rng);  // sphere, box, capsule, cylinder, hull
     const Pose<double> pose = at(V(u(rng), u(rng), u(rng)), random_rotation(rng));
     const auto got = overlap(w, s, pose);
@@ -259,8 +263,9 @@ TEST_CASE("overlap: the tree's answer is brute force's for every query shape", "
     CHECK(std::is_sorted(got.begin(), got.end()));
     total += got.size();
   }
-  // 200 shapes of ~0.3 m^3 among 300 bodies in 8000 m^3: a few dozen overlaps, enough to test.
-  CHECK(total > 10);
+  // 200 shapes of ~0.3 m^3 among 300 bodies in 8000 m^3: a few dozen overlaps, enough to test
+  // (one in twenty shapes at least).
+  CHECK(total > std::size_t(shapes / 20));
 }
 
 TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute force's", "[query]") {
@@ -284,7 +289,8 @@ TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute forc
   std::uniform_real_distribution<double> u(-11.0, 11.0), near(-0.6, 0.6);
   std::uniform_int_distribution<std::size_t> pick(0, ids.size() - 2);  // the last body is the ground
   std::size_t inside = 0;
-  for (int i = 0; i < 600; ++i) {
+  const int points = testing::scaled(600, 150);  // fewer under the sanitizers, as below
+  for (int i = 0; i < points; ++i) {
     const V p = i % 2 == 0 ? V(u(rng), u(rng), u(rng)) : V(many.pose(ids[pick(rng)]).position + V(near(rng), near(rng), near(rng)));
     std::vector<BodyId> expected;
     many.for_each_body([&](BodyId id) {
@@ -296,7 +302,7 @@ TEST_CASE("overlap_point: the bodies a point is in, the tree's answer brute forc
   }
   // Of the 300 points near a centre, those within that body of ~0.3 m^3 or a neighbour (about
   // a fifth: 61 measured); of the 300 uniform ones ~1 %.
-  CHECK(inside > 40);
+  CHECK(inside > std::size_t(points / 15));
   CHECK_THROWS_WITH(overlap_point(w, V(0, 0, std::numeric_limits<double>::infinity())),
                     Contains("point") && Contains("inf"));
 }

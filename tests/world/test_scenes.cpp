@@ -5,6 +5,7 @@
 #include <numbers>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/integrate/all.hpp"
 #include "scenes/scenes.hpp"
 

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "rigid/collision/convex_hull.hpp"
 #include "rigid/integrate/torque_free_solution.hpp"
 #include "rigid/mesh/primitives/tessellation.hpp"

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "worlds.hpp"  // first: the suite's shared World instances
 #include "allocation_counter.hpp"
 #include "run_size.hpp"
 #include "rigid/world/state_hash.hpp"

@@ -4,7 +4,10 @@
 // positions), the fastest body, the bodies still moving (> 1 cm/s) and asleep, and the
 // contacts. --sleep off keeps every body awake (every step an awake step). --threads N runs the
 // step on a rigid::TbbExecutor of N threads (the state, hence state_hash, is the same for any N). --gltf / --csv record the run (common/world_recorder.hpp) outside
-// the timed steps; wall_seconds leaves their time out.
+// the timed steps; wall_seconds leaves their time out. --stage-times times each stage of the step
+// (WorldSettings::time_stages) and adds stage_ms_end: each stage's mean ms a step over the last
+// tenth, and stage_share_of_step_end, their sum over the steps' mean time there (the rest is the
+// step's input check and state copy).
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +34,7 @@ int main(int argc, char** argv) {
   bool json = false;
   std::string sleep = "on";
   int threads = 1;
+  bool stage_times = false;
   examples::RecordingOptions record;
   app.add_option("--shape", shape, "sphere|box")->required()->check(CLI::IsMember({"sphere", "box"}));
   app.add_option("--grid", grid, "bodies per side (default 10: 1000 bodies)")->check(CLI::Range(1, 100));
@@ -44,6 +48,8 @@ int main(int argc, char** argv) {
   app.add_option("--colouring-min-manifolds", colouring,
                  "solve contacts in graph colours from this many manifolds (default: never; 0: always)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--stage-times", stage_times,
+               "time each stage of the step; JSON stage_ms_end: each stage's mean ms over the last tenth of the steps");
   examples::add_recording_options(app, record, "write the time series (energy, momentum, contacts, penetration) as CSV");
   CLI11_PARSE(app, argc, argv);
   if (!examples::threads_available("pile", threads)) return 1;
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
     WorldSettings<double> settings;
     settings.sleeping = sleep == "on";
     settings.solver.colouring_min_manifolds = colouring;
+    settings.time_stages = stage_times;
     examples::StepThreads pool(threads);  // made before the world, so it outlives every step
     CollisionWorld<double> world(settings);
     pool.use(world);
@@ -58,11 +65,14 @@ int main(int argc, char** argv) {
     examples::WorldRecorder recorder(record, world);
     std::vector<double> ms;
     ms.reserve(std::size_t(steps));
+    const std::size_t tenth = std::max<std::size_t>(1, std::size_t(steps) / 10);
+    StageTimes stages_end;  // summed over the last tenth of the steps
     const auto w0 = std::chrono::steady_clock::now();
     for (long long i = 0; i < steps; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       world.step(dt);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (std::size_t(steps - i) <= tenth) stages_end += world.diagnostics().stage_seconds;
       recorder.after_step(world);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() - recorder.seconds();
@@ -80,7 +90,6 @@ int main(int argc, char** argv) {
       std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
       return v[v.size() / 2];
     };
-    const std::size_t tenth = std::max<std::size_t>(1, ms.size() / 10);
     nlohmann::json j;
     j["ms_per_step"] = median(ms);
     j["ms_per_step_end"] = median(std::vector<double>(ms.end() - std::ptrdiff_t(tenth), ms.end()));
@@ -95,6 +104,15 @@ int main(int argc, char** argv) {
     j["bodies"] = ids.size();
     j["threads"] = threads;
     j["colouring_min_manifolds"] = colouring;
+    if (stage_times) {
+      const double per_step = 1e3 / double(tenth);
+      nlohmann::json stages;
+      stages_end.for_each([&](const char* name, double seconds) { stages[name] = per_step * seconds; });
+      j["stage_ms_end"] = stages;
+      double step_ms_end = 0;
+      for (std::size_t i = ms.size() - tenth; i < ms.size(); ++i) step_ms_end += ms[i] / double(tenth);
+      j["stage_share_of_step_end"] = per_step * stages_end.total() / step_ms_end;
+    }
     if (json) std::cout << j.dump() << "\n";
     else std::cout << j.dump(2) << "\n";
   } catch (const std::exception& e) {

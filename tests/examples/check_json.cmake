@@ -18,9 +18,10 @@ if(n GREATER 0)
     list(GET CHECKS ${i} key)
     list(GET CHECKS ${j} op)
     list(GET CHECKS ${k} bound)
-    # "final_quaternion[0]" -> member final_quaternion, element 0
-    string(REGEX MATCH "^([A-Za-z0-9_]+)(\\[([0-9]+)\\])?$" _ "${key}")
-    set(path ${CMAKE_MATCH_1})
+    # "final_quaternion[0]" -> member final_quaternion, element 0; "stage_ms_end.pairs" -> member
+    # pairs of member stage_ms_end
+    string(REGEX MATCH "^([A-Za-z0-9_.]+)(\\[([0-9]+)\\])?$" _ "${key}")
+    string(REPLACE "." ";" path "${CMAKE_MATCH_1}")
     if(NOT "${CMAKE_MATCH_3}" STREQUAL "")
       list(APPEND path ${CMAKE_MATCH_3})
     endif()

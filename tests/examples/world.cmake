@@ -64,6 +64,13 @@ rigid_add_example_test(NAME "example: pile of 3x3x3 boxes falls asleep"
 rigid_add_example_test(NAME "example: pile --sleep off: every body awake, still at rest"
   COMMAND ${pile} --shape box --grid 3 --steps 1200 --sleep off --json
   CHECKS bodies_asleep_end EQUAL 0 bodies_moving_end EQUAL 0 max_penetration LESS 5e-4 ms_per_step_end GREATER 0)
+# --stage-times: the stages' laps lie inside the step's own timing, so their sum is below it, and
+# they cover most of it (the rest is the step's input check and state copy); the contact stages
+# of a resting pile take time.
+rigid_add_example_test(NAME "example: pile --stage-times: the stages account for the step"
+  COMMAND ${pile} --shape box --grid 3 --steps 600 --sleep off --stage-times --json
+  CHECKS stage_share_of_step_end LESS 1 stage_share_of_step_end GREATER 0.5 stage_ms_end.velocities GREATER 0
+         stage_ms_end.contacts GREATER 0 stage_ms_end.continuous EXISTS 0 stage_ms_end.diagnostics EXISTS 0)
 rigid_add_example_rejects(NAME "example: pile rejects an unknown shape" COMMAND ${pile} --shape cone)
 rigid_add_example_rejects(NAME "example: pile rejects an unknown sleep mode" COMMAND ${pile} --shape box --sleep maybe)
 

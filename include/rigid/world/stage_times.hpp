@@ -29,6 +29,13 @@ struct StageTimes {
     finish += o.finish, sleep += o.sleep, diagnostics += o.diagnostics;
     return *this;
   }
+  /// f(name, seconds) for each stage, in step order, named as the fields are.
+  template <typename F>
+  void for_each(F&& f) const {
+    f("pairs", pairs), f("contacts", contacts), f("constraints", constraints), f("velocities", velocities);
+    f("shock", shock), f("integrate", integrate), f("positions", positions), f("continuous", continuous);
+    f("finish", finish), f("sleep", sleep), f("diagnostics", diagnostics);
+  }
   /// Their sum (s).
   [[nodiscard]] double total() const {
     return pairs + contacts + constraints + velocities + shock + integrate + positions + continuous + finish + sleep +

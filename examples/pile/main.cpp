@@ -6,8 +6,9 @@
 // step on a rigid::TbbExecutor of N threads (the state, hence state_hash, is the same for any N). --gltf / --csv record the run (common/world_recorder.hpp) outside
 // the timed steps; wall_seconds leaves their time out. --stage-times times each stage of the step
 // (WorldSettings::time_stages) and adds stage_ms_end: each stage's mean ms a step over the last
-// tenth, and stage_share_of_step_end, their sum over the steps' mean time there (the rest is the
-// step's input check and state copy).
+// tenth, and stage_share_of_step_end, the median there of each step's stage sum over its time
+// (the rest is the step's input check and state copy; a median, so that a step the system
+// preempted between two stages does not move it).
 
 #include <algorithm>
 #include <chrono>
@@ -67,12 +68,17 @@ int main(int argc, char** argv) {
     ms.reserve(std::size_t(steps));
     const std::size_t tenth = std::max<std::size_t>(1, std::size_t(steps) / 10);
     StageTimes stages_end;  // summed over the last tenth of the steps
+    std::vector<double> shares_end;  // each of those steps' stage sum over its wall time
+    shares_end.reserve(tenth);
     const auto w0 = std::chrono::steady_clock::now();
     for (long long i = 0; i < steps; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       world.step(dt);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      if (std::size_t(steps - i) <= tenth) stages_end += world.diagnostics().stage_seconds;
+      if (stage_times && std::size_t(steps - i) <= tenth) {
+        stages_end += world.diagnostics().stage_seconds;
+        shares_end.push_back(1e3 * world.diagnostics().stage_seconds.total() / ms.back());
+      }
       recorder.after_step(world);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() - recorder.seconds();
@@ -109,9 +115,7 @@ int main(int argc, char** argv) {
       nlohmann::json stages;
       stages_end.for_each([&](const char* name, double seconds) { stages[name] = per_step * seconds; });
       j["stage_ms_end"] = stages;
-      double step_ms_end = 0;
-      for (std::size_t i = ms.size() - tenth; i < ms.size(); ++i) step_ms_end += ms[i] / double(tenth);
-      j["stage_share_of_step_end"] = per_step * stages_end.total() / step_ms_end;
+      j["stage_share_of_step_end"] = median(shares_end);
     }
     if (json) std::cout << j.dump() << "\n";
     else std::cout << j.dump(2) << "\n";

@@ -178,7 +178,7 @@ struct ContactConstraint {
   T twist_radius{}, impulse_twist{};  ///< mean distance of the points from the centroid (m, the twist bound's lever); accumulated twist impulse about n (N m s)
   ///@}
   ///@{
-  VelocityRow<T> row_n, row_t1, row_t2, row_twist;  ///< set by prepare() / prepare_friction()
+  VelocityRow<T> row_n, row_t1, row_t2, row_twist;  ///< row_n set by prepare(), the others by prepare_friction()
   ///@}
   /// Static friction anchor: the material points of A and B (body frames) that were together
   /// when the pair began to stick; the friction rows then aim at closing their tangential
@@ -247,8 +247,8 @@ void tangent_basis(const Vec3<T>& n, Vec3<T>& t1, Vec3<T>& t2) {
 template <Scalar T>
 class ContactSolver {
  public:
-  /// Fills in the geometry-dependent parts (ra, rb, tangents, the velocity rows; bias reset to
-  /// 0) of constraints whose a, b, n, local anchors, friction, restitution, separation and warm
+  /// Fills in the geometry-dependent parts (ra, rb, tangents, the normal row; bias reset to 0;
+  /// the tangential rows are prepare_friction's) of constraints whose a, b, n, local anchors, friction, restitution, separation and warm
   /// impulses are set. Velocities must be those before this step's forces.
   static void prepare(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                       const SolverSettings<T>& s) {
@@ -266,8 +266,8 @@ class ContactSolver {
     c.rb = p - B.x;
     tangent_basis(c.n, c.t1, c.t2);
     c.row_n = make_row(A.dyn, c.ra, B.dyn, c.rb, c.n);
-    c.row_t1 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t1);
-    c.row_t2 = make_row(A.dyn, c.ra, B.dyn, c.rb, c.t2);
+    // The tangential rows wait for prepare_friction: a lone point's are at the point, a
+    // manifold's only at its centroid, on its first point (the others' would never be read).
     c.bias = T(0);
   }
 
@@ -333,14 +333,16 @@ class ContactSolver {
       const std::uint32_t f = starts[m], l = starts[m + 1];
       const auto count = l - f;
       ContactConstraint<T>& c = cs[f];
+      const ImpulseBody<T>& A = bodies[c.a].dyn;
+      const ImpulseBody<T>& B = bodies[c.b].dyn;
       if (count < 2) {
         c.central = false;
         c.point_friction = true;
         c.impulse_twist = T(0);  // a single point has no twist row
+        c.row_t1 = make_row(A, c.ra, B, c.rb, c.t1);
+        c.row_t2 = make_row(A, c.ra, B, c.rb, c.t2);
         continue;
       }
-      const ImpulseBody<T>& A = bodies[c.a].dyn;
-      const ImpulseBody<T>& B = bodies[c.b].dyn;
       // The friction point: the centroid of the points that touch (bias 0), or of all if none
       // does. A speculative point (bias < 0) carries no load, and a tilted face resting on its
       // near edge must not get its friction at the centre of the face.

@@ -2,15 +2,15 @@
 # each `extern template class rigid::World<...>;` and a static library instantiates them once,
 # instead of every program instantiating the step at -O3 (docs/build_time.md).
 #
-# rigid_add_world_instances(<target> HEADER <header> LINK <library> WORLDS <arguments>...)
+# rigid_add_world_instances(<target> HEADER <header> INCLUDE <dir> LINK <library> WORLDS <arguments>...)
 #   <target>    the static library, one translation unit a World so that they compile in parallel
-#   <header>    the header of the extern template declarations, found on <target>'s PUBLIC
-#               include path (the caller adds it)
+#   <header>    the header of the extern template declarations, found under <dir> (the
+#               library's PUBLIC include directory, so its programs find it too)
 #   <library>   what the Worlds need (rigid::core, or rigid::collision for FclDetector)
 #   <arguments> each World's template arguments, e.g. "double" or
 #               "double, rigid::ExactFreeKick, rigid::FclDetector<double>"
 function(rigid_add_world_instances target)
-  cmake_parse_arguments(ARG "" "HEADER;LINK" "WORLDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "HEADER;INCLUDE;LINK" "WORLDS" ${ARGN})
   set(RIGID_WORLDS_HEADER ${ARG_HEADER})
   set(RIGID_WORLDS_TARGET ${target})
   set(sources)
@@ -24,6 +24,7 @@ function(rigid_add_world_instances target)
   endforeach()
   add_library(${target} STATIC ${sources})
   target_link_libraries(${target} PUBLIC ${ARG_LINK} PRIVATE rigid_warnings)
+  target_include_directories(${target} PUBLIC ${ARG_INCLUDE})
 endfunction()
 
 # rigid_link_world_instances(<program> <core target> <collision target> <libraries>...): links

@@ -13,12 +13,10 @@ else()
 endif()
 
 # The Worlds of common/worlds.hpp, instantiated once for every example.
-rigid_add_world_instances(rigid_examples_worlds_core HEADER common/worlds.hpp LINK rigid::core WORLDS double)
-target_include_directories(rigid_examples_worlds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+rigid_add_world_instances(rigid_examples_worlds_core HEADER common/worlds.hpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR} LINK rigid::core WORLDS double)
 if(TARGET rigid::collision)
-  rigid_add_world_instances(rigid_examples_worlds_collision HEADER common/worlds.hpp LINK rigid::collision WORLDS
+  rigid_add_world_instances(rigid_examples_worlds_collision HEADER common/worlds.hpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR} LINK rigid::collision WORLDS
                             "double, rigid::ExactFreeKick, rigid::FclDetector<double>")
-  target_include_directories(rigid_examples_worlds_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 # rigid_add_example(NAME <name> LIBRARIES <targets...> [PARALLEL]): the program <name> from

@@ -7,14 +7,12 @@ target_link_libraries(rigid_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(rigid_catch_main PUBLIC cxx_std_20)
 
 # The Worlds of support/worlds.hpp, instantiated once for every test program.
-rigid_add_world_instances(rigid_test_worlds_core HEADER worlds.hpp LINK rigid::core WORLDS float double "long double")
-target_include_directories(rigid_test_worlds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+rigid_add_world_instances(rigid_test_worlds_core HEADER worlds.hpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/support LINK rigid::core WORLDS float double "long double")
 if(TARGET rigid::collision)
-  rigid_add_world_instances(rigid_test_worlds_collision HEADER worlds.hpp LINK rigid::collision WORLDS
+  rigid_add_world_instances(rigid_test_worlds_collision HEADER worlds.hpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/support LINK rigid::collision WORLDS
     "float, rigid::ExactFreeKick, rigid::FclDetector<float>"
     "double, rigid::ExactFreeKick, rigid::FclDetector<double>"
     "long double, rigid::ExactFreeKick, rigid::FclDetector<long double>")
-  target_include_directories(rigid_test_worlds_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 endif()
 
 # rigid_add_test(NAME <name> SOURCES <files...> LIBRARIES <targets...> [LABELS <labels...>])

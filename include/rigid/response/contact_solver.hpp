@@ -248,8 +248,9 @@ template <Scalar T>
 class ContactSolver {
  public:
   /// Fills in the geometry-dependent parts (ra, rb, tangents, the normal row; bias reset to 0;
-  /// the tangential rows are prepare_friction's) of constraints whose a, b, n, local anchors, friction, restitution, separation and warm
-  /// impulses are set. Velocities must be those before this step's forces.
+  /// the tangential rows are prepare_friction's) of constraints whose a, b, n, local anchors,
+  /// friction, restitution, separation and warm impulses are set. Velocities must be those
+  /// before this step's forces.
   static void prepare(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                       const SolverSettings<T>& s) {
     for (auto& c : cs) prepare_point(c, bodies);

@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "rigid/collision/contact.hpp"
+#include "rigid/inlining.hpp"
 #include "rigid/math/so3.hpp"
 #include "rigid/response/impulse.hpp"
 
@@ -258,7 +259,7 @@ class ContactSolver {
   }
 
   /// prepare for one constraint.
-  static void prepare_point(ContactConstraint<T>& c, const std::vector<SolverBody<T>>& bodies) {
+  RIGID_KERNEL static void prepare_point(ContactConstraint<T>& c, const std::vector<SolverBody<T>>& bodies) {
     const SolverBody<T>& A = bodies[c.a];
     const SolverBody<T>& B = bodies[c.b];
     const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
@@ -287,7 +288,7 @@ class ContactSolver {
 
   /// One sweep of the collision pass over the points c[0..count) of one pair; returns the
   /// number of impulses applied.
-  static std::size_t collide_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
+  RIGID_KERNEL static std::size_t collide_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
                                     const SolverSettings<T>& s) {
     std::size_t applied = 0;
     for (int i = 0; i < count; ++i) {
@@ -309,7 +310,7 @@ class ContactSolver {
   }
 
   /// warm_start for the points c[0..count) of one pair.
-  static void warm_start_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B) {
+  RIGID_KERNEL static void warm_start_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B) {
     for (int i = 0; i < count; ++i) {
       if (c[i].impulse_n != T(0)) apply_row(c[i].row_n, A, B, c[i].impulse_n);
       if (c[i].central || c[i].point_friction) {
@@ -328,7 +329,7 @@ class ContactSolver {
     if (!starts.empty()) prepare_friction(cs, bodies, starts, 0, starts.size() - 1);
   }
   /// prepare_friction for the manifolds [m0, m1) of starts (each touches only its own rows).
-  static void prepare_friction(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
+  RIGID_KERNEL static void prepare_friction(std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                                const std::vector<std::uint32_t>& starts, std::size_t m0, std::size_t m1) {
     for (std::size_t m = m0; m < m1; ++m) {
       const std::uint32_t f = starts[m], l = starts[m + 1];
@@ -537,7 +538,7 @@ class ContactSolver {
     prepare_blocks(cs, bodies, starts, blocks, 0, blocks.size());
   }
   /// prepare_blocks for the manifolds [m0, m1) of starts, into blocks already sized.
-  static void prepare_blocks(const std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
+  RIGID_KERNEL static void prepare_blocks(const std::vector<ContactConstraint<T>>& cs, const std::vector<SolverBody<T>>& bodies,
                              const std::vector<std::uint32_t>& starts, std::vector<Mat4>& blocks, std::size_t m0,
                              std::size_t m1) {
     for (std::size_t m = m0; m < m1; ++m) {
@@ -564,7 +565,7 @@ class ContactSolver {
   /// One sweep of the contact solve over one manifold, the points c[0..count) of one pair:
   /// its friction, then its normal rows (as one block, the block inverse of prepare_blocks,
   /// where the manifold has one and its targets allow).
-  static void solve_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
+  RIGID_KERNEL static void solve_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
                              const Mat4& block) {
     T normal_sum = 0;
     for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
@@ -626,7 +627,7 @@ class ContactSolver {
 
   /// One sweep of shock propagation over one manifold c[0..count), the bodies mv leaves out
   /// frozen, with the manifold's block inverse over the bodies that move.
-  static void shock_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
+  RIGID_KERNEL static void shock_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
                              const Mat4& block, Movable mv) {
     T normal_sum = 0;
     for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
@@ -707,7 +708,7 @@ class ContactSolver {
   }
 
   /// The penetration left at the points c[0..count) (m; the largest, >= 0).
-  static T penetration_of(const ContactConstraint<T>* c, int count, const std::vector<SolverBody<T>>& bodies) {
+  RIGID_KERNEL static T penetration_of(const ContactConstraint<T>* c, int count, const std::vector<SolverBody<T>>& bodies) {
     T worst = T(0);
     for (int i = 0; i < count; ++i) {
       const SolverBody<T>& A = bodies[c[i].a];
@@ -723,7 +724,7 @@ class ContactSolver {
   // One position correction of one contact (a fraction baumgarte of its penetration beyond
   // the slop, at most max_correction) by a pseudo-impulse along n on the bodies that may
   // move; false if there was nothing to correct.
-  static bool project_out(const ContactConstraint<T>& c, SolverBody<T>& A, SolverBody<T>& B, const SolverSettings<T>& s,
+  RIGID_KERNEL static bool project_out(const ContactConstraint<T>& c, SolverBody<T>& A, SolverBody<T>& B, const SolverSettings<T>& s,
                           Movable mv) {
     const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
     const T sep = c.n.dot(pa - pb);

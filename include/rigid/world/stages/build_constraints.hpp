@@ -21,6 +21,7 @@
 
 #include "rigid/collision/contact.hpp"
 #include "rigid/collision/manifold.hpp"
+#include "rigid/inlining.hpp"
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/response/material.hpp"
 #include "rigid/world/body_store.hpp"
@@ -45,7 +46,8 @@ class ContactCache {
   /// points): the constraints are the same for any split.
   void build(const std::vector<Contact<T>>& found, const BodyStore<T>& store, const WorldSettings<T>& settings,
              const ExecutorRef& ex = {}) {
-    constraints_.clear();
+    // Not cleared first: a constraint kept from two steps ago is overwritten field by field in
+    // build_point, where value-initialising ~1 kB a point cost ~5 % of an awake box pile's step.
     constraints_.resize(found.size());
     used_.assign(cache_.size(), 0);
     const auto same_pair = [&](std::size_t i, std::size_t j) {
@@ -69,7 +71,7 @@ class ContactCache {
 
  private:
   // Constraint i from contact i; `old` walks the cache along with the contacts.
-  void build_point(const std::vector<Contact<T>>& found, std::size_t i, std::size_t& old, const BodyStore<T>& store,
+  RIGID_KERNEL void build_point(const std::vector<Contact<T>>& found, std::size_t i, std::size_t& old, const BodyStore<T>& store,
                    const WorldSettings<T>& settings) {
     {
       const Contact<T>& k = found[i];
@@ -89,6 +91,12 @@ class ContactCache {
       anchor(store, c.b, pb, k.normal_world, c.local_b, c.round_b, c.rim_b);
       c.friction = combine_friction(store.records[c.a].material, store.records[c.b].material);
       c.restitution = combine_restitution(store.records[c.a].material, store.records[c.b].material);
+      // What the match below and the solver's prepare passes do not always write: the impulses
+      // start at 0, the pair unanchored with no friction target. The rest is written by
+      // ContactSolver::prepare_point and prepare_friction for every point.
+      c.impulse_n = c.impulse_t1 = c.impulse_t2 = c.impulse_twist = T(0);
+      c.bias_t1 = c.bias_t2 = T(0);
+      c.anchored = false;
       if (settings.warm_starting) {
         // cache_ and contacts_ are both sorted by pair: walk them together.
         while (old < cache_.size() && (cache_[old].a < c.a || (cache_[old].a == c.a && cache_[old].b < c.b))) ++old;
@@ -140,7 +148,7 @@ class ContactCache {
   /// friction_anchor_distance), on the constraint that carries each pair's friction (`starts`:
   /// the manifolds' first constraints); a pair without a live anchor gets one at its friction
   /// point, target 0. Call after ContactSolver::prepare_friction.
-  void anchor_friction(const std::vector<SolverBody<T>>& bodies, const std::vector<std::uint32_t>& starts,
+  RIGID_KERNEL void anchor_friction(const std::vector<SolverBody<T>>& bodies, const std::vector<std::uint32_t>& starts,
                       const WorldSettings<T>& settings, T h) {
     if (!(settings.friction_anchor_distance > T(0))) return;
     const T rate = settings.solver.baumgarte / h;

@@ -112,6 +112,7 @@ class ContactSolve {
       ContactSolver<T>::prepare_friction(constraints, bodies, manifold_starts_, b, e);
     });
     cache_.anchor_friction(bodies, manifold_starts_, settings, step.h);
+    if (coloured_) gather_in_schedule_order(constraints);
     if (settings.solver.collision_sweeps > 0) {
       if (!coloured_) {
         ContactSolver<T>::resolve_collisions(constraints, bodies, settings.solver);
@@ -125,9 +126,12 @@ class ContactSolve {
         }
       }
     }
+    // Coloured, the blocks are the scheduled copy's, in its order.
+    const auto& block_points = coloured_ ? ordered_ : constraints;
+    const auto& block_starts = coloured_ ? ordered_starts_ : manifold_starts_;
     block_inverses_.resize(manifolds);
     detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
-      ContactSolver<T>::prepare_blocks(constraints, bodies, manifold_starts_, block_inverses_, b, e);
+      ContactSolver<T>::prepare_blocks(block_points, bodies, block_starts, block_inverses_, b, e);
     });
     warm_starting_ = settings.warm_starting;
     shock_iterations_ = settings.solver.shock_iterations;
@@ -138,6 +142,7 @@ class ContactSolve {
     bodies_ = &solver.bodies();
     if (!warm_starting_) {
       for (auto& c : cache_.constraints()) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
+      for (auto& c : ordered_) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
     } else if (!coloured_) {
       ContactSolver<T>::warm_start(cache_.constraints(), solver.bodies());
     } else {
@@ -162,6 +167,7 @@ class ContactSolve {
   /// Shock propagation, if on.
   void finish_velocity(const StepContext<T>&, SolverBodies<T>& solver) {
     std::vector<ContactConstraint<T>>& constraints = cache_.constraints();
+    if (coloured_) scatter_impulses(constraints);
     shock_ = shock_iterations_ > 0 && !constraints.empty();
     if (!shock_) return;
     if (!levels_known_) contact_levels(constraints, solver.bodies(), level_scratch_, level_);
@@ -187,8 +193,8 @@ class ContactSolve {
     for (int it = 0; it < s.position_iterations; ++it) {
       std::atomic<bool> corrected{false};  // an OR: the same whichever task sets it
       schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
-        const std::uint32_t m = schedule_.order()[k], f = manifold_starts_[m];
-        if (ContactSolver<T>::project_points(&constraints[f], int(manifold_starts_[m + 1] - f), bodies, s))
+        const std::uint32_t f = ordered_starts_[k];
+        if (ContactSolver<T>::project_points(&ordered_[f], int(ordered_starts_[k + 1] - f), bodies, s))
           corrected.store(true, std::memory_order_relaxed);
       });
       if (!corrected.load()) break;
@@ -206,22 +212,60 @@ class ContactSolve {
   // Items a task of the executor takes at least: contact points (prepare) and manifolds.
   static constexpr std::size_t point_grain = 128, manifold_grain = 32;
 
-  // f(c, count, A, B, m) for every manifold m (its points c[0..count), its bodies' velocities)
-  // in the schedule's order, a colour's manifolds as tasks: a body that cannot move is passed
-  // as a copy, so that tasks sharing it (the ground under a pile) never write one memory.
+  // f(c, count, A, B, k) for the k-th manifold of the schedule (its points c[0..count) in the
+  // scheduled copy, its bodies' velocities), a colour's manifolds as tasks: a body that cannot
+  // move is passed as a copy, so that tasks sharing it (the ground under a pile) never write
+  // one memory.
   template <typename F>
   void for_each_manifold(F&& f) {
-    std::vector<ContactConstraint<T>>& cs = cache_.constraints();
     std::vector<SolverBody<T>>& bodies = *bodies_;
     schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
-      const std::uint32_t m = schedule_.order()[k], first = manifold_starts_[m];
-      ContactConstraint<T>* c = &cs[first];
+      const std::uint32_t first = ordered_starts_[k];
+      ContactConstraint<T>* c = &ordered_[first];
       ImpulseBody<T>& a = bodies[c->a].dyn;
       ImpulseBody<T>& b = bodies[c->b].dyn;
       ImpulseBody<T> frozen_a, frozen_b;
-      f(c, int(manifold_starts_[m + 1] - first), a.inv_mass > T(0) ? a : (frozen_a = a),
-        b.inv_mass > T(0) ? b : (frozen_b = b), m);
+      f(c, int(ordered_starts_[k + 1] - first), a.inv_mass > T(0) ? a : (frozen_a = a),
+        b.inv_mass > T(0) ? b : (frozen_b = b), std::uint32_t(k));
     });
+  }
+
+  // The coloured sweeps read their manifolds in schedule order, in which consecutive
+  // manifolds share no body and lie anywhere in the pair-ordered constraints: on a pile too
+  // large for the caches each one was a miss, and one thread's velocity sweeps took 3.7 times
+  // those of pair order. They run on a copy in schedule order instead (built once the
+  // constraints' rows and targets are final), whose impulses go back before shock propagation
+  // (scatter_impulses); the same operations on the same values as on the constraints.
+  void gather_in_schedule_order(const std::vector<ContactConstraint<T>>& cs) {
+    const std::vector<std::uint32_t>& order = schedule_.order();
+    RIGID_ASSERT(order.size() + 1 == manifold_starts_.size());
+    ordered_.resize(cs.size());
+    ordered_starts_.resize(order.size() + 1);
+    std::uint32_t next = 0;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::uint32_t first = manifold_starts_[order[k]], last = manifold_starts_[order[k] + 1];
+      ordered_starts_[k] = next;
+      std::copy(cs.begin() + first, cs.begin() + last, ordered_.begin() + next);
+      next += last - first;
+    }
+    ordered_starts_[order.size()] = next;
+  }
+
+  // The scheduled copy's impulses back to the constraints (the friction ones live on a
+  // manifold's first point).
+  void scatter_impulses(std::vector<ContactConstraint<T>>& cs) const {
+    const std::vector<std::uint32_t>& order = schedule_.order();
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::uint32_t first = manifold_starts_[order[k]], count = ordered_starts_[k + 1] - ordered_starts_[k];
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const ContactConstraint<T>& from = ordered_[ordered_starts_[k] + i];
+        ContactConstraint<T>& to = cs[first + i];
+        to.impulse_n = from.impulse_n;
+        to.impulse_t1 = from.impulse_t1;
+        to.impulse_t2 = from.impulse_t2;
+        to.impulse_twist = from.impulse_twist;
+      }
+    }
   }
 
   // Shock propagation colour by colour within each level (the levels in order, as
@@ -332,6 +376,9 @@ class ContactSolve {
   std::vector<SolverBody<T>>* bodies_ = nullptr;
   bool coloured_ = false, levels_known_ = false;
   std::vector<std::uint32_t> manifold_starts_, order_scratch_;
+  // Coloured: the constraints in schedule order, and where its k-th manifold starts.
+  std::vector<ContactConstraint<T>> ordered_;
+  std::vector<std::uint32_t> ordered_starts_;
   std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;
   std::vector<int> level_;
   ContactLevelScratch level_scratch_;

@@ -11,7 +11,7 @@ endif()
 # frames). A header joins this list when it is complete; the rest are listed below it so that
 # the gap is visible, not hidden.
 set(RIGID_DOCUMENTED_HEADERS
-  core.hpp rigid.hpp collision.hpp io.hpp version.hpp error.hpp
+  core.hpp rigid.hpp collision.hpp io.hpp version.hpp error.hpp inlining.hpp
   math/types.hpp math/skew.hpp math/quaternion.hpp math/so3.hpp math/symmetric_eigen.hpp math/elliptic.hpp
   body/state.hpp body/orientation.hpp body/mass_properties.hpp body/derived.hpp body/forces.hpp
   integrate/all.hpp integrate/butcher_tableau.hpp integrate/exact_free.hpp integrate/gyroscopic_implicit_euler.hpp

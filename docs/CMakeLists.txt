@@ -21,8 +21,9 @@ set(RIGID_DOCUMENTED_HEADERS
   collision/time_of_impact.hpp collision/collider.hpp
   collision/narrow_phase.hpp collision/contact_options.hpp collision/contact_sink.hpp
   collision/closest_on_segment_triangle.hpp collision/primitive_contacts.hpp collision/half_space_contacts.hpp
-  collision/mesh_contacts.hpp collision/convex_hull.hpp collision/qhull.hpp collision/filter.hpp collision/aabb_tree.hpp
-  collision/box_box.hpp
+  collision/mesh_contacts.hpp collision/convex_hull.hpp collision/qhull.hpp collision/filter.hpp collision/box_box.hpp
+  collision/aabb_tree.hpp collision/aabb_tree_balance.hpp collision/aabb_tree_pairs.hpp collision/aabb_tree_queries.hpp
+  collision/aabb_tree_validate.hpp
   collision/ray_cast.hpp collision/advancement.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
   mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp

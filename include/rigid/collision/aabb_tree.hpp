@@ -33,6 +33,14 @@
 ///
 /// Memory. Nodes live in one pool with a free list, proxies in a table with a free list; once
 /// they (and the pair lists) have grown to a scene's size no operation allocates.
+///
+/// The class is declared here with its storage (the node pool, the proxy table) and the
+/// operations that change it; the rest of its members are defined in headers of their own,
+/// included at the end of this one: aabb_tree_balance.hpp (where a leaf goes, and the
+/// rotations that keep the tree balanced), aabb_tree_pairs.hpp (the incremental pair list),
+/// aabb_tree_queries.hpp (box queries, ray and box casts) and aabb_tree_validate.hpp (the
+/// invariants, for tests). They are defined `inline`, as they were in the class, so that the
+/// compiler weighs them for inlining as it did.
 
 #include <algorithm>
 #include <array>
@@ -219,87 +227,7 @@ class AabbTree {
   /// Brings the pair list up to date (see the file) and returns it: every pair of bodies whose
   /// fat boxes overlap (touching counts) and whose filters accept each other, sorted, a < b, no
   /// duplicate. Each body is expected to have one proxy (two proxies of one body never pair).
-  const std::vector<CandidatePair>& update_pairs(const ExecutorRef& ex = {}) {
-    if (moved_.empty()) {
-      moved_pairs_.clear();
-      return pairs_;
-    }
-    // The moved proxies' queries only read the tree: shared out on ex, each range's links
-    // sorted in its task, then merged range by range (the order is a total one, so the list
-    // is the same for any split of the work).
-    const auto less = [](const Link& x, const Link& y) {
-      return x.pair < y.pair || (x.pair == y.pair && (x.slot_a < y.slot_a || (x.slot_a == y.slot_a && x.slot_b < y.slot_b)));
-    };
-    const auto query = [&](std::vector<Link>& out, std::size_t first, std::size_t last) {
-      for (std::size_t k = first; k < last; ++k) {
-        const std::uint32_t s = moved_[k];
-        const Proxy& p = proxies_[s];
-        if (p.node == null) continue;  // removed: only its old pairs go
-        visit(nodes_[p.node].box, p.filter, [&](std::uint32_t t) {
-          const Proxy& q = proxies_[t];
-          // A pair of two moved proxies is found from both: kept from the smaller slot.
-          if (t == s || (q.moved && t < s) || q.body == p.body) return true;
-          out.push_back(p.body < q.body ? Link{{p.body, q.body}, s, t} : Link{{q.body, p.body}, t, s});
-          return true;
-        });
-      }
-      std::sort(out.begin(), out.end(), less);
-    };
-    constexpr std::size_t grain = 64;
-    const std::size_t ranges = detail::range_count(ex, moved_.size(), grain);
-    found_.clear();
-    if (ranges <= 1) {
-      query(found_, 0, moved_.size());
-    } else {
-      if (found_parts_.size() < ranges) found_parts_.resize(ranges), merge_parts_.resize(ranges);
-      detail::for_each_numbered_range(ex, moved_.size(), grain, [&](std::size_t k, std::size_t first, std::size_t last) {
-        found_parts_[k].clear();
-        query(found_parts_[k], first, last);
-      });
-      // Merged in rounds, the merges of a round side by side: part i takes part i + width.
-      for (std::size_t width = 1; width < ranges; width *= 2) {
-        const std::size_t merges = (ranges + 2 * width - 1) / (2 * width);
-        detail::for_each_range(ex, merges, 1, [&](std::size_t first, std::size_t last) {
-          for (std::size_t m = first; m < last; ++m) {
-            const std::size_t i = 2 * width * m, j = i + width;
-            if (j >= ranges) continue;
-            merge_parts_[i].clear();
-            std::merge(found_parts_[i].begin(), found_parts_[i].end(), found_parts_[j].begin(), found_parts_[j].end(),
-                       std::back_inserter(merge_parts_[i]), less);
-            found_parts_[i].swap(merge_parts_[i]);
-          }
-        });
-      }
-      found_.swap(found_parts_[0]);
-    }
-    // Merge: the old pairs without a moved proxy, and the new ones, both sorted.
-    merged_pairs_.clear();
-    merged_slots_.clear();
-    moved_pairs_.clear();
-    std::size_t i = 0, j = 0;
-    const std::size_t old_count = pairs_.size(), new_count = found_.size();
-    while (i < old_count || j < new_count) {
-      if (i < old_count && (moved_flags_[pair_slots_[i][0]] || moved_flags_[pair_slots_[i][1]])) {
-        ++i;
-        continue;
-      }
-      if (j < new_count && (i == old_count || found_[j].pair < pairs_[i])) {
-        merged_pairs_.push_back(found_[j].pair);
-        merged_slots_.push_back({found_[j].slot_a, found_[j].slot_b});
-        moved_pairs_.push_back(found_[j].pair);
-        ++j;
-      } else {
-        merged_pairs_.push_back(pairs_[i]);
-        merged_slots_.push_back(pair_slots_[i]);
-        ++i;
-      }
-    }
-    pairs_.swap(merged_pairs_);
-    pair_slots_.swap(merged_slots_);
-    for (const std::uint32_t s : moved_) proxies_[s].moved = moved_flags_[s] = false;
-    moved_.clear();
-    return pairs_;
-  }
+  const std::vector<CandidatePair>& update_pairs(const ExecutorRef& ex = {});
   /// The pair list as the last update_pairs() left it.
   [[nodiscard]] const std::vector<CandidatePair>& pairs() const { return pairs_; }
   /// The pairs the last update_pairs() found by querying its moved proxies against the tree
@@ -310,18 +238,7 @@ class AabbTree {
   /// Calls f(ProxyId, BodyIndex) for every proxy whose fat box overlaps `box` (touching counts)
   /// and whose filter and `filter` accept each other; f returns void, or bool (false stops).
   template <typename F>
-  void query(const Box& box, F&& f, CollisionFilter filter = CollisionFilter::everything()) const {
-    require_box(box, "box given to AabbTree::query");
-    visit(box, filter, [&](std::uint32_t slot) {
-      const ProxyId id{slot, proxies_[slot].generation};
-      if constexpr (std::is_void_v<std::invoke_result_t<F&, ProxyId, BodyIndex>>) {
-        f(id, proxies_[slot].body);
-        return true;
-      } else {
-        return static_cast<bool>(f(id, proxies_[slot].body));
-      }
-    });
-  }
+  void query(const Box& box, F&& f, CollisionFilter filter = CollisionFilter::everything()) const;
 
   /// Casts the segment from + s (to - from), s in [0, max_fraction] (world, m), through the fat
   /// boxes nearest first, calling f(ProxyId, BodyIndex, s_enter) for each proxy whose fat box it
@@ -330,12 +247,7 @@ class AabbTree {
   /// skips everything behind it), +infinity to go on as before, 0 to stop (any hit).
   template <typename F>
   void ray_cast(const Vec3<T>& from, const Vec3<T>& to, F&& f, T max_fraction = T(1),
-                CollisionFilter filter = CollisionFilter::everything()) const {
-    if (!from.allFinite() || !to.allFinite())
-      throw InvalidArgument(detail::concat("ray given to AabbTree::ray_cast is not finite: from (", from.x(), ", ",
-                                           from.y(), ", ", from.z(), ") to (", to.x(), ", ", to.y(), ", ", to.z(), ")"));
-    walk_segment(Ray(from, to, Vec3<T>::Zero()), std::forward<F>(f), max_fraction, filter);
-  }
+                CollisionFilter filter = CollisionFilter::everything()) const;
 
   /// Sweeps the box `moving` (world, m) along s displacement, s in [0, max_fraction], through
   /// the fat boxes nearest first, as ray_cast does a point: f(ProxyId, BodyIndex, s_enter) for
@@ -344,130 +256,20 @@ class AabbTree {
   /// The candidates of a shape cast.
   template <typename F>
   void box_cast(const Box& moving, const Vec3<T>& displacement, F&& f, T max_fraction = T(1),
-                CollisionFilter filter = CollisionFilter::everything()) const {
-    require_box(moving, "box given to AabbTree::box_cast");
-    if (!displacement.allFinite())
-      throw InvalidArgument(detail::concat("box cast displacement must be finite, got (", displacement.x(), ", ",
-                                           displacement.y(), ", ", displacement.z(), ")"));
-    // The moving box touches a box where its centre enters that box grown by its half extents.
-    const Vec3<T> centre = T(0.5) * (moving.lo + moving.hi), half = T(0.5) * (moving.hi - moving.lo);
-    walk_segment(Ray(centre, centre + displacement, half), std::forward<F>(f), max_fraction, filter);
-  }
+                CollisionFilter filter = CollisionFilter::everything()) const;
 
  private:
   struct Ray;
 
   template <typename F>
-  void walk_segment(const Ray& ray, F&& f, T max_fraction, CollisionFilter filter) const {
-    if (!(max_fraction >= T(0)) || !std::isfinite(max_fraction))
-      throw InvalidArgument(detail::concat("ray max fraction must be finite and >= 0, got ", max_fraction));
-    if (root_ == null) return;
-    T limit = max_fraction;
-    Stack<RayItem> stack;
-    T s0 = T(0);
-    if (!accepted(nodes_[root_], filter) || !ray.enters(nodes_[root_].box, limit, s0)) return;
-    stack.push({root_, s0});
-    while (!stack.empty()) {
-      const RayItem item = stack.pop();
-      if (item.enter > limit) continue;  // clipped since it was pushed
-      const Node& n = nodes_[item.node];
-      if (n.leaf()) {
-        const Proxy& p = proxies_[n.proxy];
-        const T r = f(ProxyId{n.proxy, p.generation}, p.body, item.enter);
-        if (r < limit) limit = r;
-        if (!(limit > T(0))) return;
-        continue;
-      }
-      T s1 = T(0), s2 = T(0);
-      const bool in1 = accepted(nodes_[n.child1], filter) && ray.enters(nodes_[n.child1].box, limit, s1);
-      const bool in2 = accepted(nodes_[n.child2], filter) && ray.enters(nodes_[n.child2].box, limit, s2);
-      // The nearer child goes on top, so a closest hit clips the farther one before it is opened.
-      if (in1 && in2) {
-        if (s1 <= s2) {
-          stack.push({n.child2, s2});
-          stack.push({n.child1, s1});
-        } else {
-          stack.push({n.child1, s1});
-          stack.push({n.child2, s2});
-        }
-      } else if (in1) {
-        stack.push({n.child1, s1});
-      } else if (in2) {
-        stack.push({n.child2, s2});
-      }
-    }
-  }
+  void walk_segment(const Ray& ray, F&& f, T max_fraction, CollisionFilter filter) const;
 
  public:
   /// Checks every invariant of the tree and throws LogicError naming the first that fails:
   /// parent and child links, leaf and proxy links, heights and their balance, each internal box
   /// the exact union of its children's, the filter unions, the node and proxy counts, the free
   /// lists, the pending list and the pair list's order. Costs O(n + pairs): for tests and debugging.
-  void validate() const {
-    std::size_t leaves = 0, internal = 0;
-    if (root_ == null) {
-      RIGID_CHECK(size_ == 0, "AABB tree: no root but ", size_, " proxies");
-    } else {
-      RIGID_CHECK(nodes_[root_].parent == null, "AABB tree: the root ", root_, " has a parent");
-      std::vector<std::int32_t> stack{root_};
-      while (!stack.empty()) {
-        const std::int32_t i = stack.back();
-        stack.pop_back();
-        RIGID_CHECK(i >= 0 && std::size_t(i) < nodes_.size(), "AABB tree: node index ", i, " out of the pool");
-        const Node& n = nodes_[i];
-        RIGID_CHECK(n.height >= 0, "AABB tree: node ", i, " is in the tree and on the free list");
-        if (n.leaf()) {
-          ++leaves;
-          RIGID_CHECK(n.child2 == null && n.height == 0, "AABB tree: leaf ", i, " has a second child or a height");
-          RIGID_CHECK(n.proxy < proxies_.size() && proxies_[n.proxy].node == i, "AABB tree: leaf ", i,
-                      " and its proxy ", n.proxy, " do not point at each other");
-          const Proxy& p = proxies_[n.proxy];
-          RIGID_CHECK(n.groups == p.filter.group && n.masks == p.filter.mask, "AABB tree: leaf ", i,
-                      " does not carry its proxy's filter");
-          RIGID_CHECK((n.box.lo.array() <= n.box.hi.array()).all(), "AABB tree: leaf ", i, " has an inverted box");
-          continue;
-        }
-        ++internal;
-        RIGID_CHECK(n.child2 != null, "AABB tree: node ", i, " has one child");
-        const Node& a = nodes_[n.child1];
-        const Node& b = nodes_[n.child2];
-        RIGID_CHECK(a.parent == i && b.parent == i, "AABB tree: a child of node ", i, " does not point back");
-        RIGID_CHECK(n.height == 1 + std::max(a.height, b.height), "AABB tree: node ", i, " has height ", n.height,
-                    ", its children ", a.height, " and ", b.height);
-        RIGID_CHECK(std::abs(a.height - b.height) <= max_imbalance, "AABB tree: node ", i, " is out of balance (children ",
-                    a.height, " and ", b.height, ")");
-        RIGID_CHECK(contains(n.box, a.box) && contains(n.box, b.box), "AABB tree: node ", i,
-                    "'s box does not contain its children's");
-        const Box u = merge(a.box, b.box);
-        RIGID_CHECK(u.lo == n.box.lo && u.hi == n.box.hi, "AABB tree: node ", i, "'s box is not its children's union");
-        RIGID_CHECK(n.groups == (a.groups | b.groups) && n.masks == (a.masks | b.masks), "AABB tree: node ", i,
-                    "'s filter unions are not its children's");
-        stack.push_back(n.child1);
-        stack.push_back(n.child2);
-      }
-      RIGID_CHECK(internal + 1 == leaves, "AABB tree: ", leaves, " leaves but ", internal, " internal nodes");
-    }
-    RIGID_CHECK(leaves == size_, "AABB tree: ", leaves, " leaves but ", size_, " proxies");
-    std::size_t free_nodes = 0;
-    for (std::int32_t i = free_node_; i != null; i = nodes_[i].parent) {
-      RIGID_CHECK(nodes_[i].height == -1, "AABB tree: free node ", i, " is marked as in use");
-      RIGID_CHECK(++free_nodes <= nodes_.size(), "AABB tree: the free node list has a cycle");
-    }
-    RIGID_CHECK(free_nodes + leaves + internal == nodes_.size(), "AABB tree: ", nodes_.size(), " nodes in the pool, ",
-                free_nodes, " free, ", leaves + internal, " in the tree");
-    std::size_t live = 0, moved = 0;
-    for (const Proxy& p : proxies_) {
-      live += p.node != null;
-      moved += p.moved;
-    }
-    RIGID_CHECK(live == size_ && live + free_proxies_.size() == proxies_.size(), "AABB tree: ", live,
-                " live proxies, ", free_proxies_.size(), " free slots, ", proxies_.size(), " slots");
-    RIGID_CHECK(moved == moved_.size(), "AABB tree: ", moved, " proxies flagged as moved, ", moved_.size(), " pending");
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      RIGID_CHECK(pairs_[k].a < pairs_[k].b, "AABB tree: pair ", k, " is not ordered");
-      RIGID_CHECK(k == 0 || pairs_[k - 1] < pairs_[k], "AABB tree: the pair list is not sorted at ", k);
-    }
-  }
+  void validate() const;
 
  private:
   static constexpr std::int32_t null = -1;
@@ -499,77 +301,9 @@ class AabbTree {
     T enter;
   };
 
-  // A depth-first stack on the call's own stack: a balanced tree of 2^40 leaves fits in 64
-  // entries; deeper than that spills into a vector (which only an unbalanced tree would need).
+  // The depth-first stack the queries walk the tree with (aabb_tree_queries.hpp).
   template <typename Item>
-  class Stack {
-   public:
-    void push(const Item& x) {
-      if (n_ < local_.size()) local_[n_++] = x;
-      else spill_.push_back(x);
-    }
-    Item pop() {
-      if (!spill_.empty()) {
-        const Item x = spill_.back();
-        spill_.pop_back();
-        return x;
-      }
-      return local_[--n_];
-    }
-    [[nodiscard]] bool empty() const { return n_ == 0 && spill_.empty(); }
-
-   private:
-    std::array<Item, 64> local_{};
-    std::size_t n_ = 0;
-    std::vector<Item> spill_;
-  };
-
-  // The segment's slab test, with the reciprocal direction computed once per cast. An axis
-  // along which the segment does not move (or moves by less than 1/max of T) only constrains
-  // the start point.
-  struct Ray {
-    Vec3<T> from, inverse;
-    Vec3<T> grow;  // every box is met grown by this on each side (a box cast's half extents)
-    std::array<bool, 3> flat{};
-    bool any_flat = false;
-    Ray(const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& g) : from(a), grow(g) {
-      for (int k = 0; k < 3; ++k) {
-        inverse[k] = T(1) / (b[k] - a[k]);
-        flat[k] = !std::isfinite(inverse[k]);
-        any_flat = any_flat || flat[k];
-      }
-    }
-    // Whether the segment meets box for s in [0, limit]; enter is the first such s. A segment
-    // that moves along every axis (the usual case) takes the three slabs at once, without a
-    // branch per axis: a tree walk tests about a hundred boxes, half of which it enters, so
-    // branches on the slabs would be mispredicted half the time. Both paths compute the same
-    // crossings, (lo - from) / (to - from) per axis, so they agree to the bit.
-    bool enters(const Box& tight, T limit, T& enter) const {
-      const Box box{tight.lo - grow, tight.hi + grow};
-      if (!any_flat) {
-        const auto a = ((box.lo - from).array() * inverse.array()).eval();
-        const auto b = ((box.hi - from).array() * inverse.array()).eval();
-        const T s0 = std::max(T(0), a.min(b).maxCoeff()), s1 = std::min(limit, a.max(b).minCoeff());
-        enter = s0;
-        return s0 <= s1;
-      }
-      T s0 = T(0), s1 = limit;
-      for (int k = 0; k < 3; ++k) {
-        if (flat[k]) {
-          if (from[k] < box.lo[k] || from[k] > box.hi[k]) return false;
-          continue;
-        }
-        T a = (box.lo[k] - from[k]) * inverse[k];
-        T b = (box.hi[k] - from[k]) * inverse[k];
-        if (a > b) std::swap(a, b);
-        s0 = std::max(s0, a);
-        s1 = std::min(s1, b);
-        if (s0 > s1) return false;
-      }
-      enter = s0;
-      return true;
-    }
-  };
+  class Stack;
 
   static bool contains(const Box& outer, const Box& inner) {
     return (outer.lo.array() <= inner.lo.array()).all() && (inner.hi.array() <= outer.hi.array()).all();
@@ -649,133 +383,18 @@ class AabbTree {
     free_node_ = i;
   }
 
-  // Box, height and filter unions of an internal node from its children.
-  void refit(std::int32_t i) {
-    Node& n = nodes_[i];
-    const Node& a = nodes_[n.child1];
-    const Node& b = nodes_[n.child2];
-    n.box = merge(a.box, b.box);
-    n.height = 1 + std::max(a.height, b.height);
-    n.groups = a.groups | b.groups;
-    n.masks = a.masks | b.masks;
-  }
-  void replace_child(std::int32_t parent, std::int32_t old_child, std::int32_t new_child) {
-    if (parent == null) root_ = new_child;
-    else if (nodes_[parent].child1 == old_child) nodes_[parent].child1 = new_child;
-    else nodes_[parent].child2 = new_child;
-    nodes_[new_child].parent = parent;
-  }
-  // Rotates node a if its children's heights differ by more than max_imbalance; returns the node now at
-  // a's place. The taller child t takes a's place; of t's children the taller stays with t and
-  // the other goes to a (when they are equally tall, the one that makes a's box smaller).
-  std::int32_t balance(std::int32_t a) {
-    const Node& na = nodes_[a];
-    if (na.leaf()) return a;  // (a's own height may be stale here: only its children's count)
-    const std::int32_t b = na.child1, c = na.child2;
-    const int d = nodes_[c].height - nodes_[b].height;
-    if (d >= -max_imbalance && d <= max_imbalance) return a;
-    const std::int32_t t = d > 0 ? rotate(a, c, b) : rotate(a, b, c);
-    // The surface-area heuristic may pair a leaf with a whole subtree, so a can still lean by
-    // more than the slack: balancing it again sinks the short side until it fits, which leaves
-    // t within the slack as well.
-    balance(a);
-    refit(t);
-    return t;
-  }
-  std::int32_t rotate(std::int32_t a, std::int32_t tall, std::int32_t other) {
-    const std::int32_t f = nodes_[tall].child1, g = nodes_[tall].child2;
-    std::int32_t keep = f, give = g;
-    const int hf = nodes_[f].height, hg = nodes_[g].height;
-    if (hg > hf || (hg == hf && area(merge(nodes_[other].box, nodes_[f].box)) <
-                                    area(merge(nodes_[other].box, nodes_[g].box))))
-      std::swap(keep, give);
-    replace_child(nodes_[a].parent, a, tall);
-    nodes_[tall].child1 = a;
-    nodes_[tall].child2 = keep;
-    nodes_[a].parent = tall;
-    nodes_[a].child1 = other;
-    nodes_[a].child2 = give;
-    nodes_[give].parent = a;
-    refit(a);
-    refit(tall);
-    return tall;
-  }
-  void fix_upwards(std::int32_t i) {
-    while (i != null) {
-      i = balance(i);
-      refit(i);
-      i = nodes_[i].parent;
-    }
-  }
+  // Where a leaf goes and how the tree stays balanced (aabb_tree_balance.hpp).
+  void refit(std::int32_t i);
+  void replace_child(std::int32_t parent, std::int32_t old_child, std::int32_t new_child);
+  std::int32_t balance(std::int32_t a);
+  std::int32_t rotate(std::int32_t a, std::int32_t tall, std::int32_t other);
+  void fix_upwards(std::int32_t i);
+  void insert_leaf(std::int32_t leaf);
+  void remove_leaf(std::int32_t leaf);
 
-  void insert_leaf(std::int32_t leaf) {
-    if (root_ == null) {
-      root_ = leaf;
-      nodes_[leaf].parent = null;
-      return;
-    }
-    // Descend towards the sibling of least cost: making node i the sibling costs the new
-    // parent's area, twice (two children now share it); going further down costs at least what
-    // i's box must grow by, which every ancestor of the new leaf pays as well.
-    const Box box = nodes_[leaf].box;
-    std::int32_t i = root_;
-    while (!nodes_[i].leaf()) {
-      const Node& n = nodes_[i];
-      const T joined = area(merge(n.box, box));
-      const T here = T(2) * joined;
-      const T inherited = T(2) * (joined - area(n.box));
-      auto descend = [&](std::int32_t c) {
-        const Node& nc = nodes_[c];
-        const T grown = area(merge(nc.box, box));
-        return (nc.leaf() ? grown : grown - area(nc.box)) + inherited;
-      };
-      const T cost1 = descend(n.child1), cost2 = descend(n.child2);
-      if (here < cost1 && here < cost2) break;
-      i = cost1 <= cost2 ? n.child1 : n.child2;
-    }
-    const std::int32_t sibling = i;
-    const std::int32_t parent = allocate_node();  // may move the pool: no Node& held across it
-    const std::int32_t grand = nodes_[sibling].parent;
-    replace_child(grand, sibling, parent);
-    nodes_[parent].child1 = sibling;
-    nodes_[parent].child2 = leaf;
-    nodes_[sibling].parent = parent;
-    nodes_[leaf].parent = parent;
-    fix_upwards(parent);
-  }
-
-  void remove_leaf(std::int32_t leaf) {
-    if (leaf == root_) {
-      root_ = null;
-      return;
-    }
-    const std::int32_t parent = nodes_[leaf].parent;
-    const std::int32_t grand = nodes_[parent].parent;
-    const std::int32_t sibling = nodes_[parent].child1 == leaf ? nodes_[parent].child2 : nodes_[parent].child1;
-    replace_child(grand, parent, sibling);
-    free_node(parent);
-    nodes_[leaf].parent = null;
-    fix_upwards(grand);
-  }
-
-  // Calls on_leaf(slot) for every leaf whose box overlaps box and whose filter accepts filter
-  // both ways, until it returns false.
+  // Every leaf a box overlaps, for the queries and the pairs (aabb_tree_queries.hpp).
   template <typename F>
-  void visit(const Box& box, CollisionFilter filter, F&& on_leaf) const {
-    if (root_ == null) return;
-    Stack<std::int32_t> stack;
-    stack.push(root_);
-    while (!stack.empty()) {
-      const Node& n = nodes_[stack.pop()];
-      if (!overlap(n.box, box) || !accepted(n, filter)) continue;
-      if (n.leaf()) {
-        if (!on_leaf(n.proxy)) return;
-        continue;
-      }
-      stack.push(n.child2);
-      stack.push(n.child1);
-    }
-  }
+  void visit(const Box& box, CollisionFilter filter, F&& on_leaf) const;
 
   AabbTreeSettings<T> settings_;
   std::vector<Node> nodes_;
@@ -793,3 +412,8 @@ class AabbTree {
 };
 
 }  // namespace rigid
+
+#include "rigid/collision/aabb_tree_balance.hpp"
+#include "rigid/collision/aabb_tree_pairs.hpp"
+#include "rigid/collision/aabb_tree_queries.hpp"
+#include "rigid/collision/aabb_tree_validate.hpp"

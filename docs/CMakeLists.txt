@@ -38,7 +38,8 @@ set(RIGID_DOCUMENTED_HEADERS
   world/stages/build_constraints.hpp world/stages/speculative.hpp world/stages/contact_levels.hpp
   world/stages/solve_contacts.hpp world/stages/integrate.hpp world/stages/free_flight.hpp world/stages/sleep.hpp
   world/stages/diagnostics.hpp world/stages/local_numbers.hpp world/stages/solver_bodies.hpp
-  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/stages/continuous_collision.hpp world/joint_store.hpp
+  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/stages/solve_joints_projection.hpp
+  world/stages/solve_joints_rattle.hpp world/stages/continuous_collision.hpp world/joint_store.hpp
   world/executor.hpp world/stage_times.hpp world/stages/solve_schedule.hpp parallel/tbb_executor.hpp
   joints/joint_row.hpp joints/ball.hpp joints/hinge.hpp joints/slider.hpp joints/fixed.hpp joints/distance.hpp
 )

@@ -38,6 +38,13 @@
 ///
 /// In:  the joints (world/joint_store.hpp), the solver bodies. Out: velocities and poses of the
 ///      jointed bodies, impulses, reactions, max_error() / max_angle_error().
+///
+/// The batch is declared here with its interface, its rows and the sequential impulses; the
+/// rest of its members are defined in headers of their own, included at the end of this one:
+/// solve_joints_rattle.hpp (which islands take the RATTLE step, and the step in substeps) and
+/// solve_joints_projection.hpp (the projections onto the constraints and their sparse
+/// factorisations). They are defined `inline`, as they were in the class, so that the compiler
+/// weighs them for inlining as it did.
 
 #include <algorithm>
 #include <cmath>
@@ -322,309 +329,20 @@ class JointSolve {
     }
   }
 
-  // The islands that take the RATTLE step (the file comment): union-find over the jointed
-  // bodies that move; an island qualifies unless one of its joints is touched by a contact,
-  // holds a kinematic body, or has a row that is not an equality. Its bodies get no velocity
-  // update from the world (the batch integrates them) and its rows no sequential impulses.
-  void choose_rattle(const BodyStore<T>& store, SolverBodies<T>& solver) {
-    local_.begin(store.size());
-    parent_.clear();
-    eligible_.clear();
-    const auto number = [&](BodyIndex i) {
-      const std::uint32_t k = local_.number(i);
-      if (k == parent_.size()) parent_.push_back(k), eligible_.push_back(1);
-      return k;
-    };
-    const auto find = [&](std::uint32_t x) {
-      while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-      return x;
-    };
-    for (const Active& act : active_) {
-      const JointRecord<T>& rec = joints_[act.joint];
-      std::uint32_t root = LocalNumbers::none;
-      for (const BodyIndex i : {rec.a, rec.b}) {
-        if (i == static_world || !moves(store, i)) continue;
-        const std::uint32_t k = find(number(i));
-        if (root == LocalNumbers::none) {
-          root = k;
-        } else if (k != root) {
-          const std::uint32_t lo = std::min(k, root), hi = std::max(k, root);
-          parent_[hi] = lo;
-          eligible_[lo] = eligible_[lo] & eligible_[hi];
-          root = lo;
-        }
-      }
-      bool qualifies = !act.contact && !act.kinematic;
-      for (std::uint32_t k = 0; k < act.rows; ++k) qualifies = qualifies && rows_[act.first + k].j.kind == RowKind::equality;
-      if (!qualifies) eligible_[root] = 0;
-    }
-    for (Active& act : active_) {
-      const JointRecord<T>& rec = joints_[act.joint];
-      const BodyIndex mover = moves(store, rec.a) ? rec.a : rec.b;
-      act.rattle = eligible_[find(local_[mover])] != 0;
-      act.linear = act.angular = Vec3<T>::Zero();
-      for (std::uint32_t k = 0; k < act.rows; ++k) rows_[act.first + k].rattle = act.rattle;
-    }
-    for (std::uint32_t k = 0; k < local_.size(); ++k)
-      if (eligible_[find(k)]) rattle_bodies_.push_back(local_.bodies()[k]), solver.set_kick(local_.bodies()[k], T(0));
-    local_.clear();
-  }
-
-  // The RATTLE islands' step (the file comment), in k substeps; their end poses are kept in
-  // rattle_end_ (the position update then writes the solver's poses, solve_position restores).
-  void integrate_rattle(const StepContext<T>& step, SolverBodies<T>& solver) {
-    const BodyStore<T>& store = step.store;
-    T turn = 0;
-    for (const BodyIndex i : rattle_bodies_) turn = std::max(turn, step.h * solver.bodies()[i].dyn.w.norm());
-    substeps_ = std::clamp(static_cast<int>(std::ceil(turn / T(0.05))), 1, max_substeps);
-    T hs = step.h / T(substeps_), half = hs / T(2);
-    const auto kick = [&] {
-      for (const BodyIndex i : rattle_bodies_) {
-        const BodyRecord<T>& b = store.records[i];
-        SolverBody<T>& sb = solver.bodies()[i];
-        sb.dyn.v += half * (step.settings.gravity + b.mass.inverse_mass() * b.force);
-        if (b.torque != Vec3<T>::Zero()) sb.dyn.w += half * (sb.dyn.inv_inertia * b.torque);
-      }
-    };
-    // The rows of the RATTLE joints at the solver's poses now, impulses cleared.
-    const auto rebuild = [&] {
-      for (const Active& act : active_) {
-        if (!act.rattle) continue;
-        const JointRecord<T>& rec = joints_[act.joint];
-        JointRow<T> made[max_joint_rows];
-        std::visit([&](const auto& m) { return m.rows(pose(solver, rec.a), pose(solver, rec.b), made); }, rec.model);
-        for (std::uint32_t k = 0; k < act.rows; ++k) {
-          Row& r = rows_[act.first + k];
-          refresh(solver, r, made[k]);
-          r.impulse = T(0);
-        }
-      }
-      equality_.clear();
-      limits_.clear();
-      for (std::uint32_t i = 0; i < rows_.size(); ++i)
-        if (rows_[i].rattle && rows_[i].k > T(0)) equality_.push_back(i);
-    };
-    const auto add_impulses = [&] {
-      for (Active& act : active_) {
-        if (!act.rattle) continue;
-        for (std::uint32_t k = 0; k < act.rows; ++k) {
-          const Row& r = rows_[act.first + k];
-          act.linear += r.impulse * r.j.lin_a;
-          act.angular += r.impulse * r.j.ang_a;
-        }
-      }
-    };
-    // The substeps are chosen from the turn rates at the start; a chain whose tip whips faster
-    // within the step can turn one body too far for SHAKE's equation to keep a nearby root. Where
-    // a substep's projection does not converge by Newton's iterations, the step is taken again
-    // from its start in twice the substeps, so that every substep stays the symmetric RATTLE map.
-    started_.clear();
-    for (const BodyIndex i : rattle_bodies_) started_.push_back(solver.bodies()[i]);
-    started_sums_.clear();
-    for (const Active& act : active_) started_sums_.emplace_back(act.linear, act.angular);
-    for (;;) {
-      bool converged = true;
-      for (int s = 0; s < substeps_; ++s) {
-        converged = rattle_substep(step, solver, hs, kick, rebuild, add_impulses) && converged;
-        if (!converged && substeps_ < max_substeps) break;
-      }
-      if (converged || substeps_ >= max_substeps) break;
-      for (std::size_t k = 0; k < rattle_bodies_.size(); ++k) solver.bodies()[rattle_bodies_[k]] = started_[k];
-      for (std::size_t k = 0; k < active_.size(); ++k) std::tie(active_[k].linear, active_[k].angular) = started_sums_[k];
-      substeps_ = std::min(2 * substeps_, max_substeps);
-      hs = step.h / T(substeps_), half = hs / T(2);
-    }
-    rattle_end_.clear();
-    for (const BodyIndex i : rattle_bodies_) rattle_end_.push_back({solver.bodies()[i].x, solver.bodies()[i].R});
-  }
-
-  // One RATTLE substep of hs (the file comment); false where its position projection did not
-  // converge by Newton's iterations (then it has moved along the rows at the substep's end).
+  // Which islands take the RATTLE step, and their step (solve_joints_rattle.hpp).
+  void choose_rattle(const BodyStore<T>& store, SolverBodies<T>& solver);
+  void integrate_rattle(const StepContext<T>& step, SolverBodies<T>& solver);
   template <typename Kick, typename Rebuild, typename AddImpulses>
   bool rattle_substep(const StepContext<T>& step, SolverBodies<T>& solver, T hs, const Kick& kick, const Rebuild& rebuild,
-                      const AddImpulses& add_impulses) {
-    const BodyStore<T>& store = step.store;
-    kick();
-    rebuild();
-    const bool converged = project(step, solver, hs);
-    add_impulses();
-    for (const BodyIndex i : rattle_bodies_) {
-      SolverBody<T>& sb = solver.bodies()[i];
-      sb.x += hs * sb.dyn.v;
-      sb.R = so3_cayley<T>(Vec3<T>(hs * sb.dyn.w)) * sb.R;
-      // Momentum kept over the turn (L = I w in the world), the inverse inertia at the new pose.
-      const MassProperties<T>& mp = store.records[i].mass;
-      if (!mp.isotropic()) {
-        const Vec3<T> L = sb.dyn.inv_inertia.inverse() * sb.dyn.w;
-        sb.dyn.inv_inertia = sb.R * mp.I_body_inverse() * sb.R.transpose();
-        sb.dyn.w = sb.dyn.inv_inertia * L;
-      }
-    }
-    kick();
-    rebuild();
-    if (factor()) {
-      for (std::size_t e = 0; e < equality_.size(); ++e) rhs_[Eigen::Index(e)] = -rate(solver, rows_[equality_[e]]);
-      mu_ = ldlt_.solve(rhs_);
-      for (std::size_t e = 0; e < equality_.size(); ++e) {
-        Row& r = rows_[equality_[e]];
-        const T d = mu_[Eigen::Index(e)];
-        if (!std::isfinite(d)) continue;
-        r.impulse = d;
-        apply(solver, r, d);
-      }
-    }
-    add_impulses();
-    return converged;
-  }
+                      const AddImpulses& add_impulses);
 
-  // The projection onto C = 0 after a position update of h from the solver's poses (the file
-  // comment), over the rows equality_ and limits_: a limit takes part as an equality while it is
-  // passed or pushes (an active set; its impulse is kept >= 0).
-  // True where Newton's iterations reached the tolerance without the fallback.
-  bool project(const StepContext<T>& step, SolverBodies<T>& solver, T h) {
-    if (equality_.empty() && limits_.empty()) return true;
-    const T tol = step.settings.joint_tolerance;
-    T previous = std::numeric_limits<T>::infinity();
-    along_end_ = false;
-    for (int it = 0; it < 2 * step.settings.joint_projection_iterations; ++it) {
-      predict(step.store, solver, h);
-      rows_at(predicted_);
-      newton_.assign(equality_.begin(), equality_.end());
-      T worst = 0;
-      for (const std::uint32_t i : equality_) worst = std::max(worst, std::abs(predicted_rows_[i].error));
-      for (const std::uint32_t i : limits_) {
-        const T e = predicted_rows_[i].error;
-        if (e < T(0)) worst = std::max(worst, -e);
-        if (e < T(0) || (rows_[i].impulse > T(0) && e > tol)) newton_.push_back(i);
-      }
-      if (worst <= tol && newton_.size() == equality_.size()) return !along_end_;
-      // SHAKE's equation has no nearby root when a body turns too far in the step: where its
-      // iterations stop converging, the rest of the projection moves along the rows at x_{n+1}
-      // instead (the closest point on the constraints, as position based dynamics does),
-      // which reaches them; first order there, not symplectic.
-      if (!along_end_ && (!(worst < previous / 2) || it == step.settings.joint_projection_iterations)) along_end_ = true;
-      previous = worst;
-      if (!newton_factor(step.store, solver, h)) return false;
-      for (std::size_t e = 0; e < newton_.size(); ++e) {
-        // A pushing limit with a gap is driven to its surface (C = 0); the clamp below lets go.
-        rhs_[Eigen::Index(e)] = -predicted_rows_[newton_[e]].error;
-      }
-      mu_ = lu_.solve(rhs_);
-      for (std::size_t e = 0; e < newton_.size(); ++e) {
-        Row& r = rows_[newton_[e]];
-        T d = mu_[Eigen::Index(e)];
-        if (!std::isfinite(d)) continue;
-        if (r.j.kind == RowKind::limit) d = std::max(r.impulse + d, T(0)) - r.impulse;
-        r.impulse += d;
-        if (d != T(0)) apply(solver, along_end_ ? end_direction(solver, r, predicted_rows_[newton_[e]]) : r, d);
-      }
-    }
-    return false;
-  }
-
-  // Row r with the Jacobian `at_end` (the same row at x_{n+1}) and its images by the inverse
-  // inertia now: the direction of the projection's fallback.
-  const Row& end_direction(const SolverBodies<T>& solver, const Row& r, const JointRow<T>& at_end) {
-    scratch_row_ = r;
-    scratch_row_.j = at_end;
-    scratch_row_.inv_ang_a.noalias() = body(solver, r.a).dyn.inv_inertia * at_end.ang_a;
-    scratch_row_.inv_ang_b.noalias() = body(solver, r.b).dyn.inv_inertia * at_end.ang_b;
-    return scratch_row_;
-  }
-
-  // The rows `list` on each body that moves, sorted by body: (body, position in the list).
-  void rows_by_body(const std::vector<std::uint32_t>& list) {
-    by_body_.clear();
-    for (std::uint32_t e = 0; e < list.size(); ++e) {
-      const Row& r = rows_[list[e]];
-      if (r.inv_mass_a > T(0)) by_body_.emplace_back(r.a, e);
-      if (r.inv_mass_b > T(0)) by_body_.emplace_back(r.b, e);
-    }
-    std::sort(by_body_.begin(), by_body_.end());
-  }
-
-  // The Newton matrix of the projection, N = dC(x_{n+1}) / dmu for impulses mu along the rows
-  // newton_ (their Jacobian G at the start), LU-factored; false if that failed. An impulse
-  // changes v by M^-1 G^T mu, so x_{n+1} by h of that, and R_{n+1} = cay(h w) R by the rotation
-  // h dcay(h w) I^-1 G^T mu (left-trivialised; dcay(a)^-1 = E - [a]x / 2 + a a^T / 4 for
-  // Cayley's map: Iserles, Munthe-Kaas, Norsett and Zanna 2000, "Lie-group methods"), read by
-  // the rows at x_{n+1}: N_ij = h sum over the bodies both rows move of
-  // lin_i(n+1) . lin_j(n) / m + ang_i(n+1) . dcay(h w) I^-1 ang_j(n). Exact, so the iterations
-  // converge quadratically where SHAKE has a nearby root.
-  bool newton_factor(const BodyStore<T>& store, const SolverBodies<T>& solver, T h) {
-    const auto m = static_cast<Eigen::Index>(newton_.size());
-    rhs_.resize(m);
-    if (m == 0) return false;
-    rows_by_body(newton_);
-    triplets_.clear();
-    for (std::size_t s = 0; s < by_body_.size();) {
-      std::size_t t = s;
-      while (t < by_body_.size() && by_body_[t].first == by_body_[s].first) ++t;
-      const BodyIndex x = by_body_[s].first;
-      const Vec3<T> a = h * solver.bodies()[x].dyn.w;
-      Mat3<T> dcay_inv = Mat3<T>::Identity() + a * a.transpose() / T(4);
-      dcay_inv(0, 1) += a.z() / T(2), dcay_inv(0, 2) -= a.y() / T(2), dcay_inv(1, 2) += a.x() / T(2);
-      dcay_inv(1, 0) -= a.z() / T(2), dcay_inv(2, 0) += a.y() / T(2), dcay_inv(2, 1) -= a.x() / T(2);
-      const Mat3<T> dcay = store.records[x].type == BodyType::dynamic ? Mat3<T>(dcay_inv.inverse()) : Mat3<T>::Identity();
-      for (std::size_t p = s; p < t; ++p) {
-        const std::uint32_t ip = newton_[by_body_[p].second];
-        const JointRow<T>& at_end = predicted_rows_[ip];
-        const bool pa = rows_[ip].a == x;
-        const Vec3<T> lin_p = pa ? at_end.lin_a : at_end.lin_b;
-        const Vec3<T> ang_p = dcay.transpose() * (pa ? at_end.ang_a : at_end.ang_b);
-        for (std::size_t q = s; q < t; ++q) {
-          const std::uint32_t iq = newton_[by_body_[q].second];
-          const Row& rq = along_end_ ? end_direction(solver, rows_[iq], predicted_rows_[iq]) : rows_[iq];
-          const bool qa = rq.a == x;
-          const T inv_mass = qa ? rq.inv_mass_a : rq.inv_mass_b;
-          const T v = h * (inv_mass * lin_p.dot(qa ? rq.j.lin_a : rq.j.lin_b) + ang_p.dot(qa ? rq.inv_ang_a : rq.inv_ang_b));
-          triplets_.emplace_back(Eigen::Index(by_body_[p].second), Eigen::Index(by_body_[q].second), v);
-        }
-      }
-      s = t;
-    }
-    N_.resize(m, m);
-    N_.setFromTriplets(triplets_.begin(), triplets_.end());
-    factor_reusing_pattern(lu_, N_, lu_pattern_);
-    return lu_.info() == Eigen::Success;
-  }
-
-  // K = G M^-1 G^T over the rows equality_, sparse lower triangle, LDL^T-factored; false if
-  // that failed.
-  bool factor() {
-    const auto m = static_cast<Eigen::Index>(equality_.size());
-    rhs_.resize(m);
-    if (m == 0) return false;
-    rows_by_body(equality_);
-    triplets_.clear();
-    for (std::size_t s = 0; s < by_body_.size();) {
-      std::size_t t = s;
-      while (t < by_body_.size() && by_body_[t].first == by_body_[s].first) ++t;
-      const BodyIndex x = by_body_[s].first;
-      for (std::size_t p = s; p < t; ++p) {
-        const Row& rp = rows_[equality_[by_body_[p].second]];
-        const bool pa = rp.a == x;
-        const T inv_mass = pa ? rp.inv_mass_a : rp.inv_mass_b;
-        for (std::size_t q = s; q <= p; ++q) {
-          const Row& rq = rows_[equality_[by_body_[q].second]];
-          const bool qa = rq.a == x;
-          const T v = inv_mass * (pa ? rp.j.lin_a : rp.j.lin_b).dot(qa ? rq.j.lin_a : rq.j.lin_b) +
-                      (pa ? rp.j.ang_a : rp.j.ang_b).dot(qa ? rq.inv_ang_a : rq.inv_ang_b);
-          const auto i = Eigen::Index(by_body_[p].second), j = Eigen::Index(by_body_[q].second);
-          triplets_.emplace_back(std::max(i, j), std::min(i, j), v);
-        }
-      }
-      s = t;
-    }
-    // Redundant rows (a loop of joints, two joints doing one's work) make K singular; a
-    // relative sqrt(eps) on the diagonal keeps the factor finite.
-    const T reg = std::sqrt(std::numeric_limits<T>::epsilon());
-    for (Eigen::Index e = 0; e < m; ++e) triplets_.emplace_back(e, e, reg * rows_[equality_[std::size_t(e)]].k);
-    K_.resize(m, m);
-    K_.setFromTriplets(triplets_.begin(), triplets_.end());
-    factor_reusing_pattern(ldlt_, K_, ldlt_pattern_);
-    return ldlt_.info() == Eigen::Success;
-  }
+  // The projections onto the constraints, their factorisations, and the rows at the poses a
+  // step would reach (solve_joints_projection.hpp).
+  bool project(const StepContext<T>& step, SolverBodies<T>& solver, T h);
+  const Row& end_direction(const SolverBodies<T>& solver, const Row& r, const JointRow<T>& at_end);
+  void rows_by_body(const std::vector<std::uint32_t>& list);
+  bool newton_factor(const BodyStore<T>& store, const SolverBodies<T>& solver, T h);
+  bool factor();
 
   // The positions of a factorisation's last symbolic analysis (factor_reusing_pattern).
   struct Pattern {
@@ -632,77 +350,11 @@ class JointSolve {
     std::vector<std::pair<Eigen::Index, Eigen::Index>> entries;
   };
 
-  // Factors `matrix` (built from triplets_) with `solver`, redoing the symbolic analysis (the
-  // fill-reducing ordering and the elimination structure) only where the triplets' positions
-  // differ from those of the solver's last analysis: the projection's iterations, and the steps
-  // of an island whose active rows stay the same, share one pattern. The ordering depends on
-  // the pattern alone, so the factors are the ones compute() would give, bit for bit.
   template <typename Factorisation>
-  void factor_reusing_pattern(Factorisation& solver, const Eigen::SparseMatrix<T>& matrix, Pattern& analysed) const {
-    bool same = analysed.size == matrix.rows() && analysed.entries.size() == triplets_.size();
-    for (std::size_t e = 0; same && e < triplets_.size(); ++e)
-      same = analysed.entries[e].first == triplets_[e].row() && analysed.entries[e].second == triplets_[e].col();
-    if (!same) {
-      analysed.size = matrix.rows();
-      analysed.entries.clear();
-      for (const auto& t : triplets_) analysed.entries.emplace_back(t.row(), t.col());
-      solver.analyzePattern(matrix);
-    }
-    solver.factorize(matrix);
-  }
-
-  // The poses a position update of h gives the joints' bodies from the solver's poses and
-  // velocities now (stages/integrate.hpp: the same expressions, so the projection sees the
-  // step's result).
-  void predict(const BodyStore<T>& store, const SolverBodies<T>& solver, T h) {
-    if (predicted_.size() < store.size()) predicted_.resize(store.size());
-    for (const Active& act : active_) {
-      const JointRecord<T>& rec = joints_[act.joint];
-      for (const BodyIndex i : {rec.a, rec.b}) {
-        if (i == static_world) continue;
-        const SolverBody<T>& b = solver.bodies()[i];
-        const BodyRecord<T>& br = store.records[i];
-        Pose<T>& p = predicted_[i];
-        if (br.type == BodyType::dynamic && !br.sleeping) {
-          p.position = b.x + h * b.dyn.v;
-          p.rotation = so3_cayley<T>(Vec3<T>(h * b.dyn.w)) * b.R;
-        } else if (br.type == BodyType::kinematic) {
-          p.position = b.x + h * b.dyn.v;
-          p.rotation = b.dyn.w != Vec3<T>::Zero() ? Mat3<T>(so3_exp<T>(Vec3<T>(h * b.dyn.w)) * b.R) : b.R;
-        } else {
-          p = {b.x, b.R};
-        }
-      }
-    }
-  }
-
-  // predicted_rows_[row]: every row at the poses `at` (by slot; the origin for static_world).
-  void rows_at(const std::vector<Pose<T>>& at) {
-    predicted_rows_.resize(rows_.size());
-    for (const Active& act : active_) {
-      const JointRecord<T>& rec = joints_[act.joint];
-      const Pose<T> A = at[rec.a], B = rec.b == static_world ? Pose<T>{} : at[rec.b];
-      std::visit([&](const auto& m) { return m.rows(A, B, &predicted_rows_[act.first]); }, rec.model);
-    }
-  }
-
-  // max_error_ and max_angle_error_ at the solver bodies' poses: equality rows and limits passed.
-  void measure(const SolverBodies<T>& solver) {
-    max_error_ = max_angle_error_ = T(0);
-    for (const Active& act : active_) {
-      const JointRecord<T>& rec = joints_[act.joint];
-      JointRow<T> made[max_joint_rows];
-      std::visit([&](const auto& m) { return m.rows(pose(solver, rec.a), pose(solver, rec.b), made); }, rec.model);
-      for (std::uint32_t k = 0; k < act.rows; ++k) {
-        const JointRow<T>& r = made[k];
-        T e = 0;
-        if (r.kind == RowKind::equality) e = std::abs(r.error);
-        else if (r.kind == RowKind::limit) e = std::max(-r.error, T(0));
-        T& worst = r.angular ? max_angle_error_ : max_error_;
-        worst = std::max(worst, e);
-      }
-    }
-  }
+  void factor_reusing_pattern(Factorisation& solver, const Eigen::SparseMatrix<T>& matrix, Pattern& analysed) const;
+  void predict(const BodyStore<T>& store, const SolverBodies<T>& solver, T h);
+  void rows_at(const std::vector<Pose<T>>& at);
+  void measure(const SolverBodies<T>& solver);
 
   JointStore<T> joints_;
   std::vector<Row> rows_;
@@ -735,3 +387,6 @@ class JointSolve {
 static_assert(ConstraintBatch<JointSolve<double>, double>);
 
 }  // namespace rigid::stages
+
+#include "rigid/world/stages/solve_joints_projection.hpp"
+#include "rigid/world/stages/solve_joints_rattle.hpp"

@@ -19,7 +19,11 @@ set(RIGID_DOCUMENTED_HEADERS
   integrate/semi_implicit_euler.hpp integrate/splitting.hpp integrate/step_common.hpp integrate/torque_free_solution.hpp
   collision/contact.hpp collision/pose.hpp collision/shapes.hpp collision/mass.hpp collision/manifold.hpp
   collision/time_of_impact.hpp collision/collider.hpp
-  collision/narrow_phase.hpp collision/convex_hull.hpp collision/filter.hpp collision/aabb_tree.hpp collision/box_box.hpp
+  collision/narrow_phase.hpp collision/contact_options.hpp collision/contact_sink.hpp
+  collision/closest_on_segment_triangle.hpp collision/primitive_contacts.hpp collision/half_space_contacts.hpp
+  collision/mesh_contacts.hpp collision/convex_hull.hpp collision/qhull.hpp collision/filter.hpp collision/box_box.hpp
+  collision/aabb_tree.hpp collision/aabb_tree_balance.hpp collision/aabb_tree_pairs.hpp collision/aabb_tree_queries.hpp
+  collision/aabb_tree_validate.hpp
   collision/ray_cast.hpp collision/advancement.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
   mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp
@@ -34,7 +38,8 @@ set(RIGID_DOCUMENTED_HEADERS
   world/stages/build_constraints.hpp world/stages/speculative.hpp world/stages/contact_levels.hpp
   world/stages/solve_contacts.hpp world/stages/integrate.hpp world/stages/free_flight.hpp world/stages/sleep.hpp
   world/stages/diagnostics.hpp world/stages/local_numbers.hpp world/stages/solver_bodies.hpp
-  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/stages/continuous_collision.hpp world/joint_store.hpp
+  world/stages/constraint_batch.hpp world/stages/solve_joints.hpp world/stages/solve_joints_projection.hpp
+  world/stages/solve_joints_rattle.hpp world/stages/continuous_collision.hpp world/joint_store.hpp
   world/executor.hpp world/stage_times.hpp world/stages/solve_schedule.hpp parallel/tbb_executor.hpp
   joints/joint_row.hpp joints/ball.hpp joints/hinge.hpp joints/slider.hpp joints/fixed.hpp joints/distance.hpp
 )

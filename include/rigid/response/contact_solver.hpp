@@ -42,205 +42,13 @@
 #include "rigid/collision/contact.hpp"
 #include "rigid/inlining.hpp"
 #include "rigid/math/so3.hpp"
+#include "rigid/response/contact_constraint.hpp"
 #include "rigid/response/impulse.hpp"
+#include "rigid/response/solver_body.hpp"
+#include "rigid/response/solver_settings.hpp"
+#include "rigid/response/velocity_row.hpp"
 
 namespace rigid {
-
-/// One body as the solver sees it: what the impulses need and the pose the position pass moves.
-template <Scalar T>
-struct SolverBody {
-  ImpulseBody<T> dyn;                      ///< inverse mass / inertia, velocities
-  Vec3<T> x = Vec3<T>::Zero();             ///< centre of mass, world frame (m; moved by the position pass)
-  Mat3<T> R = Mat3<T>::Identity();         ///< orientation R_wb, body to world (moved by the position pass)
-  Vec3<T> L_correction = Vec3<T>::Zero();  ///< angular momentum the position pass moved (world, kg m^2/s)
-};
-
-/// One velocity row of a contact: the relative velocity along a direction, v_row = J u with
-/// u = (vA, wA, vB, wB), J = (d, ra x d, -d, -(rb x d)), and the images M^-1 J^T that an
-/// impulse along the row applies. Computed once a step, so an iteration of the solver is a few
-/// dot products and axpys, with no cross product or 3x3 product left in it (the layout of
-/// Bullet's btSolverConstraint and of Box2D's contact points; Catto, GDC 2009). All world frame.
-template <Scalar T>
-struct VelocityRow {
-  Vec3<T> lin = Vec3<T>::Zero();              ///< d, a unit direction (zero for the twist row)
-  ///@{
-  Vec3<T> ang_a = Vec3<T>::Zero(), ang_b = Vec3<T>::Zero();          ///< ra x d, rb x d in m (n, n for twist)
-  ///@}
-  ///@{
-  Vec3<T> inv_ang_a = Vec3<T>::Zero(), inv_ang_b = Vec3<T>::Zero();  ///< IA^-1 (ra x d), IB^-1 (rb x d)
-  ///@}
-  ///@{
-  T k_a{}, k_b{};                            ///< each body's share of J M^-1 J^T (1/kg; 1/(kg m^2) for twist)
-  ///@}
-  T mass{};                                  ///< 1 / (k_a + k_b), 0 if no body can respond (the row's effective mass)
-};
-
-/// The row along the unit direction d (world) of a contact at ra from A's centre of mass and rb
-/// from B's (world, m).
-template <Scalar T>
-[[nodiscard]] VelocityRow<T> make_row(const ImpulseBody<T>& A, const Vec3<T>& ra, const ImpulseBody<T>& B,
-                                      const Vec3<T>& rb, const Vec3<T>& d) {
-  VelocityRow<T> r;
-  r.lin = d;
-  r.ang_a = ra.cross(d);
-  r.ang_b = rb.cross(d);
-  r.inv_ang_a.noalias() = A.inv_inertia * r.ang_a;
-  r.inv_ang_b.noalias() = B.inv_inertia * r.ang_b;
-  r.k_a = A.inv_mass + r.ang_a.dot(r.inv_ang_a);
-  r.k_b = B.inv_mass + r.ang_b.dot(r.inv_ang_b);
-  const T k = r.k_a + r.k_b;
-  r.mass = k > T(0) ? T(1) / k : T(0);
-  return r;
-}
-
-/// The twist row of a manifold: relative spin about the unit normal n (world).
-template <Scalar T>
-[[nodiscard]] VelocityRow<T> make_twist_row(const ImpulseBody<T>& A, const ImpulseBody<T>& B, const Vec3<T>& n) {
-  VelocityRow<T> r;
-  r.ang_a = r.ang_b = n;
-  r.inv_ang_a.noalias() = A.inv_inertia * n;
-  r.inv_ang_b.noalias() = B.inv_inertia * n;
-  r.k_a = n.dot(r.inv_ang_a);
-  r.k_b = n.dot(r.inv_ang_b);
-  const T k = r.k_a + r.k_b;
-  r.mass = k > T(0) ? T(1) / k : T(0);
-  return r;
-}
-
-/// The row's relative velocity J u of A and B (m/s; rad/s for a twist row).
-template <Scalar T>
-[[nodiscard]] inline T row_velocity(const VelocityRow<T>& r, const ImpulseBody<T>& A, const ImpulseBody<T>& B) {
-  return r.lin.dot(A.v - B.v) + r.ang_a.dot(A.w) - r.ang_b.dot(B.w);
-}
-
-/// An impulse `lambda` along the row (N s; N m s for a twist row): +lambda d on A, -lambda d on B.
-template <Scalar T>
-inline void apply_row(const VelocityRow<T>& r, ImpulseBody<T>& A, ImpulseBody<T>& B, T lambda) {
-  A.v += (A.inv_mass * lambda) * r.lin;
-  A.w += lambda * r.inv_ang_a;
-  B.v -= (B.inv_mass * lambda) * r.lin;
-  B.w -= lambda * r.inv_ang_b;
-}
-
-/// One contact point as the solver sees it: the pair, its geometry and material, the velocity
-/// rows and the accumulated impulses (kept for the next step's warm start).
-template <Scalar T>
-struct ContactConstraint {
-  ///@{
-  BodyIndex a{}, b{};                         ///< body indices, n from b towards a
-  ///@}
-  std::uint32_t feature = 0;  ///< the narrow phase's key of the features that made it (Contact::feature)
-  ///@{
-  Vec3<T> n = Vec3<T>::UnitZ(), t1 = Vec3<T>::UnitX(), t2 = Vec3<T>::UnitY();  ///< world unit vectors: the normal, two tangents
-  ///@}
-  ///@{
-  Vec3<T> ra = Vec3<T>::Zero(), rb = Vec3<T>::Zero();  ///< contact point minus centres of mass (world, m)
-  ///@}
-  /// Each side's anchor in its body's frame and how far behind it the surface lies along n:
-  /// a material surface point and 0, or, for a round surface (sphere, capsule), the point of
-  /// its core (centre, axis) under the contact and the radius. A
-  /// rolling body's surface point turns away from the contact within the step, so anchored on
-  /// it the position pass would measure r (1 - cos(w h)) of lift that is not there and leave
-  /// that much penetration in place (a capsule rolling at 5 m/s at h = 1/60: 2.6 cm); the core
-  /// point stays under the contact (Box2D's circle manifolds keep the centre for this reason).
-  /// A cylinder rolling on a cap's rim (its axis tilted against n) is round too: its anchor is
-  /// the cap's centre, and the surface lies the radius from it along n projected onto the cap's
-  /// plane (rim_a / rim_b); the axis is the body's z.
-  ///@{
-  Vec3<T> local_a = Vec3<T>::Zero(), local_b = Vec3<T>::Zero();
-  ///@}
-  ///@{
-  T round_a{}, round_b{};  ///< how far behind the anchor each surface lies (m): 0, or the round surface's radius
-  ///@}
-  ///@{
-  bool rim_a = false, rim_b = false;  ///< a cylinder's cap rim: the radius lies along rim_direction(), not along n
-  ///@}
-  T bias{};                                ///< target normal velocity, m/s (-gap / h for a speculative contact)
-  T separation{};                          ///< at detection: -depth, or the gap of a speculative contact (m)
-  ///@{
-  T friction{}, restitution{};  ///< the pair's combined Coulomb mu and restitution e (combine_friction, combine_restitution)
-  ///@}
-  ///@{
-  T impulse_n{}, impulse_t1{}, impulse_t2{};  ///< accumulated impulses along n, t1, t2 (N s)
-  ///@}
-  /// Friction of a manifold (2+ points of one pair) acts once, at the centroid of its points,
-  /// on the first constraint of the run: two tangential rows and a twist row about n, bounded
-  /// by mu times the manifold's total normal impulse (and mu * that * twist_radius). Per-point
-  /// friction on a flat face fights itself in Gauss-Seidel (the corners' tangential impulses
-  /// twist against each other and use up the Coulomb disc: a box on a slope then slid 2.5 %
-  /// too fast); the central form is the one of Catto's and Gregorius' manifold solvers.
-  /// Set on the row that carries its manifold's friction.
-  bool central = false;
-  bool point_friction = true;              ///< false for the other rows of a manifold
-  ///@{
-  Vec3<T> rca = Vec3<T>::Zero(), rcb = Vec3<T>::Zero();  ///< centroid minus centres of mass (world, m)
-  ///@}
-  ///@{
-  T twist_radius{}, impulse_twist{};  ///< mean distance of the points from the centroid (m, the twist bound's lever); accumulated twist impulse about n (N m s)
-  ///@}
-  ///@{
-  VelocityRow<T> row_n, row_t1, row_t2, row_twist;  ///< row_n set by prepare(), the others by prepare_friction()
-  ///@}
-  /// Static friction anchor: the material points of A and B (body frames) that were together
-  /// when the pair began to stick; the friction rows then aim at closing their tangential
-  /// offset (bias_t1, bias_t2) instead of at zero relative velocity. Set while the pair has one.
-  bool anchored = false;
-  ///@{
-  Vec3<T> anchor_a = Vec3<T>::Zero(), anchor_b = Vec3<T>::Zero();  ///< the anchor points, each in its body's frame (m)
-  ///@}
-  ///@{
-  T bias_t1{}, bias_t2{};  ///< target tangential velocities along t1, t2 that close the anchors' offset (m/s)
-  ///@}
-
-  /// Each side's surface point at a pose (x, R) of its body (world, m).
-  [[nodiscard]] Vec3<T> surface_a(const Vec3<T>& x, const Mat3<T>& R) const {
-    return x + R * local_a - round_a * (rim_a ? rim_direction(R) : n);
-  }
-  /// The same for side b.
-  [[nodiscard]] Vec3<T> surface_b(const Vec3<T>& x, const Mat3<T>& R) const {
-    return x + R * local_b + round_b * (rim_b ? rim_direction(R) : n);
-  }
-  /// n without its component along the body's z axis, unit: a cap's rim point most extreme
-  /// along +n lies the radius from the cap's centre this way (along -n: the other way).
-  [[nodiscard]] Vec3<T> rim_direction(const Mat3<T>& R) const {
-    const Vec3<T> axis = R.col(2);
-    const Vec3<T> radial = n - n.dot(axis) * axis;
-    const T len = radial.norm();
-    return len > T(0) ? Vec3<T>(radial / len) : n;
-  }
-};
-
-/// The contact solver's iteration counts and tolerances.
-template <Scalar T>
-struct SolverSettings {
-  int velocity_iterations = 10;      ///< Gauss-Seidel sweeps of the contact velocity solve
-  int position_iterations = 4;       ///< sweeps of the position projection at most
-  T restitution_threshold = T(0.1);  ///< m/s: slower impacts are plastic (resting contact)
-  int collision_sweeps = 16;         ///< collision pass: sweeps over the contacts at most
-  int shock_iterations = 4;          ///< per level of the shock-propagation pass (0: off)
-  T baumgarte = T(0.2);              ///< fraction of the penetration removed per position iteration
-  T linear_slop = std::max(T(2e-6), T(256) * std::numeric_limits<T>::epsilon());  ///< m: penetration left in place
-  T max_correction = T(0.2);         ///< m per position iteration
-  T shock_mass_ratio = T(4);         ///< position shock pass where the upper body is this much heavier
-  /// A world's contact solve of at least this many manifolds (pairs in contact) runs level by
-  /// level in graph colours (stages/solve_schedule.hpp: the order that lets threads share it,
-  /// the same on any number of threads); smaller ones sweep the manifolds in pair order, on the
-  /// calling thread. Off by default (never): the colour order's sweeps jump through memory, and
-  /// on one thread a 10 648-sphere pile's velocity iterations took twice as long as in pair
-  /// order, more than two threads win back (benchmarks/RESULTS.md, "The step on threads").
-  /// 1 024 shares the solve of large scenes out; 0 colours every solve.
-  int colouring_min_manifolds = std::numeric_limits<int>::max();
-};
-
-/// An orthonormal pair spanning the plane orthogonal to the unit n, chosen from n alone
-/// (so the same normal always gets the same tangents: warm-started friction stays meaningful).
-template <Scalar T>
-void tangent_basis(const Vec3<T>& n, Vec3<T>& t1, Vec3<T>& t2) {
-  if (std::abs(n.x()) < T(0.57735)) t1 = Vec3<T>(T(0), n.z(), -n.y());  // n x e_x
-  else t1 = Vec3<T>(-n.z(), T(0), n.x());                               // e_y x n
-  t1.normalize();
-  t2 = n.cross(t1);
-}
 
 /// Sequential impulses over a list of ContactConstraint (the file comment has the passes and the
 /// order the world calls them in). Stateless: every member is static, the state is in the
@@ -661,62 +469,21 @@ class ContactSolver {
   static T solve_positions(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                            const SolverSettings<T>& s, const std::vector<int>* level = nullptr,
                            const std::vector<std::uint32_t>* order = nullptr,
-                           const std::vector<std::uint32_t>* starts = nullptr) {
-    for (int it = 0; it < s.position_iterations; ++it) {
-      bool done = true;
-      for (const auto& c : cs) done = !project_points(&c, 1, bodies, s) && done;
-      if (done) break;
-    }
-    if (level && order && starts) shock_positions(cs, bodies, s, *level, *order, *starts);
-    T worst = T(0);
-    for (const auto& c : cs) worst = std::max(worst, penetration_of(&c, 1, bodies));
-    return worst;
-  }
+                           const std::vector<std::uint32_t>* starts = nullptr);
 
   /// The level-by-level pass of solve_positions over the manifolds of `order` (the file
   /// comment of solve_positions), after its sweeps.
   static void shock_positions(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
                               const SolverSettings<T>& s, const std::vector<int>& level,
-                              const std::vector<std::uint32_t>& order, const std::vector<std::uint32_t>& starts) {
-    if (s.position_iterations > 0) {
-      for (const std::uint32_t m : order) {
-        const std::uint32_t first = starts[m], last = starts[m + 1];
-        const ContactConstraint<T>& head = cs[first];
-        const int L = std::max(level[head.a], level[head.b]);
-        const Movable mv{level[head.a] >= L, level[head.b] >= L};
-        if (mv.a == mv.b) continue;  // same level: no body below the other
-        const T inv_upper = bodies[mv.a ? head.a : head.b].dyn.inv_mass;
-        const T inv_lower = bodies[mv.a ? head.b : head.a].dyn.inv_mass;
-        if (!(inv_lower > s.shock_mass_ratio * inv_upper)) continue;
-        for (int it = 0; it < s.position_iterations; ++it) {
-          bool done = true;
-          for (std::uint32_t k = first; k < last; ++k)
-            done = !project_out(cs[k], bodies[cs[k].a], bodies[cs[k].b], s, mv) && done;
-          if (done) break;
-        }
-      }
-    }
-  }
+                              const std::vector<std::uint32_t>& order, const std::vector<std::uint32_t>& starts);
 
   /// One sweep of the position projection over the points c[0..count) of one pair; true if
   /// any point was corrected. Moves only the bodies that can move (reads the others' poses).
   static bool project_points(const ContactConstraint<T>* c, int count, std::vector<SolverBody<T>>& bodies,
-                             const SolverSettings<T>& s) {
-    bool corrected = false;
-    for (int i = 0; i < count; ++i) corrected = project_out(c[i], bodies[c[i].a], bodies[c[i].b], s, Movable{}) || corrected;
-    return corrected;
-  }
+                             const SolverSettings<T>& s);
 
   /// The penetration left at the points c[0..count) (m; the largest, >= 0).
-  RIGID_KERNEL static T penetration_of(const ContactConstraint<T>* c, int count, const std::vector<SolverBody<T>>& bodies) {
-    T worst = T(0);
-    for (int i = 0; i < count; ++i) {
-      const SolverBody<T>& A = bodies[c[i].a];
-      const SolverBody<T>& B = bodies[c[i].b];
-      worst = std::max(worst, -c[i].n.dot(c[i].surface_a(A.x, A.R) - c[i].surface_b(B.x, B.R)));
-    }
-    return worst;
-  }
+  RIGID_KERNEL static T penetration_of(const ContactConstraint<T>* c, int count, const std::vector<SolverBody<T>>& bodies);
 
  private:
   static T inverse_mass_of(T k) { return k > T(0) ? T(1) / k : T(0); }
@@ -725,40 +492,9 @@ class ContactSolver {
   // the slop, at most max_correction) by a pseudo-impulse along n on the bodies that may
   // move; false if there was nothing to correct.
   RIGID_KERNEL static bool project_out(const ContactConstraint<T>& c, SolverBody<T>& A, SolverBody<T>& B, const SolverSettings<T>& s,
-                          Movable mv) {
-    const Vec3<T> pa = c.surface_a(A.x, A.R), pb = c.surface_b(B.x, B.R);
-    const T sep = c.n.dot(pa - pb);
-    const T C = std::clamp(s.baumgarte * (sep + s.linear_slop), -s.max_correction, T(0));
-    if (C == T(0)) return false;
-    const bool move_a = mv.a && A.dyn.inv_mass > T(0), move_b = mv.b && B.dyn.inv_mass > T(0);
-    const Vec3<T> ra = pa - A.x, rb = pb - B.x;
-    const ImpulseBody<T> frozen{};
-    const T k = inverse_effective_mass(move_a ? A.dyn : frozen, ra, move_b ? B.dyn : frozen, rb, c.n);
-    if (!(k > T(0))) return true;
-    const Vec3<T> P = (-C / k) * c.n;
-    // Moving two dynamic bodies apart by P / m_a and -P / m_b keeps their centre of mass but
-    // changes their orbital angular momentum by P x (v_a - v_b): the correction acts as an
-    // impulse pair at one world point, P / tau and back after tau -> 0, whose two impulses
-    // conserve angular momentum, and over that tau the bodies' lever arms turn the orbital
-    // change into spin: L_a += (v_a - u) x P, L_b -= (v_b - u) x P, with u the pair's
-    // centre-of-mass velocity (the frame in which the pulses' point rests). A pair with a body
-    // that cannot move exchanges momentum with it anyway and gets no such term.
-    if (move_a && move_b) {
-      const T ma = T(1) / A.dyn.inv_mass, mb = T(1) / B.dyn.inv_mass;
-      const Vec3<T> u = (ma * A.dyn.v + mb * B.dyn.v) / (ma + mb);
-      A.L_correction += (A.dyn.v - u).cross(P);
-      B.L_correction -= (B.dyn.v - u).cross(P);
-    }
-    if (move_a) {
-      A.x += A.dyn.inv_mass * P;
-      A.R = so3_cayley_left<T>(A.dyn.inv_inertia * ra.cross(P), A.R);
-    }
-    if (move_b) {
-      B.x -= B.dyn.inv_mass * P;
-      B.R = so3_cayley_left<T>(Vec3<T>(-(B.dyn.inv_inertia * rb.cross(P))), B.R);
-    }
-    return true;
-  }
+                          Movable mv);
 };
 
 }  // namespace rigid
+
+#include "rigid/response/contact_positions.hpp"  // the position pass's members, defined out of the class

@@ -58,6 +58,9 @@ inline void AabbTree<T>::box_cast(const Box& moving, const Vec3<T>& displacement
   walk_segment(Ray(centre, centre + displacement, half), std::forward<F>(f), max_fraction, filter);
 }
 
+// AabbTree's private helpers, defined out of the class: Doxygen cannot tell that a nested class
+// defined here is private, and would ask for its documentation, so it skips them.
+/// @cond
 // A depth-first stack on the call's own stack: a balanced tree of 2^40 leaves fits in 64
 // entries; deeper than that spills into a vector (which only an unbalanced tree would need).
 template <Scalar T>
@@ -131,6 +134,7 @@ struct AabbTree<T>::Ray {
     return true;
   }
 };
+/// @endcond
 
 template <Scalar T>
 template <typename F>

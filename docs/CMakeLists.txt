@@ -24,7 +24,10 @@ set(RIGID_DOCUMENTED_HEADERS
   collision/mesh_contacts.hpp collision/convex_hull.hpp collision/qhull.hpp collision/filter.hpp collision/box_box.hpp
   collision/aabb_tree.hpp collision/aabb_tree_balance.hpp collision/aabb_tree_pairs.hpp collision/aabb_tree_queries.hpp
   collision/aabb_tree_validate.hpp
-  collision/ray_cast.hpp collision/advancement.hpp
+  collision/ray_cast.hpp collision/advancement.hpp collision/compound.hpp collision/compound_contacts.hpp
+  collision/point_query.hpp collision/shape_cast.hpp
+  world/queries/common.hpp world/queries/ray.hpp world/queries/overlap.hpp world/queries/closest_point.hpp
+  world/queries/shape_cast.hpp
   debug/drawer.hpp debug/draw_world.hpp debug/shape_mesh.hpp
   mesh/all.hpp mesh/triangle_mesh.hpp mesh/integrals.hpp mesh/mass_properties.hpp mesh/numbering.hpp
   mesh/operations.hpp mesh/principal_axes.hpp mesh/principal_body.hpp mesh/validation.hpp mesh/weld.hpp

@@ -18,8 +18,9 @@
 /// Every pass goes manifold by manifold in the order of stages/solve_schedule.hpp: a large
 /// solve colour by colour, each colour's manifolds shared out on the step's executor (each
 /// manifold writes only its own rows and its own moving bodies: an immovable body it touches
-/// is read through a copy), a small one in pair order on the calling thread. Which of the two
-/// depends on the contacts alone, so the result is the same on any number of threads.
+/// is read through a copy; the sweeps read a copy of the constraints laid out in that order),
+/// a small one in pair order on the calling thread. Which of the two depends on the contacts
+/// alone, so the result is the same on any number of threads.
 ///
 /// In:  the contacts, the bodies' records and states. Out: the solver bodies' velocities and
 ///      poses, the constraints' impulses; every body a kept constraint touches gets in_contact.
@@ -232,8 +233,8 @@ class ContactSolve {
 
   // The coloured sweeps read their manifolds in schedule order, in which consecutive
   // manifolds share no body and lie anywhere in the pair-ordered constraints: on a pile too
-  // large for the caches each one was a miss, and one thread's velocity sweeps took 3.7 times
-  // those of pair order. They run on a copy in schedule order instead (built once the
+  // large for the caches each one was a miss, and one thread's velocity sweeps took 2.7 times
+  // those of pair order (10 648 spheres; benchmarks/RESULTS.md). They run on a copy in schedule order instead (built once the
   // constraints' rows and targets are final), whose impulses go back before shock propagation
   // (scatter_impulses); the same operations on the same values as on the constraints.
   void gather_in_schedule_order(const std::vector<ContactConstraint<T>>& cs) {

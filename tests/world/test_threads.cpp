@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <set>
@@ -108,6 +109,36 @@ TEST_CASE("piles of spheres and of boxes give one hash on 1, 2 and 4 threads, aw
       CHECK(hashes[1] == hashes[0]);
       CHECK(hashes[2] == hashes[0]);
     }
+  }
+}
+
+TEST_CASE("the coloured solve's impulses reach the constraints: a resting stack's top box's carry its weight", "[world][threads]") {
+  // The coloured sweeps run on a copy of the constraints in schedule order and write their
+  // impulses back (stages/solve_contacts.hpp). The top box of a stack at rest is in
+  // equilibrium on its one manifold, so over a step that manifold's normal impulses sum to its
+  // weight's, m g h (statics, independent of the solver). Had the copy's impulses not come
+  // back, the constraints would keep the warm start's, which would then be nothing. (The boxes
+  // below are held level by level by shock propagation, whose impulses on the frozen side are
+  // not an equilibrium: they are not checked.) 1e-6 of m g h: a settled, warm-started stack's
+  // impulses are converged far below that.
+  for (const std::size_t threads : {1, 2}) {
+    WorldSettings<double> settings;
+    settings.sleeping = false;
+    settings.solver.colouring_min_manifolds = 0;
+    CollisionWorld<double> world(settings);
+    const BodyId top = scenes::stack(world, 3).back();
+    testing::ThreadPool pool(threads);
+    world.set_executor(pool);
+    const double h = 1.0 / 240.0;
+    for (int i = 0; i < 240; ++i) world.step(h);
+    double lift = 0;  // vertical impulse on the top box over the last step (N s)
+    for (const auto& c : world.constraints()) {
+      if (c.a == top.index) lift += c.impulse_n * c.n.z();
+      if (c.b == top.index) lift -= c.impulse_n * c.n.z();
+    }
+    const double weight_impulse = world.mass_properties(top).mass() * -settings.gravity.z() * h;
+    CAPTURE(threads, lift, weight_impulse);
+    CHECK(std::abs(lift - weight_impulse) <= 1e-6 * weight_impulse);
   }
 }
 

@@ -37,7 +37,7 @@ set(RIGID_DOCUMENTED_HEADERS
   response/impulse.hpp response/material.hpp response/contact_solver.hpp response/contact_positions.hpp
   response/contact_constraint.hpp response/velocity_row.hpp response/solver_body.hpp response/solver_settings.hpp
   world/all.hpp world/body.hpp world/broad_phase.hpp world/no_contacts.hpp world/fcl_detector.hpp
-  world/collision_world.hpp world/world.hpp world/step.hpp world/state_hash.hpp world/settings.hpp world/body_id.hpp world/queries.hpp
+  world/collision_world.hpp world/world.hpp world/step.hpp world/body_edits.hpp world/state_hash.hpp world/settings.hpp world/body_id.hpp world/queries.hpp
   world/body_store.hpp world/stages/margins.hpp world/stages/find_pairs.hpp world/stages/narrow_phase.hpp
   world/stages/build_constraints.hpp world/stages/speculative.hpp world/stages/contact_levels.hpp
   world/stages/solve_contacts.hpp world/stages/integrate.hpp world/stages/free_flight.hpp world/stages/sleep.hpp

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// World's step (stages 1-9 of world.hpp's file comment) and measure_contacts(), defined out of
-/// the class. A member defined in the class is inline, and the compiler instantiates it in every
-/// translation unit that uses it, explicit instantiation declaration or not; these two are not,
+/// World's step (step(), which checks and restores, and advance(), stages 1-9 of world.hpp's file
+/// comment) and measure_contacts(), defined out of the class. A member defined in the class is
+/// inline, and the compiler instantiates it in every translation unit that uses it, explicit
+/// instantiation declaration or not; these are not,
 /// so `extern template class rigid::World<...>;` keeps a translation unit from instantiating them,
 /// and they are most of the code a World instantiates (docs/build_time.md). world.hpp includes
 /// this header at its end.
@@ -10,6 +11,37 @@
 #include "rigid/world/world.hpp"
 
 namespace rigid {
+
+template <Scalar T, typename I, typename D>
+  requires Integrator<I, MatrixOrientation<T>>
+void World<T, I, D>::step(T h) {
+  if (!(h > T(0)) || !std::isfinite(h)) throw InvalidArgument(detail::concat("step size must be finite and > 0, got ", h));
+  store_.sort_awake();
+  // Each applied load was finite, but their sum can overflow (two forces of 1e308 N): refused
+  // here, naming the body, before anything changes (the contact solver would otherwise
+  // carry the NaN to a neighbour, which the check at the end of the step names instead).
+  // Only awake bodies carry loads: applying one wakes the body.
+  for (const BodyIndex i : store_.awake())
+    if (!store_.records[i].force.allFinite() || !store_.records[i].torque.allFinite())
+      throw NumericalError(detail::concat("body ", i, ": the loads applied for this step sum to a non-finite force (",
+                                          store_.records[i].force.transpose(), ") or torque (", store_.records[i].torque.transpose(),
+                                          "); the world was left as it was"));
+  // 0. the copy a failed step restores: the states of the bodies that move (a body woken
+  //    within the step is logged by the store as it wakes)
+  backup_.clear();
+  for (const BodyIndex i : store_.awake()) backup_.emplace_back(i, store_.states[i]);
+  for (const BodyIndex i : store_.kinematic()) backup_.emplace_back(i, store_.states[i]);
+  store_.begin_wake_log();
+  try {
+    advance(h);
+  } catch (...) {
+    for (const auto& [i, state] : backup_) store_.states[i] = state;
+    for (const auto& [i, state] : backup_) pairs_.cover(store_, i, D::enabled);
+    store_.undo_wakes();
+    throw;
+  }
+  store_.end_wake_log();
+}
 
 template <Scalar T, typename I, typename D>
   requires Integrator<I, MatrixOrientation<T>>

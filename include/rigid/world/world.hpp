@@ -127,78 +127,13 @@ class World {
   /// an invalid material, a dynamic body without mass properties or with a half-space, or a
   /// fixed body that moves; the world is then unchanged. Bodies may be added between any two
   /// steps; a new body takes the slot of the last one removed, with a new generation.
-  BodyId add_body(const BodyDesc<T>& d) {
-    const std::size_t n = store_.count();  // the new body, in the messages
-    if (!d.position.allFinite() || !d.orientation.allFinite() || !d.velocity.allFinite() ||
-        !d.angular_velocity_world.allFinite() || !d.angular_velocity_body.allFinite())
-      throw InvalidArgument(detail::concat("body ", n, ": non-finite initial pose or velocity"));
-    if (d.angular_velocity_world != Vec3<T>::Zero() && d.angular_velocity_body != Vec3<T>::Zero())
-      throw InvalidArgument(detail::concat("body ", n, ": angular velocity given in both frames (world ",
-                                           d.angular_velocity_world.transpose(), ", body ",
-                                           d.angular_velocity_body.transpose(), "): give one"));
-    require_valid_pose(Pose<T>{d.position, d.orientation}, "initial pose");
-    require_valid(d.material);
-    if (d.type == BodyType::dynamic && !d.mass)
-      throw InvalidArgument(detail::concat("body ", n, ": a dynamic body needs mass properties"));
-    if (d.shape && d.type == BodyType::dynamic && !is_bounded(*d.shape))
-      throw InvalidArgument(detail::concat("body ", n, ": a half-space can only be fixed or kinematic"));
-    const Vec3<T> w_world = d.angular_velocity_world + d.orientation * d.angular_velocity_body;
-    if (d.type == BodyType::fixed && (d.velocity != Vec3<T>::Zero() || w_world != Vec3<T>::Zero()))
-      throw InvalidArgument(detail::concat("body ", n, ": a fixed body cannot move"));
-    // Fixed and kinematic bodies carry unit mass properties so that their state stores the
-    // velocities as p = v and L = w; contacts see them as infinitely heavy. The shape is
-    // copy-constructed, not assigned: GCC 12 at -O3 warns (falsely) that an assigned shape
-    // variant's index may be uninitialised.
-    BodyRecord<T> b{.type = d.type,
-                    .mass = d.type == BodyType::dynamic ? *d.mass : MassProperties<T>::from_principal(T(1), Vec3<T>::Ones()),
-                    .shape = d.shape,
-                    .material = d.material,
-                    .filter = d.filter};
-    b.bullet = d.bullet;
-    if (d.shape) {
-      b.half_space = !is_bounded(*d.shape);
-      b.radius = std::holds_alternative<Sphere<T>>(*d.shape) ? std::get<Sphere<T>>(*d.shape).radius : T(0);
-      b.mesh = has_mesh(*d.shape);
-      if (!b.half_space) b.thickness = inner_radius(*d.shape), b.outer_radius = bounding_radius(*d.shape);
-    }
-    BodyState s;
-    s.x_world = d.position;
-    s.orientation = d.orientation;
-    s.p_world = b.mass.mass() * d.velocity;
-    s.L_world = inertia_world(b.mass, s) * w_world;
-    const BodyIndex i = store_.add(std::move(b), s);
-    if constexpr (D::enabled) {
-      if (d.shape) detector_.add(i, *d.shape);
-    }
-    pairs_.add(i, store_.records[i], store_.pose(i), settings_.broad_phase_margin);
-    return store_.id(i);
-  }
+  BodyId add_body(const BodyDesc<T>& d);
 
   /// Removes body id between steps, with its contacts and their warm-start impulses; the
   /// bodies it slept with, or that touched it, wake (an island that loses a body wakes as a
   /// whole). Its id is stale from now on: every function refuses it. Throws InvalidArgument
   /// for an id the world does not have, before anything changes.
-  void remove_body(BodyId id) {
-    const BodyIndex i = checked(id);
-    store_.wake_island(i);
-    // What it touched last step wakes: its support may be gone.
-    for (const auto& c : solve_.cache().cache())
-      if (c.a == i || c.b == i) store_.wake_island(c.a == i ? c.b : c.a);
-    // Its joints go with it.
-    JointStore<T>& joints = joints_.joints();
-    for (std::uint32_t j = 0; j < joints.size(); ++j)
-      if (joints.alive(j) && (joints[j].a == i || joints[j].b == i)) remove_joint(joints.id(j));
-    if (store_.records[i].shape && !store_.records[i].half_space) pairs_.remove(store_.records[i]);
-    if constexpr (D::enabled) {
-      if (store_.records[i].shape) detector_.remove(i);
-    }
-    solve_.cache().forget(i);
-    contacts_.erase(std::remove_if(contacts_.begin(), contacts_.end(),
-                                   [i](const Contact<T>& c) { return c.body_a == i || c.body_b == i; }),
-                    contacts_.end());
-    store_.sort_awake();
-    store_.remove(i);
-  }
+  void remove_body(BodyId id);
 
   /// The number of bodies in the world (added and not removed).
   [[nodiscard]] std::size_t body_count() const { return store_.count(); }
@@ -455,34 +390,7 @@ class World {
   /// Advances the world by h (s) in the step order of the file comment. Throws InvalidArgument
   /// for h that is not finite and > 0, NumericalError for loads that sum to a non-finite value or
   /// a result that is not finite (naming the body); either way the world is left as it was.
-  void step(T h) {
-    if (!(h > T(0)) || !std::isfinite(h)) throw InvalidArgument(detail::concat("step size must be finite and > 0, got ", h));
-    store_.sort_awake();
-    // Each applied load was finite, but their sum can overflow (two forces of 1e308 N): refused
-    // here, naming the body, before anything changes (the contact solver would otherwise
-    // carry the NaN to a neighbour, which the check at the end of the step names instead).
-    // Only awake bodies carry loads: applying one wakes the body.
-    for (const BodyIndex i : store_.awake())
-      if (!store_.records[i].force.allFinite() || !store_.records[i].torque.allFinite())
-        throw NumericalError(detail::concat("body ", i, ": the loads applied for this step sum to a non-finite force (",
-                                            store_.records[i].force.transpose(), ") or torque (", store_.records[i].torque.transpose(),
-                                            "); the world was left as it was"));
-    // 0. the copy a failed step restores: the states of the bodies that move (a body woken
-    //    within the step is logged by the store as it wakes)
-    backup_.clear();
-    for (const BodyIndex i : store_.awake()) backup_.emplace_back(i, store_.states[i]);
-    for (const BodyIndex i : store_.kinematic()) backup_.emplace_back(i, store_.states[i]);
-    store_.begin_wake_log();
-    try {
-      advance(h);
-    } catch (...) {
-      for (const auto& [i, state] : backup_) store_.states[i] = state;
-      for (const auto& [i, state] : backup_) pairs_.cover(store_, i, D::enabled);
-      store_.undo_wakes();
-      throw;
-    }
-    store_.end_wake_log();
-  }
+  void step(T h);
 
   /// What measure_contacts() finds.
   struct Measurement {
@@ -559,4 +467,5 @@ class World {
 
 }  // namespace rigid
 
+#include "rigid/world/body_edits.hpp"
 #include "rigid/world/step.hpp"

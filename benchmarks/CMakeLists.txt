@@ -3,6 +3,9 @@ find_package(benchmark REQUIRED)
 # Bullet, ODE and MuJoCo running the same scenes (benchmarks/peers/): off by default, so that
 # neither the library nor CI ever needs them.
 option(RIGID_BENCH_PEERS "Build the peer programs (Bullet, ODE, MuJoCo) of the benchmarks" OFF)
+# Jolt Physics is not a Debian package: peer_jolt is built, with the other peers, only when asked
+# for and given Jolt's install prefix in CMAKE_PREFIX_PATH (benchmarks/peers/jolt_engine.cpp).
+option(RIGID_BENCH_JOLT "Also build peer_jolt (needs RIGID_BENCH_PEERS and an installed Jolt)" OFF)
 # The work-precision sweep (benchmarks/precision/) instantiates every integrator for two
 # scalars, two representations and two force fields: about 95 s of compilation, more than all
 # the other benchmarks together, so CI does not build it; tools/bench/run_all.sh does.

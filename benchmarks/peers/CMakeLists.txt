@@ -1,5 +1,6 @@
-# The same scenes in Bullet, ODE and MuJoCo (RIGID_BENCH_PEERS, off by default). One shared
-# driver (scenes, measurements, command line; compiled once) and one small file per engine.
+# The same scenes in Bullet, ODE and MuJoCo (RIGID_BENCH_PEERS, off by default), and in Jolt
+# (RIGID_BENCH_JOLT as well). One shared driver (scenes, measurements, command line; compiled
+# once) and one small file per engine.
 # Packages: libbullet-dev (its float64 build is used), libode-dev, libmujoco-dev.
 if(NOT RIGID_BENCH_PEERS)
   return()
@@ -37,3 +38,7 @@ endfunction()
 rigid_add_peer(peer_bullet bullet_engine.cpp PkgConfig::BULLET64)
 rigid_add_peer(peer_ode ode_engine.cpp PkgConfig::ODE)
 rigid_add_peer(peer_mujoco mujoco_engine.cpp rigid_peer_mujoco_lib)
+if(RIGID_BENCH_JOLT)
+  find_package(Jolt CONFIG REQUIRED)
+  rigid_add_peer(peer_jolt jolt_engine.cpp Jolt::Jolt)
+endif()

@@ -1,7 +1,7 @@
-// The command line of every peer program (peer_bullet, peer_ode, peer_mujoco): the scenes of
-// rigid's examples and work-precision sweep, run in another engine, measured exactly as rigid's
-// own programs measure them. Scenes are recorded from scenes/scenes.hpp and scenes/joints.hpp
-// (one definition of each scene) and the free-body problems come from
+// The command line of every peer program (peer_bullet, peer_ode, peer_mujoco, peer_jolt): the
+// scenes of rigid's examples and work-precision sweep, run in another engine, measured exactly
+// as rigid's own programs measure them. Scenes are recorded from scenes/scenes.hpp and
+// scenes/joints.hpp (one definition of each scene) and the free-body problems come from
 // benchmarks/precision/free_body_problems.hpp.
 //
 //   peer_bullet --scene pile --shape box --json
@@ -9,9 +9,10 @@
 //   peer_mujoco --scene racket --variant rk4 --dt 1e-3 --json
 //
 // Figures, as in the examples pile, stack and bounce:
-//   pile    ms_per_step (median over the steps), max_penetration (at the end, geometric: rigid's
-//           narrow phase on the engine's final poses, the same measure for every engine),
-//           max_speed_end, bodies_moving_end (speed > 1 cm/s)
+//   pile    ms_per_step (median over the steps), ms_per_step_end (over the last tenth),
+//           max_penetration (at the end, geometric: rigid's narrow phase on the engine's final
+//           poses, the same measure for every engine), max_speed_end, bodies_moving_end (speed
+//           > 1 cm/s); --sleep off keeps every body awake, as the example's option
 //   stack   stood (every box within a tenth of its side of where it started), top_drift_xy,
 //           top_drift_z, max_penetration (geometric, deepest after any step), ms_per_step
 //   bounce  impact_times, apex_heights (z_low + v_z^2 / 2g at the last step before the ball
@@ -191,7 +192,7 @@ class EngineAsWorld {
 };
 
 struct Options {
-  std::string scene, variant, shape = "sphere", joint = "hinge";
+  std::string scene, variant, shape = "sphere", joint = "hinge", sleep = "on";
   double dt = 0, time = 0, height = 1, radius = 0.1, restitution = 0.5;
   double length = 1, amplitude = 90, bob_radius = 0.01, link_length = 0.1, end_mass = 0;
   long long steps = 0;
@@ -221,7 +222,7 @@ double geometric_penetration(const std::vector<BodyDesc<double>>& bodies, const 
 nlohmann::json run_pile(PeerEngine& engine, const Options& opt) {
   SceneRecorder rec;
   const auto ids = scenes::pile(rec, opt.shape == "box" ? scenes::PileShape::box : scenes::PileShape::sphere, opt.grid);
-  PeerScene scene{rec.bodies, Vec3<double>(0, 0, -9.81), opt.dt, true, {}};
+  PeerScene scene{rec.bodies, Vec3<double>(0, 0, -9.81), opt.dt, opt.sleep == "on", {}};
   engine.build(scene);
   std::vector<double> ms;
   ms.reserve(std::size_t(opt.steps));
@@ -244,6 +245,10 @@ nlohmann::json run_pile(PeerEngine& engine, const Options& opt) {
   j["bodies"] = ids.size();
   j["steps"] = opt.steps;
   j["ms_per_step"] = bench::median(ms);
+  // As the example pile: the median over the last tenth of the steps.
+  const std::size_t tenth = std::max<std::size_t>(1, ms.size() / 10);
+  j["ms_per_step_end"] = bench::median(std::vector<double>(ms.end() - std::ptrdiff_t(tenth), ms.end()));
+  j["sleep"] = opt.sleep;
   j["max_penetration"] = geometric_penetration(rec.bodies, engine);
   j["max_speed_end"] = vmax;
   j["bodies_moving_end"] = moving;
@@ -444,6 +449,8 @@ int main(int argc, char** argv) {
   app.add_option("--time", opt.time, "stack, bounce, pendulum, chain: simulated time (s; default 10, 5, 100, 10)")->check(CLI::PositiveNumber);
   app.add_option("--shape", opt.shape, "pile: sphere|box")->check(CLI::IsMember({"sphere", "box"}));
   app.add_option("--grid", opt.grid, "pile: bodies per side (default 10)")->check(CLI::Range(1, 100));
+  app.add_option("--sleep", opt.sleep, "pile: on|off, whether the engine may put resting bodies to sleep (default on)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--boxes", opt.boxes, "stack: boxes (default 10)")->check(CLI::Range(1, 1000));
   app.add_option("--height", opt.height, "bounce: drop height of the lowest point (m, default 1)")->check(CLI::PositiveNumber);
   app.add_option("--radius", opt.radius, "bounce: radius (m, default 0.1)")->check(CLI::PositiveNumber);

@@ -1,5 +1,5 @@
 #pragma once
-// What a peer engine (Bullet, ODE, MuJoCo) must offer the shared driver: build a scene from
+// What a peer engine (Bullet, ODE, MuJoCo, Jolt) must offer the shared driver: build a scene from
 // rigid's own body descriptions (the scenes of scenes/scenes.hpp, recorded), step it, and
 // report every body's motion. The driver runs the same scenes and measures the same figures
 // for every engine; an engine file only translates bodies and calls its own step.
@@ -57,7 +57,7 @@ class PeerEngine {
 };
 
 struct PeerDescription {
-  std::string engine;                 // "bullet", "ode", "mujoco"
+  std::string engine;                 // "bullet", "ode", "mujoco", "jolt"
   std::string version;                // as the library reports it, or its Debian package's
   std::vector<std::string> variants;  // the settings the program can run, first = default
   std::string precision;              // the scalar the library was built with

@@ -9,8 +9,8 @@
 //
 // Shapes: spheres (SphereShape), boxes (BoxShape with Jolt's default convex radius of 5 cm, or
 // the smallest half extent where that is less) and half-spaces (PlaneShape, 2 km across, static).
-// Mass and inertia are rigid's own (MassAndInertiaProvided). Joints are refused: the scenes
-// this engine runs are the piles, stacks and bounces.
+// Mass and inertia are rigid's own (MassAndInertiaProvided). Joints and kinematic bodies are
+// refused: the scenes this engine runs are the piles, stacks and bounces.
 //
 // Jolt is not a Debian package. Built from its repository (tag v5.5.0) as the figures of
 // benchmarks/RESULTS.md were:
@@ -151,6 +151,7 @@ class JoltEngine final : public PeerEngine {
     } else {
       throw InvalidArgument("jolt: only spheres, boxes and half-spaces are translated");
     }
+    if (d.type == BodyType::kinematic) throw InvalidArgument("jolt: kinematic bodies are not translated");
     const bool dynamic = d.type == BodyType::dynamic;
     const Eigen::Quaterniond q(d.orientation);
     JPH::BodyCreationSettings settings(shape, jr(d.position), JPH::Quat(float(q.x()), float(q.y()), float(q.z()), float(q.w())).Normalized(),
@@ -178,8 +179,8 @@ class JoltEngine final : public PeerEngine {
   // Registered before the members below use Jolt's allocator.
   [[maybe_unused]] bool registered_ = (register_jolt_once(), true);
   Layers layers_;
-  // The step's scratch, Jolt's bump allocator: 1 GiB of address space (pages are committed as
-  // used); the 27 000-body piles use a few hundred MB.
+  // The step's scratch, Jolt's bump allocator, which aborts when full: 1 GiB of address space
+  // (pages are committed as they are used), enough for the 27 000-body piles.
   JPH::TempAllocatorImpl temp_{JPH::uint(1) << 30};
   JPH::JobSystemSingleThreaded jobs_;
   std::unique_ptr<JPH::PhysicsSystem> system_;

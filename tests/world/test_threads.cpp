@@ -112,7 +112,7 @@ TEST_CASE("piles of spheres and of boxes give one hash on 1, 2 and 4 threads, aw
   }
 }
 
-TEST_CASE("the coloured solve's impulses reach the constraints: a resting stack's top box's carry its weight", "[world][threads]") {
+TEST_CASE("the coloured solve's impulses reach the constraints: the top box of a resting stack carries its weight", "[world][threads]") {
   // The coloured sweeps run on a copy of the constraints in schedule order and write their
   // impulses back (stages/solve_contacts.hpp). The top box of a stack at rest is in
   // equilibrium on its one manifold, so over a step that manifold's normal impulses sum to its

@@ -234,9 +234,10 @@ class ContactSolve {
   // The coloured sweeps read their manifolds in schedule order, in which consecutive
   // manifolds share no body and lie anywhere in the pair-ordered constraints: on a pile too
   // large for the caches each one was a miss, and one thread's velocity sweeps took 2.7 times
-  // those of pair order (10 648 spheres; benchmarks/RESULTS.md). They run on a copy in schedule order instead (built once the
-  // constraints' rows and targets are final), whose impulses go back before shock propagation
-  // (scatter_impulses); the same operations on the same values as on the constraints.
+  // those of pair order (10 648 spheres; benchmarks/RESULTS.md). They run on a copy in schedule
+  // order instead (built once the constraints' rows and targets are final), whose impulses go
+  // back before shock propagation (scatter_impulses); the same operations on the same values as
+  // on the constraints.
   void gather_in_schedule_order(const std::vector<ContactConstraint<T>>& cs) {
     const std::vector<std::uint32_t>& order = schedule_.order();
     RIGID_ASSERT(order.size() + 1 == manifold_starts_.size());

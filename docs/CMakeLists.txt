@@ -35,7 +35,8 @@ set(RIGID_DOCUMENTED_HEADERS
   io/mesh_reader.hpp io/obj_reader.hpp io/stl_reader.hpp io/read_options.hpp io/recording.hpp
   io/gltf_writer.hpp io/write_error.hpp
   response/impulse.hpp response/material.hpp response/contact_solver.hpp response/contact_positions.hpp
-  response/contact_constraint.hpp response/velocity_row.hpp response/solver_body.hpp response/solver_settings.hpp
+  response/contact_constraint.hpp response/contact_rows.hpp response/velocity_row.hpp response/solver_body.hpp
+  response/solver_settings.hpp
   world/all.hpp world/body.hpp world/broad_phase.hpp world/no_contacts.hpp world/fcl_detector.hpp
   world/collision_world.hpp world/world.hpp world/step.hpp world/body_edits.hpp world/state_hash.hpp world/settings.hpp world/body_id.hpp world/queries.hpp
   world/body_store.hpp world/stages/margins.hpp world/stages/find_pairs.hpp world/stages/narrow_phase.hpp

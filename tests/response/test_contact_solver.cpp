@@ -121,11 +121,27 @@ struct Pipeline {
     ContactSolver<T>::find_manifolds(cs, starts);
     ContactSolver<T>::prepare_friction(cs, bodies, starts);
   }
+  // The sweeps run on the constraints' rows (contact_rows.hpp), whose impulses go back after.
   void solve(int iterations, bool warm = false) {
-    if (warm) ContactSolver<T>::warm_start(cs, bodies);
+    gather();
+    if (warm) ContactSolver<T>::warm_start(rows, bodies, starts);
     ContactSolver<T>::prepare_blocks(cs, bodies, starts, blocks);
-    ContactSolver<T>::solve_velocities(cs, bodies, iterations, starts, blocks);
+    ContactSolver<T>::solve_velocities(rows, bodies, iterations, starts, blocks);
+    rows.scatter(cs, starts);
   }
+  // Shock propagation with the bodies' levels, on the rows too; `order` is left holding the
+  // level-sorted manifolds for solve_positions.
+  void shock(const std::vector<int>& level, std::vector<std::uint32_t>& order) {
+    std::vector<typename ContactSolver<T>::Mat4> scratch;
+    gather();
+    ContactSolver<T>::shock_propagation(rows, bodies, level, settings.shock_iterations, starts, order, scratch);
+    rows.scatter(cs, starts);
+  }
+  void gather() {
+    rows.resize(cs, starts);
+    rows.gather(cs, starts, 0, starts.size() - 1);
+  }
+  ContactRows<T> rows;
   // The normal relative velocity of constraint i, n.(vA + wA x ra - vB - wB x rb).
   T vn(std::size_t i) const { return row_velocity(cs[i].row_n, bodies[cs[i].a].dyn, bodies[cs[i].b].dyn); }
   T max_abs_vn() const {
@@ -511,6 +527,85 @@ TEMPLATE_TEST_CASE("warm start: last step's impulses first give the converged so
 }
 
 // ---------------------------------------------------------------------------------------------
+// The sweeps' rows
+// ---------------------------------------------------------------------------------------------
+
+TEMPLATE_TEST_CASE("rows: gathered from the constraints and scattered back, a manifold's friction on its first point",
+                   "[response][solver][rows]", float, double, long double) {
+  using T = TestType;
+  // A sphere on the ground (pair 1-0, one point: friction at the point) and a box on its four
+  // corners (pair 2-0: friction and twist at the centroid, on the first corner). The rows are
+  // copies, so every check is exact: what gather reads is the constraints' values, and what
+  // scatter writes is the rows' values, to the constraint that carries it.
+  const T r = T(0.1);
+  const Vec3<T> half(T(0.3), T(0.2), T(0.1));
+  Pipeline<T> p;
+  p.bodies = {fixed_at<T>(), body(sphere_dyn(T(1), r), Vec3<T>(0, 0, r)),
+              body(box_dyn(T(3), half), Vec3<T>(T(2), 0, half.z()))};
+  p.cs.push_back(contact<T>(1, 0, Vec3<T>::UnitZ(), Vec3<T>::Zero(), r, Vec3<T>::Zero(), T(0), T(0.5)));
+  for (const T sx : {T(1), T(-1)})
+    for (const T sy : {T(1), T(-1)})
+      p.cs.push_back(contact<T>(2, 0, Vec3<T>::UnitZ(), Vec3<T>(sx * half.x(), sy * half.y(), -half.z()), T(0),
+                                Vec3<T>(T(2) + sx * half.x(), sy * half.y(), T(0)), T(0), T(0.5)));
+  for (std::size_t i = 0; i < p.cs.size(); ++i) p.cs[i].impulse_n = T(0.25) * T(i + 1);
+  p.prepare();
+  REQUIRE(p.starts == std::vector<std::uint32_t>{0, 1, 5});
+  p.cs[0].impulse_t1 = T(0.125);
+  p.cs[1].impulse_t2 = T(-0.375);
+  p.cs[1].impulse_twist = T(0.0625);
+  p.gather();
+  const auto& points = p.rows.points();
+  const auto& manifolds = p.rows.manifolds();
+  REQUIRE(points.size() == 5);
+  REQUIRE(manifolds.size() == 2);
+  for (std::size_t i = 0; i < 5; ++i) {
+    INFO("point " << i);
+    CHECK(points[i].impulse_n == p.cs[i].impulse_n);
+    CHECK(points[i].bias == p.cs[i].bias);
+    CHECK(points[i].row_n.lin == p.cs[i].row_n.lin);
+    CHECK(points[i].row_n.inv_ang_a == p.cs[i].row_n.inv_ang_a);
+    CHECK(points[i].row_n.mass == p.cs[i].row_n.mass);
+  }
+  CHECK((manifolds[0].a == 1 && manifolds[0].b == 0 && manifolds[1].a == 2 && manifolds[1].b == 0));
+  CHECK((manifolds[0].point_friction && !manifolds[0].central));
+  CHECK((manifolds[1].central && !manifolds[1].point_friction));
+  CHECK(manifolds[0].impulse_t1 == T(0.125));
+  CHECK(manifolds[1].impulse_t2 == T(-0.375));
+  CHECK(manifolds[1].impulse_twist == T(0.0625));
+  CHECK(manifolds[1].friction == T(0.5));
+  CHECK(manifolds[1].twist_radius == p.cs[1].twist_radius);
+  CHECK(manifolds[1].row_t1.ang_b == p.cs[1].row_t1.ang_b);
+  CHECK(manifolds[1].row_twist.mass == p.cs[1].row_twist.mass);
+
+  // Scattered back in the constraints' order: each point's normal impulse, the friction to the
+  // first point of each manifold; the others' friction impulses stay 0 (prepare_friction's).
+  for (std::size_t i = 0; i < 5; ++i) p.rows.points()[i].impulse_n = T(10) + T(i);
+  p.rows.manifolds()[0].impulse_t2 = T(3);
+  p.rows.manifolds()[1].impulse_t1 = T(4);
+  p.rows.scatter(p.cs, p.starts);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(p.cs[i].impulse_n == T(10) + T(i));
+  CHECK((p.cs[0].impulse_t1 == T(0.125) && p.cs[0].impulse_t2 == T(3)));
+  CHECK((p.cs[1].impulse_t1 == T(4) && p.cs[1].impulse_t2 == T(-0.375) && p.cs[1].impulse_twist == T(0.0625)));
+  for (std::size_t i = 2; i < 5; ++i) CHECK((p.cs[i].impulse_t1 == T(0) && p.cs[i].impulse_t2 == T(0)));
+
+  // Rows gathered from a copy in another manifold order (the box first, as a coloured schedule
+  // may lay them out) go back to the manifold `order` names: rows' manifold k to order[k].
+  std::vector<ContactConstraint<T>> scheduled(p.cs.begin() + 1, p.cs.end());
+  scheduled.push_back(p.cs[0]);
+  const std::vector<std::uint32_t> scheduled_starts{0, 4, 5}, order{1, 0};
+  ContactRows<T> rows;
+  rows.resize(scheduled, scheduled_starts);
+  rows.gather(scheduled, scheduled_starts, 0, 2);
+  for (std::size_t i = 0; i < 5; ++i) rows.points()[i].impulse_n = T(20) + T(i);
+  rows.manifolds()[0].impulse_t1 = T(5);  // the box's
+  rows.manifolds()[1].impulse_t1 = T(6);  // the sphere's
+  rows.scatter(p.cs, p.starts, &order);
+  CHECK(p.cs[0].impulse_n == T(24));
+  for (std::size_t i = 1; i < 5; ++i) CHECK(p.cs[i].impulse_n == T(20) + T(i - 1));
+  CHECK((p.cs[0].impulse_t1 == T(6) && p.cs[1].impulse_t1 == T(5)));
+}
+
+// ---------------------------------------------------------------------------------------------
 // The collision pass
 // ---------------------------------------------------------------------------------------------
 
@@ -824,8 +919,7 @@ TEMPLATE_TEST_CASE("shock propagation: a 1000 kg sphere on a 1 kg sphere on the 
   CHECK(p.max_abs_vn() > T(0.5) * gh);  // far from converged
   const std::vector<int> level{0, 1, 2};
   std::vector<std::uint32_t> order;
-  std::vector<typename ContactSolver<T>::Mat4> scratch;
-  ContactSolver<T>::shock_propagation(p.cs, p.bodies, level, p.settings.shock_iterations, p.starts, order, scratch);
+  p.shock(level, order);
   CHECK_WITHIN(p.bodies[1].dyn.v.norm(), 0, 64 * eps<T> * gh);
   CHECK_WITHIN(p.bodies[2].dyn.v.norm(), 0, 64 * eps<T> * gh);
   CHECK_WITHIN(p.cs[1].impulse_n, M * gh, 64 * eps<T> * M * gh);
@@ -868,9 +962,8 @@ TEMPLATE_TEST_CASE("a fixed body (inv_mass 0) is never moved by any pass", "[res
   for (std::size_t k = 1; k < 3; ++k) p.bodies[k].dyn.v.z() -= g<T> * h<T>;
   p.solve(p.settings.velocity_iterations, /*warm=*/true);
   std::vector<std::uint32_t> order;
-  std::vector<typename ContactSolver<T>::Mat4> scratch;
   const std::vector<int> level{0, 1, 1};
-  ContactSolver<T>::shock_propagation(p.cs, p.bodies, level, p.settings.shock_iterations, p.starts, order, scratch);
+  p.shock(level, order);
   for (std::size_t k = 1; k < 3; ++k) p.bodies[k].x += h<T> * p.bodies[k].dyn.v;  // the world's position update
   const T left = ContactSolver<T>::solve_positions(p.cs, p.bodies, p.settings, &level, &order, &p.starts);
   const SolverBody<T>& G = p.bodies[0];

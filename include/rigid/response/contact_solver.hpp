@@ -31,7 +31,9 @@
 ///                 body-fixed anchors; C = clamp(beta (s + slop), -max_correction, 0);
 ///                 lambda = -C / K moves the two bodies apart along n (positions, orientations).
 ///
-/// Every loop runs in the constraints' order, which the world builds deterministically.
+/// Every loop runs in the constraints' order, which the world builds deterministically. The warm
+/// start and the velocity sweeps read the constraints' rows (contact_rows.hpp), gathered once the
+/// rows and their targets are final; everything else reads the constraints.
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +45,7 @@
 #include "rigid/inlining.hpp"
 #include "rigid/math/so3.hpp"
 #include "rigid/response/contact_constraint.hpp"
+#include "rigid/response/contact_rows.hpp"
 #include "rigid/response/impulse.hpp"
 #include "rigid/response/solver_body.hpp"
 #include "rigid/response/solver_settings.hpp"
@@ -112,20 +115,29 @@ class ContactSolver {
     return applied;
   }
 
-  /// Applies each constraint's accumulated impulses of the last step (the warm start).
-  static void warm_start(const std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies) {
-    for (const auto& c : cs) warm_start_points(&c, 1, bodies[c.a].dyn, bodies[c.b].dyn);
+  /// Applies the accumulated impulses of the last step (the warm start), manifold by manifold
+  /// of `starts`, to the rows' bodies.
+  static void warm_start(const ContactRows<T>& rows, std::vector<SolverBody<T>>& bodies,
+                         const std::vector<std::uint32_t>& starts) {
+    for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
+      const FrictionRows<T>& f = rows.manifolds()[m];
+      warm_start_manifold(&rows.points()[starts[m]], int(starts[m + 1] - starts[m]), f, bodies[f.a].dyn,
+                          bodies[f.b].dyn);
+    }
   }
 
-  /// warm_start for the points c[0..count) of one pair.
-  RIGID_KERNEL static void warm_start_points(const ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B) {
+  /// warm_start for one manifold: the normal rows of its points c[0..count) and its friction
+  /// part f, applied after its first point's normal row.
+  RIGID_KERNEL static void warm_start_manifold(const NormalRow<T>* c, int count, const FrictionRows<T>& f,
+                                               ImpulseBody<T>& A, ImpulseBody<T>& B) {
     for (int i = 0; i < count; ++i) {
       if (c[i].impulse_n != T(0)) apply_row(c[i].row_n, A, B, c[i].impulse_n);
-      if (c[i].central || c[i].point_friction) {
-        if (c[i].impulse_t1 != T(0)) apply_row(c[i].row_t1, A, B, c[i].impulse_t1);
-        if (c[i].impulse_t2 != T(0)) apply_row(c[i].row_t2, A, B, c[i].impulse_t2);
+      if (i != 0) continue;
+      if (f.central || f.point_friction) {
+        if (f.impulse_t1 != T(0)) apply_row(f.row_t1, A, B, f.impulse_t1);
+        if (f.impulse_t2 != T(0)) apply_row(f.row_t2, A, B, f.impulse_t2);
       }
-      if (c[i].central && c[i].impulse_twist != T(0)) apply_row(c[i].row_twist, A, B, c[i].impulse_twist);
+      if (f.central && f.impulse_twist != T(0)) apply_row(f.row_twist, A, B, f.impulse_twist);
     }
   }
 
@@ -213,8 +225,8 @@ class ContactSolver {
 
   /// The friction rows of one manifold (central) or one point, bounded by mu * normal_sum: both
   /// tangents from the same relative velocity, then the 2-vector clamped to the Coulomb disc.
-  static void solve_manifold_friction(ContactConstraint<T>& c, ImpulseBody<T>& A, ImpulseBody<T>& B, T normal_sum,
-                                      Movable mv) {
+  template <typename Friction>
+  static void solve_manifold_friction(Friction& c, ImpulseBody<T>& A, ImpulseBody<T>& B, T normal_sum, Movable mv) {
     if (!(c.friction > T(0))) return;
     if (!c.central && !c.point_friction) return;
     const T old1 = c.impulse_t1, old2 = c.impulse_t2;
@@ -255,8 +267,8 @@ class ContactSolver {
   /// and the solver's iterations remove what is left. This is Box2D's two-point block solver
   /// (b2ContactSolver, by enumeration) carried to four points, the all-points-active case only;
   /// K + eps_K E is positive definite, so a Cholesky factor does (no eigen-decomposition).
-  static Mat4 block_inverse(const ContactConstraint<T>* c, int count, const ImpulseBody<T>& A,
-                            const ImpulseBody<T>& B, Movable mv) {
+  template <typename Point>
+  static Mat4 block_inverse(const Point* c, int count, const ImpulseBody<T>& A, const ImpulseBody<T>& B, Movable mv) {
     const T inv_mass = (mv.a ? A.inv_mass : T(0)) + (mv.b ? B.inv_mass : T(0));
     Mat4 K = Mat4::Zero();
     T trace = T(0);
@@ -303,8 +315,8 @@ class ContactSolver {
 
   /// One block update of the normal impulses acc(i) of a manifold; false (nothing changed) if
   /// the least-norm solution would make an impulse negative (the caller then goes point by point).
-  template <typename Acc>
-  static bool block_normal(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& inv,
+  template <typename Point, typename Acc>
+  static bool block_normal(Point* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& inv,
                            Movable mv, Acc&& acc) {
     Vec4 vn = Vec4::Zero();
     for (int i = 0; i < count; ++i) vn[i] = row_velocity(c[i].row_n, A, B) - c[i].bias;
@@ -323,7 +335,8 @@ class ContactSolver {
   /// A face touching along one edge with its far edge speculative mixes the two; its targets
   /// then leave the range of K, whose regularised inverse would amplify that part by 1 / eps_K,
   /// so such a manifold is solved point by point.
-  static bool one_target_kind(const ContactConstraint<T>* c, int count) {
+  template <typename Point>
+  static bool one_target_kind(const Point* c, int count) {
     const bool speculative = c[0].bias < T(0);
     for (int i = 1; i < count; ++i)
       if ((c[i].bias < T(0)) != speculative) return false;
@@ -359,25 +372,26 @@ class ContactSolver {
 
   /// The contact solve: `iterations` sweeps over the manifolds of starts, each its friction
   /// then its normal rows (as one block where blocks has one and its targets allow).
-  static void solve_velocities(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
-                               int iterations, const std::vector<std::uint32_t>& starts, const std::vector<Mat4>& blocks) {
+  static void solve_velocities(ContactRows<T>& rows, std::vector<SolverBody<T>>& bodies, int iterations,
+                               const std::vector<std::uint32_t>& starts, const std::vector<Mat4>& blocks) {
     for (int it = 0; it < iterations; ++it) {
       for (std::size_t m = 0; m + 1 < starts.size(); ++m) {
+        FrictionRows<T>& f = rows.manifolds()[m];
         const std::uint32_t first = starts[m];
-        solve_manifold(&cs[first], int(starts[m + 1] - first), bodies[cs[first].a].dyn, bodies[cs[first].b].dyn,
+        solve_manifold(&rows.points()[first], int(starts[m + 1] - first), f, bodies[f.a].dyn, bodies[f.b].dyn,
                        blocks[m]);
       }
     }
   }
 
-  /// One sweep of the contact solve over one manifold, the points c[0..count) of one pair:
-  /// its friction, then its normal rows (as one block, the block inverse of prepare_blocks,
-  /// where the manifold has one and its targets allow).
-  RIGID_KERNEL static void solve_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
-                             const Mat4& block) {
+  /// One sweep of the contact solve over one manifold, the normal rows of its points
+  /// c[0..count) and its friction part f: the friction, then the normal rows (as one block,
+  /// the block inverse of prepare_blocks, where the manifold has one and its targets allow).
+  RIGID_KERNEL static void solve_manifold(NormalRow<T>* c, int count, FrictionRows<T>& f, ImpulseBody<T>& A,
+                                          ImpulseBody<T>& B, const Mat4& block) {
     T normal_sum = 0;
     for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
-    solve_manifold_friction(c[0], A, B, normal_sum, Movable{});
+    solve_manifold_friction(f, A, B, normal_sum, Movable{});
     if (count >= 2 && count <= max_block && one_target_kind(c, count) &&
         block_normal(c, count, A, B, block, Movable{}, [&](int i) -> T& { return c[i].impulse_n; }))
       return;
@@ -396,16 +410,17 @@ class ContactSolver {
   /// count left over in the stack below, which is what lets a tall stack stand still: plain
   /// Gauss-Seidel needs O(levels^2) iterations from a cold start. The pass continues the
   /// accumulated impulses (total normal impulse >= 0, friction within mu times it), so the
-  /// next step warm-starts from what the stack needed. `order` and `blocks` are scratch.
-  static void shock_propagation(std::vector<ContactConstraint<T>>& cs, std::vector<SolverBody<T>>& bodies,
-                                const std::vector<int>& level, int iterations, const std::vector<std::uint32_t>& starts,
+  /// next step warm-starts from what the stack needed. It runs on the rows of the velocity
+  /// sweeps (their manifolds cut at `starts`); `order` and `blocks` are scratch, and `order`
+  /// is left holding the level-sorted manifolds solve_positions' last pass takes.
+  static void shock_propagation(ContactRows<T>& rows, std::vector<SolverBody<T>>& bodies, const std::vector<int>& level,
+                                int iterations, const std::vector<std::uint32_t>& starts,
                                 std::vector<std::uint32_t>& order, std::vector<Mat4>& blocks) {
     order.clear();
-    auto key = [&](std::uint32_t m) { return std::max(level[cs[starts[m]].a], level[cs[starts[m]].b]); };
-    for (std::uint32_t m = 0; m + 1 < starts.size(); ++m) {
-      const auto& c = cs[starts[m]];
-      if (level[c.a] >= 0 && level[c.b] >= 0 && key(m) > 0) order.push_back(m);
-    }
+    const std::vector<FrictionRows<T>>& ms = rows.manifolds();
+    auto key = [&](std::uint32_t m) { return std::max(level[ms[m].a], level[ms[m].b]); };
+    for (std::uint32_t m = 0; m + 1 < starts.size(); ++m)
+      if (level[ms[m].a] >= 0 && level[ms[m].b] >= 0 && key(m) > 0) order.push_back(m);
     // By level, in manifold order within one (what a stable sort gives, without its buffer).
     std::sort(order.begin(), order.end(),
               [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y) || (key(x) == key(y) && x < y); });
@@ -415,31 +430,33 @@ class ContactSolver {
       const int L = key(order[first]);
       std::size_t last = first;
       while (last < order.size() && key(order[last]) == L) ++last;
-      auto movable = [&](const ContactConstraint<T>& c) { return Movable{level[c.a] >= L, level[c.b] >= L}; };
+      auto movable = [&](const FrictionRows<T>& f) { return Movable{level[f.a] >= L, level[f.b] >= L}; };
       for (std::size_t k = first; k < last; ++k) {
-        const std::uint32_t f = starts[order[k]];
-        const int count = int(starts[order[k] + 1] - f);
+        const std::uint32_t m = order[k], f = starts[m];
+        const int count = int(starts[m + 1] - f);
         if (count >= 2 && count <= max_block)
-          blocks[k] = block_inverse(&cs[f], count, bodies[cs[f].a].dyn, bodies[cs[f].b].dyn, movable(cs[f]));
+          blocks[k] = block_inverse(&rows.points()[f], count, bodies[ms[m].a].dyn, bodies[ms[m].b].dyn, movable(ms[m]));
       }
       for (int it = 0; it < iterations; ++it) {
         for (std::size_t k = first; k < last; ++k) {
-          const std::uint32_t f = starts[order[k]];
-          ContactConstraint<T>* c = &cs[f];
-          shock_manifold(c, int(starts[order[k] + 1] - f), bodies[c->a].dyn, bodies[c->b].dyn, blocks[k], movable(*c));
+          const std::uint32_t m = order[k], f = starts[m];
+          FrictionRows<T>& fr = rows.manifolds()[m];
+          shock_manifold(&rows.points()[f], int(starts[m + 1] - f), fr, bodies[fr.a].dyn, bodies[fr.b].dyn, blocks[k],
+                         movable(fr));
         }
       }
       first = last;
     }
   }
 
-  /// One sweep of shock propagation over one manifold c[0..count), the bodies mv leaves out
-  /// frozen, with the manifold's block inverse over the bodies that move.
-  RIGID_KERNEL static void shock_manifold(ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B,
-                             const Mat4& block, Movable mv) {
+  /// One sweep of shock propagation over one manifold (the normal rows of its points
+  /// c[0..count), its friction part f), the bodies mv leaves out frozen, with the manifold's
+  /// block inverse over the bodies that move.
+  RIGID_KERNEL static void shock_manifold(NormalRow<T>* c, int count, FrictionRows<T>& f, ImpulseBody<T>& A,
+                                          ImpulseBody<T>& B, const Mat4& block, Movable mv) {
     T normal_sum = 0;
     for (int i = 0; i < count; ++i) normal_sum += c[i].impulse_n;
-    solve_manifold_friction(c[0], A, B, normal_sum, mv);
+    solve_manifold_friction(f, A, B, normal_sum, mv);
     if (count >= 2 && count <= max_block && one_target_kind(c, count) &&
         block_normal(c, count, A, B, block, mv, [&](int i) -> T& { return c[i].impulse_n; }))
       return;

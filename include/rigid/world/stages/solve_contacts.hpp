@@ -8,9 +8,9 @@
 ///                      prepared and culled (a pair no body of which can respond, a speculative
 ///                      point the solve must not see: stages/speculative.hpp); manifolds and
 ///                      their friction; the collision pass with the velocities before this
-///                      step's forces
-///   warm_start(), solve_velocity()   the contact solve, one sweep a call
-///   finish_velocity()  shock propagation
+///                      step's forces; the rows the sweeps read (response/contact_rows.hpp)
+///   warm_start(), solve_velocity()   the contact solve on the rows, one sweep a call
+///   finish_velocity()  the rows' impulses back to the constraints; shock propagation
 ///   solve_position()   after the position update: the position projection (NGS, positions
 ///                      only: no energy added)
 ///   store()            the constraints become the cache the next step warm-starts from
@@ -18,7 +18,7 @@
 /// Every pass goes manifold by manifold in the order of stages/solve_schedule.hpp: a large
 /// solve colour by colour, each colour's manifolds shared out on the step's executor (each
 /// manifold writes only its own rows and its own moving bodies: an immovable body it touches
-/// is read through a copy; the sweeps read a copy of the constraints laid out in that order),
+/// is read through a copy; the passes read a copy of the constraints laid out in that order),
 /// a small one in pair order on the calling thread. Which of the two depends on the contacts
 /// alone, so the result is the same on any number of threads.
 ///
@@ -51,6 +51,7 @@ class ContactSolve {
   void reserve(std::size_t bodies, std::size_t contacts) {
     level_.reserve(bodies);
     cache_.reserve(contacts);
+    rows_.reserve(contacts);
   }
 
   /// The warm-start cache and this step's constraints (stages/build_constraints.hpp).
@@ -134,6 +135,11 @@ class ContactSolve {
     detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
       ContactSolver<T>::prepare_blocks(block_points, bodies, block_starts, block_inverses_, b, e);
     });
+    // The sweeps' rows, from the constraints in the order the sweeps take them.
+    rows_.resize(block_points, block_starts);
+    detail::for_each_range(*executor_, manifolds, manifold_grain, [&](std::size_t b, std::size_t e) {
+      rows_.gather(block_points, block_starts, b, e);
+    });
     warm_starting_ = settings.warm_starting;
     shock_iterations_ = settings.solver.shock_iterations;
   }
@@ -142,14 +148,12 @@ class ContactSolve {
   void warm_start(SolverBodies<T>& solver) {
     bodies_ = &solver.bodies();
     if (!warm_starting_) {
-      for (auto& c : cache_.constraints()) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
-      for (auto& c : ordered_) c.impulse_n = c.impulse_t1 = c.impulse_t2 = T(0);
+      rows_.clear_impulses();
     } else if (!coloured_) {
-      ContactSolver<T>::warm_start(cache_.constraints(), solver.bodies());
+      ContactSolver<T>::warm_start(rows_, solver.bodies(), manifold_starts_);
     } else {
-      for_each_manifold([&](ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, std::uint32_t) {
-        ContactSolver<T>::warm_start_points(c, count, A, B);
-      });
+      for_each_manifold_rows([&](NormalRow<T>* c, int count, FrictionRows<T>& f, ImpulseBody<T>& A, ImpulseBody<T>& B,
+                                 std::uint32_t) { ContactSolver<T>::warm_start_manifold(c, count, f, A, B); });
     }
   }
 
@@ -157,27 +161,27 @@ class ContactSolve {
   void solve_velocity(SolverBodies<T>& solver) {
     bodies_ = &solver.bodies();
     if (!coloured_) {
-      ContactSolver<T>::solve_velocities(cache_.constraints(), solver.bodies(), 1, manifold_starts_, block_inverses_);
+      ContactSolver<T>::solve_velocities(rows_, solver.bodies(), 1, manifold_starts_, block_inverses_);
       return;
     }
-    for_each_manifold([&](ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, std::uint32_t m) {
-      ContactSolver<T>::solve_manifold(c, count, A, B, block_inverses_[m]);
-    });
+    for_each_manifold_rows([&](NormalRow<T>* c, int count, FrictionRows<T>& f, ImpulseBody<T>& A, ImpulseBody<T>& B,
+                               std::uint32_t k) { ContactSolver<T>::solve_manifold(c, count, f, A, B, block_inverses_[k]); });
   }
 
-  /// Shock propagation, if on.
+  /// Shock propagation, if on, and the rows' impulses back to the constraints.
   void finish_velocity(const StepContext<T>&, SolverBodies<T>& solver) {
     std::vector<ContactConstraint<T>>& constraints = cache_.constraints();
-    if (coloured_) scatter_impulses(constraints);
     shock_ = shock_iterations_ > 0 && !constraints.empty();
-    if (!shock_) return;
-    if (!levels_known_) contact_levels(constraints, solver.bodies(), level_scratch_, level_);
-    if (!coloured_) {
-      ContactSolver<T>::shock_propagation(constraints, solver.bodies(), level_, shock_iterations_, manifold_starts_,
-                                          order_scratch_, shock_blocks_);
-      return;
+    if (shock_) {
+      if (!levels_known_) contact_levels(constraints, solver.bodies(), level_scratch_, level_);
+      if (!coloured_)
+        ContactSolver<T>::shock_propagation(rows_, solver.bodies(), level_, shock_iterations_, manifold_starts_,
+                                            order_scratch_, shock_blocks_);
+      else
+        shock_coloured(constraints, solver.bodies());
     }
-    shock_coloured(constraints, solver.bodies());
+    // The rows' impulses back to the constraints (coloured, the rows are in schedule order).
+    rows_.scatter(constraints, manifold_starts_, coloured_ ? &schedule_.order() : nullptr);
   }
 
   /// The position projection; returns the deepest penetration left at the constraints (m).
@@ -231,13 +235,28 @@ class ContactSolve {
     });
   }
 
-  // The coloured sweeps read their manifolds in schedule order, in which consecutive
+  // The same over the rows (rows_, in schedule order): f(c, count, f, A, B, k) with the k-th
+  // manifold's normal rows c[0..count) and friction part f.
+  template <typename F>
+  void for_each_manifold_rows(F&& f) {
+    std::vector<SolverBody<T>>& bodies = *bodies_;
+    schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
+      FrictionRows<T>& friction = rows_.manifolds()[k];
+      ImpulseBody<T>& a = bodies[friction.a].dyn;
+      ImpulseBody<T>& b = bodies[friction.b].dyn;
+      ImpulseBody<T> frozen_a, frozen_b;
+      f(&rows_.points()[ordered_starts_[k]], int(ordered_starts_[k + 1] - ordered_starts_[k]), friction,
+        a.inv_mass > T(0) ? a : (frozen_a = a), b.inv_mass > T(0) ? b : (frozen_b = b), std::uint32_t(k));
+    });
+  }
+
+  // The coloured passes read their manifolds in schedule order, in which consecutive
   // manifolds share no body and lie anywhere in the pair-ordered constraints: on a pile too
   // large for the caches each one was a miss, and one thread's velocity sweeps took 2.7 times
-  // those of pair order (10 648 spheres; benchmarks/RESULTS.md). They run on a copy in schedule
-  // order instead (built once the constraints' rows and targets are final), whose impulses go
-  // back before shock propagation (scatter_impulses); the same operations on the same values as
-  // on the constraints.
+  // those of pair order (10 648 spheres; benchmarks/RESULTS.md). The collision pass, the block
+  // inverses and the position projection run on a copy in schedule order instead, and the rows
+  // of the velocity sweeps are gathered from it; the same operations on the same values as on
+  // the constraints.
   void gather_in_schedule_order(const std::vector<ContactConstraint<T>>& cs) {
     const std::vector<std::uint32_t>& order = schedule_.order();
     RIGID_ASSERT(order.size() + 1 == manifold_starts_.size());
@@ -251,23 +270,6 @@ class ContactSolve {
       next += last - first;
     }
     ordered_starts_[order.size()] = next;
-  }
-
-  // The scheduled copy's impulses back to the constraints (the friction ones live on a
-  // manifold's first point).
-  void scatter_impulses(std::vector<ContactConstraint<T>>& cs) const {
-    const std::vector<std::uint32_t>& order = schedule_.order();
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const std::uint32_t first = manifold_starts_[order[k]], count = ordered_starts_[k + 1] - ordered_starts_[k];
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const ContactConstraint<T>& from = ordered_[ordered_starts_[k] + i];
-        ContactConstraint<T>& to = cs[first + i];
-        to.impulse_n = from.impulse_n;
-        to.impulse_t1 = from.impulse_t1;
-        to.impulse_t2 = from.impulse_t2;
-        to.impulse_twist = from.impulse_twist;
-      }
-    }
   }
 
   // Shock propagation colour by colour within each level (the levels in order, as
@@ -287,9 +289,13 @@ class ContactSolve {
     colour_levels(cs, by_level_, shock_schedule_, [&](BodyIndex i, int L) { return level_[i] >= L; },
                   [&](int) { level_groups_.push_back(static_cast<std::uint32_t>(shock_schedule_.groups())); });
     order_scratch_ = shock_schedule_.order();  // the order solve_position's shock pass follows
+    // The rows are in schedule order: pair-ordered manifold m is the rows' manifold row_of_[m].
+    const std::vector<std::uint32_t>& scheduled = schedule_.order();
+    row_of_.resize(scheduled.size());
+    for (std::uint32_t k = 0; k < scheduled.size(); ++k) row_of_[scheduled[k]] = k;
     shock_blocks_.resize(order_scratch_.size());
     using Movable = typename ContactSolver<T>::Movable;
-    const auto movable = [&](const ContactConstraint<T>& c, int L) { return Movable{level_[c.a] >= L, level_[c.b] >= L}; };
+    const auto movable = [&](const FrictionRows<T>& f, int L) { return Movable{level_[f.a] >= L, level_[f.b] >= L}; };
     // One stage list for the whole pass (detail::run_stages): level by level, its colours'
     // block inverses, then shock_iterations sweeps over its colours.
     shock_stages_.clear();
@@ -306,15 +312,16 @@ class ContactSolve {
         [&](std::size_t s, std::size_t b) {
           const ShockStage& stage = shock_stages_[s];
           shock_schedule_.run_block(stage.group, b, manifold_grain, [&](std::size_t k) {
-            const std::uint32_t f = manifold_starts_[order_scratch_[k]];
-            const int count = int(manifold_starts_[order_scratch_[k] + 1] - f);
-            ContactConstraint<T>* c = &cs[f];
+            const std::uint32_t r = row_of_[order_scratch_[k]], f = ordered_starts_[r];
+            const int count = int(ordered_starts_[r + 1] - f);
+            NormalRow<T>* c = &rows_.points()[f];
+            FrictionRows<T>& fr = rows_.manifolds()[r];
             if (stage.solve)
-              ContactSolver<T>::shock_manifold(c, count, bodies[c->a].dyn, bodies[c->b].dyn, shock_blocks_[k],
-                                               movable(*c, stage.level));
+              ContactSolver<T>::shock_manifold(c, count, fr, bodies[fr.a].dyn, bodies[fr.b].dyn, shock_blocks_[k],
+                                               movable(fr, stage.level));
             else if (count >= 2 && count <= ContactSolver<T>::max_block)
-              shock_blocks_[k] = ContactSolver<T>::block_inverse(c, count, bodies[c->a].dyn, bodies[c->b].dyn,
-                                                                 movable(*c, stage.level));
+              shock_blocks_[k] = ContactSolver<T>::block_inverse(c, count, bodies[fr.a].dyn, bodies[fr.b].dyn,
+                                                                 movable(fr, stage.level));
           });
         });
   }
@@ -377,10 +384,11 @@ class ContactSolve {
   const ExecutorRef* executor_ = nullptr;
   std::vector<SolverBody<T>>* bodies_ = nullptr;
   bool coloured_ = false, levels_known_ = false;
-  std::vector<std::uint32_t> manifold_starts_, order_scratch_;
+  std::vector<std::uint32_t> manifold_starts_, order_scratch_, row_of_;
   // Coloured: the constraints in schedule order, and where its k-th manifold starts.
   std::vector<ContactConstraint<T>> ordered_;
   std::vector<std::uint32_t> ordered_starts_;
+  ContactRows<T> rows_;  // what the warm start and the velocity sweeps read, in their order
   std::vector<typename ContactSolver<T>::Mat4> block_inverses_, shock_blocks_;
   std::vector<int> level_;
   ContactLevelScratch level_scratch_;

@@ -27,6 +27,20 @@ foreach(block IN LISTS RIGID_README_BLOCKS)
   # The blocks run tiny scenes: -O1 compiles them in a fraction of -O3's time (after the
   # configuration's flags, so it wins), and they still run in milliseconds.
   target_compile_options(readme_block_${n} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # The suite's World instances spare a block the step's instantiation, most of its compile
+  # time (the 10 blocks took 456 s of CPU in a Release build, 150 s so): support/worlds.hpp, its
+  # explicit instantiation declarations, is put in front of the block. Only in front of a block
+  # whose own includes already bring in all that header includes (rigid/rigid.hpp; for a
+  # core block, world/world.hpp), so that a block missing an include still fails here. The
+  # block's text is compiled as written; programs that instantiate their worlds themselves are
+  # the package tests' (tests/package).
+  file(READ ${blocks_dir}/block_${n}.cpp block_text)
+  string(FIND "${block_text}" "#include <rigid/rigid.hpp>" umbrella)
+  string(FIND "${block_text}" "#include <rigid/world/world.hpp>" core_world)
+  if(umbrella GREATER -1 OR (needs STREQUAL "core" AND core_world GREATER -1))
+    target_compile_options(readme_block_${n} PRIVATE -include ${PROJECT_SOURCE_DIR}/tests/support/worlds.hpp)
+    rigid_link_world_instances(readme_block_${n} rigid_test_worlds_core rigid_test_worlds_collision rigid::${needs})
+  endif()
   add_test(NAME "${test}" COMMAND readme_block_${n})
   set_tests_properties("${test}" PROPERTIES LABELS readme)
 endforeach()

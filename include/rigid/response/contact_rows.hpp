@@ -109,8 +109,8 @@ class ContactRows {
                const std::vector<std::uint32_t>* order = nullptr) const {
     std::uint32_t from = 0;
     for (std::size_t k = 0; k < manifolds_.size(); ++k) {
-      const std::uint32_t first = cs_starts[order ? (*order)[k] : k];
-      const std::uint32_t last = cs_starts[(order ? (*order)[k] : k) + 1];
+      const std::size_t m = order ? (*order)[k] : k;
+      const std::uint32_t first = cs_starts[m], last = cs_starts[m + 1];
       const FrictionRows<T>& f = manifolds_[k];
       cs[first].impulse_t1 = f.impulse_t1;
       cs[first].impulse_t2 = f.impulse_t2;

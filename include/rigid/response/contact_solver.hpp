@@ -32,8 +32,8 @@
 ///                 lambda = -C / K moves the two bodies apart along n (positions, orientations).
 ///
 /// Every loop runs in the constraints' order, which the world builds deterministically. The warm
-/// start and the velocity sweeps read the constraints' rows (contact_rows.hpp), gathered once the
-/// rows and their targets are final; everything else reads the constraints.
+/// start, the velocity sweeps and shock propagation read the constraints' rows (contact_rows.hpp),
+/// gathered once the rows and their targets are final; everything else reads the constraints.
 
 #include <algorithm>
 #include <cmath>
@@ -225,8 +225,8 @@ class ContactSolver {
 
   /// The friction rows of one manifold (central) or one point, bounded by mu * normal_sum: both
   /// tangents from the same relative velocity, then the 2-vector clamped to the Coulomb disc.
-  template <typename Friction>
-  static void solve_manifold_friction(Friction& c, ImpulseBody<T>& A, ImpulseBody<T>& B, T normal_sum, Movable mv) {
+  static void solve_manifold_friction(FrictionRows<T>& c, ImpulseBody<T>& A, ImpulseBody<T>& B, T normal_sum,
+                                      Movable mv) {
     if (!(c.friction > T(0))) return;
     if (!c.central && !c.point_friction) return;
     const T old1 = c.impulse_t1, old2 = c.impulse_t2;
@@ -315,8 +315,8 @@ class ContactSolver {
 
   /// One block update of the normal impulses acc(i) of a manifold; false (nothing changed) if
   /// the least-norm solution would make an impulse negative (the caller then goes point by point).
-  template <typename Point, typename Acc>
-  static bool block_normal(Point* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& inv,
+  template <typename Acc>
+  static bool block_normal(NormalRow<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, const Mat4& inv,
                            Movable mv, Acc&& acc) {
     Vec4 vn = Vec4::Zero();
     for (int i = 0; i < count; ++i) vn[i] = row_velocity(c[i].row_n, A, B) - c[i].bias;
@@ -335,8 +335,7 @@ class ContactSolver {
   /// A face touching along one edge with its far edge speculative mixes the two; its targets
   /// then leave the range of K, whose regularised inverse would amplify that part by 1 / eps_K,
   /// so such a manifold is solved point by point.
-  template <typename Point>
-  static bool one_target_kind(const Point* c, int count) {
+  static bool one_target_kind(const NormalRow<T>* c, int count) {
     const bool speculative = c[0].bias < T(0);
     for (int i = 1; i < count; ++i)
       if ((c[i].bias < T(0)) != speculative) return false;

@@ -29,6 +29,7 @@
 #include <atomic>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "rigid/response/contact_solver.hpp"
@@ -121,9 +122,12 @@ class ContactSolve {
       } else {
         for (int sweep = 0; sweep < settings.solver.collision_sweeps; ++sweep) {
           std::atomic<bool> any{false};  // an OR: the same whichever task sets it
-          for_each_manifold([&](ContactConstraint<T>* c, int count, ImpulseBody<T>& A, ImpulseBody<T>& B, std::uint32_t) {
-            if (ContactSolver<T>::collide_points(c, count, A, B, settings.solver) > 0) any.store(true, std::memory_order_relaxed);
-          });
+          for_each_manifold([&](std::size_t k) { return copy_pair(k); },
+                            [&](std::uint32_t k, ImpulseBody<T>& A, ImpulseBody<T>& B) {
+                              if (ContactSolver<T>::collide_points(&ordered_[ordered_starts_[k]], count_of(k), A, B,
+                                                                   settings.solver) > 0)
+                                any.store(true, std::memory_order_relaxed);
+                            });
           if (!any.load()) break;
         }
       }
@@ -152,8 +156,11 @@ class ContactSolve {
     } else if (!coloured_) {
       ContactSolver<T>::warm_start(rows_, solver.bodies(), manifold_starts_);
     } else {
-      for_each_manifold_rows([&](NormalRow<T>* c, int count, FrictionRows<T>& f, ImpulseBody<T>& A, ImpulseBody<T>& B,
-                                 std::uint32_t) { ContactSolver<T>::warm_start_manifold(c, count, f, A, B); });
+      for_each_manifold([&](std::size_t k) { return rows_pair(k); },
+                        [&](std::uint32_t k, ImpulseBody<T>& A, ImpulseBody<T>& B) {
+                          ContactSolver<T>::warm_start_manifold(&rows_.points()[ordered_starts_[k]], count_of(k),
+                                                                rows_.manifolds()[k], A, B);
+                        });
     }
   }
 
@@ -164,8 +171,11 @@ class ContactSolve {
       ContactSolver<T>::solve_velocities(rows_, solver.bodies(), 1, manifold_starts_, block_inverses_);
       return;
     }
-    for_each_manifold_rows([&](NormalRow<T>* c, int count, FrictionRows<T>& f, ImpulseBody<T>& A, ImpulseBody<T>& B,
-                               std::uint32_t k) { ContactSolver<T>::solve_manifold(c, count, f, A, B, block_inverses_[k]); });
+    for_each_manifold([&](std::size_t k) { return rows_pair(k); },
+                      [&](std::uint32_t k, ImpulseBody<T>& A, ImpulseBody<T>& B) {
+                        ContactSolver<T>::solve_manifold(&rows_.points()[ordered_starts_[k]], count_of(k),
+                                                         rows_.manifolds()[k], A, B, block_inverses_[k]);
+                      });
   }
 
   /// Shock propagation, if on, and the rows' impulses back to the constraints.
@@ -217,38 +227,33 @@ class ContactSolve {
   // Items a task of the executor takes at least: contact points (prepare) and manifolds.
   static constexpr std::size_t point_grain = 128, manifold_grain = 32;
 
-  // f(c, count, A, B, k) for the k-th manifold of the schedule (its points c[0..count) in the
-  // scheduled copy, its bodies' velocities), a colour's manifolds as tasks: a body that cannot
-  // move is passed as a copy, so that tasks sharing it (the ground under a pile) never write
-  // one memory.
-  template <typename F>
-  void for_each_manifold(F&& f) {
+  // f(k, A, B) for the k-th manifold of the schedule (its points from ordered_starts_[k], in
+  // the scheduled copy and in the rows; pair_of(k) its bodies), with its bodies' velocities, a
+  // colour's manifolds as tasks: a body that cannot move is passed as a copy, so that tasks
+  // sharing it (the ground under a pile) never write one memory.
+  template <typename Pair, typename F>
+  void for_each_manifold(Pair&& pair_of, F&& f) {
     std::vector<SolverBody<T>>& bodies = *bodies_;
     schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
-      const std::uint32_t first = ordered_starts_[k];
-      ContactConstraint<T>* c = &ordered_[first];
-      ImpulseBody<T>& a = bodies[c->a].dyn;
-      ImpulseBody<T>& b = bodies[c->b].dyn;
+      const auto [ia, ib] = pair_of(k);
+      ImpulseBody<T>& a = bodies[ia].dyn;
+      ImpulseBody<T>& b = bodies[ib].dyn;
       ImpulseBody<T> frozen_a, frozen_b;
-      f(c, int(ordered_starts_[k + 1] - first), a.inv_mass > T(0) ? a : (frozen_a = a),
-        b.inv_mass > T(0) ? b : (frozen_b = b), std::uint32_t(k));
+      f(std::uint32_t(k), a.inv_mass > T(0) ? a : (frozen_a = a), b.inv_mass > T(0) ? b : (frozen_b = b));
     });
   }
-
-  // The same over the rows (rows_, in schedule order): f(c, count, f, A, B, k) with the k-th
-  // manifold's normal rows c[0..count) and friction part f.
-  template <typename F>
-  void for_each_manifold_rows(F&& f) {
-    std::vector<SolverBody<T>>& bodies = *bodies_;
-    schedule_.for_each(*executor_, manifold_grain, [&](std::size_t k) {
-      FrictionRows<T>& friction = rows_.manifolds()[k];
-      ImpulseBody<T>& a = bodies[friction.a].dyn;
-      ImpulseBody<T>& b = bodies[friction.b].dyn;
-      ImpulseBody<T> frozen_a, frozen_b;
-      f(&rows_.points()[ordered_starts_[k]], int(ordered_starts_[k + 1] - ordered_starts_[k]), friction,
-        a.inv_mass > T(0) ? a : (frozen_a = a), b.inv_mass > T(0) ? b : (frozen_b = b), std::uint32_t(k));
-    });
+  // The pair of the k-th scheduled manifold, from the scheduled copy (before the rows exist)
+  // or from the rows (the sweeps, which should not touch the copy).
+  std::pair<BodyIndex, BodyIndex> copy_pair(std::size_t k) const {
+    const ContactConstraint<T>& c = ordered_[ordered_starts_[k]];
+    return {c.a, c.b};
   }
+  std::pair<BodyIndex, BodyIndex> rows_pair(std::size_t k) const {
+    const FrictionRows<T>& f = rows_.manifolds()[k];
+    return {f.a, f.b};
+  }
+  // The number of points of the k-th scheduled manifold.
+  int count_of(std::size_t k) const { return int(ordered_starts_[k + 1] - ordered_starts_[k]); }
 
   // The coloured passes read their manifolds in schedule order, in which consecutive
   // manifolds share no body and lie anywhere in the pair-ordered constraints: on a pile too

@@ -14,7 +14,6 @@ string(REPLACE ";" "," all_components "${components}")
 add_test(NAME "package: install into a prefix"
          COMMAND ${CMAKE_COMMAND} -DMODE=install -DRIGID_BINARY_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${prefix} -P ${driver})
 set_tests_properties("package: install into a prefix" PROPERTIES LABELS package FIXTURES_SETUP rigid_prefix)
-set(consumer_tests "")
 
 # rigid_consumer_test(<name> MODE find_package|add_subdirectory [args for the driver...])
 function(rigid_consumer_test name mode)
@@ -27,7 +26,6 @@ function(rigid_consumer_test name mode)
   if(mode STREQUAL "find_package")
     set_tests_properties("${test}" PROPERTIES FIXTURES_REQUIRED rigid_prefix)
   endif()
-  set(consumer_tests ${consumer_tests} "${test}" PARENT_SCOPE)
 endfunction()
 
 # The consumers are built without the sanitizers, so a sanitizer build (CI's second stage, the
@@ -97,8 +95,9 @@ if("io" IN_LIST RIGID_BUILT_COMPONENTS)
                       -DCOMPONENTS=io -DEXTRA_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_tinyobjloader=ON
                       "-DEXPECT_FAILURE=component io needs tinyobjloader, which was not found: install the Debian package libtinyobjloader-dev")
 endif()
-# Builds and runs compilers: one at a time, so that timings elsewhere are not disturbed.
-set_tests_properties(${consumer_tests} PROPERTIES RUN_SERIAL TRUE)
+# Each consumer builds in a directory of its own, so they run side by side with the rest of
+# the suite (no test times itself: speed is measured by the benchmarks). Run one at a time they
+# took three of the Release run's four and a half minutes.
 
 # pkg-config: rigid.pc from the prefix gives the flags of a core program compiled by hand.
 add_test(NAME "package: pkg-config --cflags rigid compiles a core program"
@@ -130,5 +129,5 @@ if(TARGET rigid::collision AND full_matrix)
                    "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/include|$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,|>|$<JOIN:$<TARGET_PROPERTY:fcl,INTERFACE_INCLUDE_DIRECTORIES>,|>|$<JOIN:$<TARGET_PROPERTY:ccd,INTERFACE_INCLUDE_DIRECTORIES>,|>${by_hand_includes}"
                    "-DLIBRARIES=$<TARGET_FILE:fcl>|$<TARGET_FILE:ccd>${by_hand_libraries}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_by_hand.cmake)
-  set_tests_properties("${test}" PROPERTIES LABELS package RUN_SERIAL TRUE)
+  set_tests_properties("${test}" PROPERTIES LABELS package)
 endif()

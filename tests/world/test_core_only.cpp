@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "worlds.hpp"  // first: the suite's shared World instances
-#include "rigid/integrate/all.hpp"
 #include "rigid/world/all.hpp"
 
 #if defined(FCL_FCL_H_) || defined(FCL_CONFIG_H_)
@@ -17,9 +16,12 @@ using namespace rigid;
 TEMPLATE_TEST_CASE("free bodies in a collision-free world follow the projectile solution", "[world][core]", float,
                    double, long double) {
   using T = TestType;
-  // RK4 integrates the quadratic x0 + v0 t + g t^2 / 2 exactly; the tolerance is round-off over
-  // 100 steps, relative to the 50 m travelled.
-  World<T, RungeKutta4> world;
+  // The default integrator (exact free flight between half kicks of gravity) integrates the
+  // quadratic x0 + v0 t + g t^2 / 2 exactly, and the spin about a principal axis too; the
+  // tolerance is round-off over 100 steps, relative to the 50 m travelled. World<T> is the
+  // suite's shared instance (tests/support/worlds.hpp): another integrator would instantiate
+  // the whole step again in this file for each scalar.
+  World<T> world;
   BodyDesc<T> d;
   d.mass = MassProperties<T>::solid_box(T(2), Vec3<T>(T(1), T(2), T(3)));
   d.position = Vec3<T>(T(1), T(2), T(3));

@@ -22,6 +22,14 @@ function(rigid_add_benchmark)
   endif()
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE benchmark::benchmark rigid_warnings ${ARG_LIBRARIES})
+  # With the examples in the build, a benchmark of worlds (one on the shared scenes) links their
+  # World instances (examples/common/worlds.hpp, put in front of each file) rather than
+  # compiling the step again: the same code at the same -O3, one call a step
+  # (docs/build_time.md). Without the examples it compiles its own.
+  if(TARGET rigid_examples_worlds_core AND rigid_scenes IN_LIST ARG_LIBRARIES)
+    target_compile_options(${ARG_NAME} PRIVATE -include ${PROJECT_SOURCE_DIR}/examples/common/worlds.hpp)
+    rigid_link_world_instances(${ARG_NAME} rigid_examples_worlds_core rigid_examples_worlds_collision ${ARG_LIBRARIES})
+  endif()
   if(RIGID_BUILD_TESTS)
     add_test(NAME "${ARG_NAME}: smoke"
              COMMAND ${ARG_NAME} --benchmark_min_time=0.0001 "--benchmark_filter=${ARG_SMOKE_FILTER}")

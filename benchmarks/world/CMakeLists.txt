@@ -3,6 +3,9 @@ if(TARGET rigid_scenes AND TARGET rigid::collision)
   # definitions only (no RIGID_HAS_COLLISION), linked into bench_world.
   add_library(bench_world_core_only OBJECT free_flight_core.cpp)
   target_link_libraries(bench_world_core_only PRIVATE rigid::core benchmark::benchmark rigid_warnings)
+  if(TARGET rigid_examples_worlds_core)  # its World<double> from the examples' instances, as bench_world's
+    target_compile_options(bench_world_core_only PRIVATE -include ${PROJECT_SOURCE_DIR}/examples/common/worlds.hpp)
+  endif()
   rigid_add_benchmark(NAME bench_world SOURCES bench_world.cpp $<TARGET_OBJECTS:bench_world_core_only>
                       LIBRARIES rigid_scenes benchmark::benchmark_main SMOKE_FILTER "/2(/|$)")
 endif()

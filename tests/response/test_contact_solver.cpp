@@ -133,8 +133,10 @@ struct Pipeline {
   // level-sorted manifolds for solve_positions.
   void shock(const std::vector<int>& level, std::vector<std::uint32_t>& order) {
     std::vector<typename ContactSolver<T>::Mat4> scratch;
+    std::vector<std::uint32_t> level_counts;
     gather();
-    ContactSolver<T>::shock_propagation(rows, bodies, level, settings.shock_iterations, starts, order, scratch);
+    ContactSolver<T>::shock_propagation(rows, bodies, level, settings.shock_iterations, starts, order, level_counts,
+                                        scratch);
     rows.scatter(cs, starts);
   }
   void gather() {

@@ -410,19 +410,30 @@ class ContactSolver {
   /// Gauss-Seidel needs O(levels^2) iterations from a cold start. The pass continues the
   /// accumulated impulses (total normal impulse >= 0, friction within mu times it), so the
   /// next step warm-starts from what the stack needed. It runs on the rows of the velocity
-  /// sweeps (their manifolds cut at `starts`); `order` and `blocks` are scratch, and `order`
-  /// is left holding the level-sorted manifolds solve_positions' last pass takes.
+  /// sweeps (their manifolds cut at `starts`); `order`, `level_counts` and `blocks` are
+  /// scratch, and `order` is left holding the level-sorted manifolds solve_positions' last
+  /// pass takes.
   static void shock_propagation(ContactRows<T>& rows, std::vector<SolverBody<T>>& bodies, const std::vector<int>& level,
                                 int iterations, const std::vector<std::uint32_t>& starts,
-                                std::vector<std::uint32_t>& order, std::vector<Mat4>& blocks) {
-    order.clear();
+                                std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& level_counts,
+                                std::vector<Mat4>& blocks) {
     const std::vector<FrictionRows<T>>& ms = rows.manifolds();
     auto key = [&](std::uint32_t m) { return std::max(level[ms[m].a], level[ms[m].b]); };
-    for (std::uint32_t m = 0; m + 1 < starts.size(); ++m)
-      if (level[ms[m].a] >= 0 && level[ms[m].b] >= 0 && key(m) > 0) order.push_back(m);
-    // By level, in manifold order within one (what a stable sort gives, without its buffer).
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y) || (key(x) == key(y) && x < y); });
+    auto taken = [&](std::uint32_t m) { return level[ms[m].a] >= 0 && level[ms[m].b] >= 0 && key(m) > 0; };
+    const auto manifolds = static_cast<std::uint32_t>(starts.empty() ? 0 : starts.size() - 1);
+    // The manifolds by level, in manifold order within one, as a counting sort: levels are
+    // below the body count, and a comparison sort of this list was 2 % of a 10 648-sphere
+    // pile's step. The order is the one a stable sort by level gives.
+    int deepest = 0;
+    for (std::uint32_t m = 0; m < manifolds; ++m)
+      if (taken(m)) deepest = std::max(deepest, key(m));
+    level_counts.assign(static_cast<std::size_t>(deepest) + 2, 0);
+    for (std::uint32_t m = 0; m < manifolds; ++m)
+      if (taken(m)) ++level_counts[static_cast<std::size_t>(key(m)) + 1];
+    for (std::size_t L = 1; L < level_counts.size(); ++L) level_counts[L] += level_counts[L - 1];
+    order.resize(level_counts.back());
+    for (std::uint32_t m = 0; m < manifolds; ++m)
+      if (taken(m)) order[level_counts[static_cast<std::size_t>(key(m))]++] = m;
     blocks.resize(order.size());
     std::size_t first = 0;
     while (first < order.size()) {

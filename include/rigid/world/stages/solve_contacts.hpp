@@ -186,7 +186,7 @@ class ContactSolve {
       if (!levels_known_) contact_levels(constraints, solver.bodies(), level_scratch_, level_);
       if (!coloured_)
         ContactSolver<T>::shock_propagation(rows_, solver.bodies(), level_, shock_iterations_, manifold_starts_,
-                                            order_scratch_, shock_blocks_);
+                                            order_scratch_, level_count_, shock_blocks_);
       else
         shock_coloured(constraints, solver.bodies());
     }

@@ -928,6 +928,27 @@ TEMPLATE_TEST_CASE("shock propagation: a 1000 kg sphere on a 1 kg sphere on the 
   CHECK(p.cs[0].impulse_n >= T(0));
 }
 
+TEMPLATE_TEST_CASE("shock propagation takes the manifolds level by level, in manifold order within a level",
+                   "[response][solver][shock]", float, double, long double) {
+  using T = TestType;
+  // A manifold's level is its higher body's; level 0 (two immovable bodies, or one asleep on
+  // the ground) and an unlevelled body (-1) are left out. Six one-point manifolds whose levels
+  // come in the order 2, 1, 2, 1, -, -: the pass must take them as 1, 3 (level 1), then 0, 2
+  // (level 2), the order solve_positions' last pass reuses, and a stable sort by level gives.
+  const T r = T(0.1);
+  Pipeline<T> p;
+  p.bodies = {fixed_at<T>()};
+  for (int i = 1; i <= 6; ++i) p.bodies.push_back(body(sphere_dyn(T(1), r), Vec3<T>(T(i), 0, r)));
+  const Vec3<T> n = Vec3<T>::UnitZ(), o = Vec3<T>::Zero();
+  p.cs = {contact<T>(1, 2, n, o, r, o, r), contact<T>(2, 0, n, o, r, o, T(0)), contact<T>(3, 4, n, o, r, o, r),
+          contact<T>(4, 0, n, o, r, o, T(0)), contact<T>(5, 0, n, o, r, o, T(0)), contact<T>(6, 0, n, o, r, o, T(0))};
+  p.prepare();
+  const std::vector<int> level{0, 2, 1, 2, 1, -1, 0};
+  std::vector<std::uint32_t> order{7, 7, 7, 7, 7, 7, 7, 7};  // stale scratch: replaced, not appended to
+  p.shock(level, order);
+  CHECK(order == std::vector<std::uint32_t>{1, 3, 0, 2});
+}
+
 // ---------------------------------------------------------------------------------------------
 // Fixed bodies
 // ---------------------------------------------------------------------------------------------

@@ -27,8 +27,8 @@ function(rigid_add_benchmark)
   # compiling the step again: the same code at the same -O3, one call a step
   # (docs/build_time.md). Without the examples it compiles its own.
   if(TARGET rigid_examples_worlds_core AND rigid_scenes IN_LIST ARG_LIBRARIES)
-    target_compile_options(${ARG_NAME} PRIVATE -include ${PROJECT_SOURCE_DIR}/examples/common/worlds.hpp)
-    rigid_link_world_instances(${ARG_NAME} rigid_examples_worlds_core rigid_examples_worlds_collision ${ARG_LIBRARIES})
+    rigid_use_world_instances(${ARG_NAME} ${PROJECT_SOURCE_DIR}/examples/common/worlds.hpp rigid_examples_worlds_core
+                              rigid_examples_worlds_collision ${ARG_LIBRARIES})
   endif()
   if(RIGID_BUILD_TESTS)
     add_test(NAME "${ARG_NAME}: smoke"

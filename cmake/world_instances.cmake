@@ -39,3 +39,11 @@ function(rigid_link_world_instances program core collision)
     endif()
   endforeach()
 endfunction()
+
+# rigid_use_world_instances(<program> <header> <core target> <collision target> <libraries>...):
+# puts <header>, the Worlds' `extern template` declarations, in front of each of the program's
+# files (-include) and links their instances as rigid_link_world_instances does.
+function(rigid_use_world_instances program header core collision)
+  target_compile_options(${program} PRIVATE -include ${header})
+  rigid_link_world_instances(${program} ${core} ${collision} ${ARGN})
+endfunction()

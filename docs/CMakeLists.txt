@@ -13,6 +13,7 @@ endif()
 set(RIGID_DOCUMENTED_HEADERS
   core.hpp rigid.hpp collision.hpp io.hpp version.hpp error.hpp inlining.hpp
   math/types.hpp math/skew.hpp math/quaternion.hpp math/so3.hpp math/symmetric_eigen.hpp math/elliptic.hpp
+  math/counting_sort.hpp
   body/state.hpp body/orientation.hpp body/mass_properties.hpp body/derived.hpp body/forces.hpp
   integrate/all.hpp integrate/butcher_tableau.hpp integrate/exact_free.hpp integrate/gyroscopic_implicit_euler.hpp
   integrate/integrator.hpp integrate/lie_runge_kutta.hpp integrate/load_splitting.hpp integrate/runge_kutta.hpp

@@ -1,9 +1,14 @@
 // SO(3) and quaternion helpers against independent closed forms.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <random>
+#include <vector>
 
+#include "rigid/math/counting_sort.hpp"
 #include "rigid/math/quaternion.hpp"
 #include "rigid/math/so3.hpp"
 #include "rigid/math/symmetric_eigen.hpp"
@@ -134,4 +139,32 @@ TEMPLATE_TEST_CASE("the Cayley map is the rotation by 2 atan(|a|/2) about a, fro
     CHECK(std::abs(moved.squaredNorm() - T(1)) <= 8 * eps);
     CHECK((moved.toRotationMatrix() - R * C).norm() <= 16 * eps);
   }
+}
+
+TEST_CASE("stable_counting_sort gives what std::stable_sort gives on the kept items", "[math]") {
+  // 500 items with keys in -1..6 (-1: left out), from a fixed seed; the answer computed the
+  // other way: filter, then std::stable_sort by key. Run twice on the same scratch, so stale
+  // counts and output must not leak into the second result.
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> pick(-1, 6);
+  std::vector<int> key_of(500);
+  for (int& k : key_of) k = pick(random);
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t i = 0; i < key_of.size(); ++i)
+    if (key_of[i] >= 0) expected.push_back(i);
+  std::stable_sort(expected.begin(), expected.end(), [&](std::uint32_t a, std::uint32_t b) { return key_of[a] < key_of[b]; });
+  std::vector<std::uint32_t> counts, out{99, 99};
+  for (int run = 0; run < 2; ++run) {
+    stable_counting_sort(
+        key_of.size(), [](std::size_t i) { return static_cast<std::uint32_t>(i); },
+        [&](std::uint32_t i) { return key_of[i]; }, counts, out);
+    CHECK(out == expected);
+  }
+  // Nothing kept, and nothing at all: empty.
+  stable_counting_sort(key_of.size(), [](std::size_t i) { return static_cast<std::uint32_t>(i); },
+                       [](std::uint32_t) { return -1; }, counts, out);
+  CHECK(out.empty());
+  stable_counting_sort(0, [](std::size_t i) { return static_cast<std::uint32_t>(i); }, [](std::uint32_t) { return 0; },
+                       counts, out);
+  CHECK(out.empty());
 }

@@ -42,7 +42,7 @@ TEMPLATE_TEST_CASE("free bodies in a collision-free world follow the projectile 
   CHECK((world.state(id).x_world - expected).norm() < tol);
   CHECK(world.diagnostics().contact_count == 0);
   CHECK(world.state(fixed) == fixed_state);  // static: never integrated
-  // Free flight under gravity conserves E = T + V up to RK4's exactness for the quadratic.
+  // Free flight under gravity conserves E = T + V, the flight being exact for the quadratic.
   const T e0 = T(0.5) * T(2) * d.velocity.squaredNorm() - T(2) * g.dot(d.position) +
                T(0.5) * d.angular_velocity_world.dot(d.mass->I_body() * d.angular_velocity_world);
   CHECK(std::abs(world.diagnostics().total_energy() - e0) < T(1e-3) * e0 + tol * e0);

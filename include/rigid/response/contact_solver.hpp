@@ -43,6 +43,7 @@
 
 #include "rigid/collision/contact.hpp"
 #include "rigid/inlining.hpp"
+#include "rigid/math/counting_sort.hpp"
 #include "rigid/math/so3.hpp"
 #include "rigid/response/contact_constraint.hpp"
 #include "rigid/response/contact_rows.hpp"
@@ -419,21 +420,14 @@ class ContactSolver {
                                 std::vector<Mat4>& blocks) {
     const std::vector<FrictionRows<T>>& ms = rows.manifolds();
     auto key = [&](std::uint32_t m) { return std::max(level[ms[m].a], level[ms[m].b]); };
-    auto taken = [&](std::uint32_t m) { return level[ms[m].a] >= 0 && level[ms[m].b] >= 0 && key(m) > 0; };
-    const auto manifolds = static_cast<std::uint32_t>(starts.empty() ? 0 : starts.size() - 1);
-    // The manifolds by level, in manifold order within one, as a counting sort: levels are
-    // below the body count, and a comparison sort of this list was 2 % of a 10 648-sphere
-    // pile's step. The order is the one a stable sort by level gives.
-    int deepest = 0;
-    for (std::uint32_t m = 0; m < manifolds; ++m)
-      if (taken(m)) deepest = std::max(deepest, key(m));
-    level_counts.assign(static_cast<std::size_t>(deepest) + 2, 0);
-    for (std::uint32_t m = 0; m < manifolds; ++m)
-      if (taken(m)) ++level_counts[static_cast<std::size_t>(key(m)) + 1];
-    for (std::size_t L = 1; L < level_counts.size(); ++L) level_counts[L] += level_counts[L - 1];
-    order.resize(level_counts.back());
-    for (std::uint32_t m = 0; m < manifolds; ++m)
-      if (taken(m)) order[level_counts[static_cast<std::size_t>(key(m))]++] = m;
+    // The manifolds by level, in manifold order within one: a counting sort, levels being below
+    // the body count (a comparison sort of this list was 2 % of a 10 648-sphere pile's step).
+    // Level 0 (nothing to propagate) and unlevelled pairs are left out.
+    const std::size_t manifolds = starts.empty() ? 0 : starts.size() - 1;
+    stable_counting_sort(
+        manifolds, [](std::size_t m) { return static_cast<std::uint32_t>(m); },
+        [&](std::uint32_t m) { return level[ms[m].a] >= 0 && level[ms[m].b] >= 0 && key(m) > 0 ? key(m) : -1; },
+        level_counts, order);
     blocks.resize(order.size());
     std::size_t first = 0;
     while (first < order.size()) {

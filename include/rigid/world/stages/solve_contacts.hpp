@@ -32,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "rigid/math/counting_sort.hpp"
 #include "rigid/response/contact_solver.hpp"
 #include "rigid/world/body_store.hpp"
 #include "rigid/world/settings.hpp"
@@ -366,11 +367,9 @@ class ContactSolve {
       const int r = rank(key_of(cs, m));
       return static_cast<std::size_t>(r > deepest ? deepest + 1 : r);
     };
-    level_count_.assign(static_cast<std::size_t>(deepest) + 3, 0);
-    for (const std::uint32_t m : ms) ++level_count_[slot(m) + 1];
-    for (std::size_t L = 1; L < level_count_.size(); ++L) level_count_[L] += level_count_[L - 1];
-    sorted_.resize(ms.size());
-    for (const std::uint32_t m : ms) sorted_[level_count_[slot(m)]++] = m;
+    stable_counting_sort(
+        ms.size(), [&](std::size_t k) { return ms[k]; }, [&](std::uint32_t m) { return static_cast<int>(slot(m)); },
+        level_count_, sorted_);
     ms.swap(sorted_);
   }
 
